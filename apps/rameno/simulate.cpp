@@ -22,6 +22,7 @@ namespace {
 struct SimulateArgs {
   std::string motion, output, model = "default", rhythm = "combined";
   double height = 1.75, noise_mm = 1.0, sta = 1.0, rate = 200.0, sway_deg = 0.0;
+  mocap::ArtefactOptions artefact;  // the amplitudes --sta scales
   std::uint64_t seed = 1;
   std::size_t frames = 1400, gaps = 0;
   bool no_perturb = false, quiet = false;
@@ -56,8 +57,11 @@ void run(const SimulateArgs& a) {
   namespace fs = std::filesystem;
   if (fs::path(a.output).extension() != ".tsv") throw UsageError("-o must name a Qualisys .tsv file, e.g. ABD.tsv");
   if (!(a.height > 0.5 && a.height < 2.5)) throw UsageError("--height must be a human stature in metres (0.5 to 2.5)");
-  if (!(a.noise_mm >= 0.0) || !(a.sta >= 0.0) || !(a.sway_deg >= 0.0))
-    throw UsageError("--noise-mm, --sta and --sway-deg must not be negative");
+  if (!(a.noise_mm >= 0.0) || !(a.sta >= 0.0) || !(a.sway_deg >= 0.0) || !(a.artefact.acromion_slide_m >= 0.0))
+    throw UsageError("--noise-mm, --sta, --sta-acromion-mm and --sway-deg must not be negative");
+  if (!(a.artefact.deltoid_twist_lag >= 0.0 && a.artefact.deltoid_twist_lag <= 1.0) ||
+      !(a.artefact.epicondyle_twist_lag >= 0.0 && a.artefact.epicondyle_twist_lag <= 1.0))
+    throw UsageError("--sta-deltoid-lag and --sta-epicondyle-lag are fractions between 0 and 1");
   if (a.frames < 2) throw UsageError("--frames must be at least 2");
   if (!(a.rate > 0.0)) throw UsageError("--rate must be a positive frequency in Hz");
   const auto rhythm = anatomy::parse_rhythm_model(a.rhythm);
@@ -98,6 +102,7 @@ void run(const SimulateArgs& a) {
   o.rate_hz = a.rate;
   o.seed = a.seed;
   o.noise_sd_m = a.noise_mm / 1000.0;
+  o.artefact = a.artefact;
   o.artefact.scale = a.sta;
   o.gaps = a.gaps;
   o.sway_rad = math::deg_to_rad(a.sway_deg);
@@ -139,9 +144,18 @@ const bool registered = register_command(Command{
       sub.add_option("-o,--output", a->output, "Trial to write, TRIAL.tsv; TRIAL.truth.csv and TRIAL.subject.x3d go next to it")
           ->required();
       sub.add_option("--height", a->height, "Subject stature, metres")->capture_default_str();
-      sub.add_option("--seed", a->seed, "Seed of the subject's proportions, the noise and the gaps")->capture_default_str();
+      sub.add_option("--seed", a->seed, "Seed of the subject's proportions, the noise, the gaps and the sway")->capture_default_str();
       sub.add_option("--noise-mm", a->noise_mm, "Gaussian marker noise per coordinate (SD), millimetres")->capture_default_str();
-      sub.add_option("--sta", a->sta, "Soft-tissue artefact amplitude factor (0 = off)")->capture_default_str();
+      sub.add_option("--sta", a->sta, "Soft-tissue artefact: factor on every amplitude below (0 = off)")->capture_default_str();
+      sub.add_option_function<double>(
+             "--sta-acromion-mm", [a](double mm) { a->artefact.acromion_slide_m = mm / 1000.0; },
+             "Slide of the acromion marker over the scapula at full elevation, mm (default 15; 0 = off)");
+      sub.add_option("--sta-deltoid-lag", a->artefact.deltoid_twist_lag,
+                     "Fraction of the humeral axial rotation the deltoid marker misses (0 = off)")
+          ->capture_default_str();
+      sub.add_option("--sta-epicondyle-lag", a->artefact.epicondyle_twist_lag,
+                     "Fraction of the humeral axial rotation the epicondyle markers miss (0 = off)")
+          ->capture_default_str();
       sub.add_option("--frames", a->frames, "Number of frames")->capture_default_str();
       sub.add_option("--rate", a->rate, "Frame rate, Hz")->capture_default_str();
       sub.add_option("--gaps", a->gaps, "Number of gaps (5-40 frames each) in the arm and thorax markers")->capture_default_str();

@@ -143,9 +143,15 @@ std::string_view rhythm_model_name(RhythmModel model) {
 ShoulderRhythm::ShoulderRhythm(RhythmModel model, const GirdleAngles& rest, double rest_plane, double rest_elevation)
     : model_(model), rest_(rest), rest_plane_(rest_plane), rest_elevation_(std::clamp(rest_elevation, 0.0, math::kPi)) {}
 
-double ShoulderRhythm::plane_weight(double elevation) { return std::sin(std::clamp(elevation, 0.0, math::kHalfPi)); }
+double ShoulderRhythm::plane_weight(double elevation) {
+  const double s = std::sin(std::clamp(elevation, 0.0, math::kHalfPi));
+  return s * s;
+}
 
 GirdleAngles ShoulderRhythm::published(double plane_of_elevation, double elevation) const {
+  // A plane is an angle; the regressions are linear in it. Take the representative within 180° of
+  // the scapular plane, so the cut lies behind the body on the far side, where no arm goes.
+  plane_of_elevation = kScapularPlane + math::wrap_angle(plane_of_elevation - kScapularPlane);
   if (model_ == RhythmModel::de_groot_brand_2001)
     return de_groot_brand_2001(plane_weight(elevation) * plane_of_elevation, elevation, rest_);
   GirdleAngles g = ludewig_2009(elevation);

@@ -4,10 +4,11 @@
 #include <cmath>
 
 #include "rameno/anatomy/isb_frames.hpp"
+#include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/rhythm.hpp"
 #include "rameno/math/angle.hpp"
+#include "rameno/math/euler.hpp"
 #include "rameno/math/rotation.hpp"
-#include "rameno/mocap/simulate.hpp"
 #include "rameno/model/pose.hpp"
 
 namespace rameno::eval {
@@ -47,12 +48,18 @@ TruthErrors compare_with_truth(const model::Skeleton& s, const anatomy::DofModel
   const Eigen::Matrix3d to_trial = trial.lab_axes.lab_to_model() * truth.lab_axes.lab_to_model().transpose();
 
   // The SC, AC, GH DOFs the per-DOF errors are reported for (joints with three DOFs).
-  std::vector<std::pair<model::JointId, std::size_t>> dof_joints;  // joint, index of its first DofError
-  for (const auto& j : joints) {
+  struct DofJoint {
+    model::JointId joint;
+    std::size_t first;  // index of its first DofError
+    std::size_t truth;  // index into kTruthJoints
+  };
+  std::vector<DofJoint> dof_joints;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& j = joints[k];
     if (!j || dm.joint(*j).count != 3) continue;
     const auto& jd = dm.joint(*j);
-    dof_joints.emplace_back(*j, out.dofs.size());
-    for (std::int32_t k = 0; k < 3; ++k) out.dofs.push_back(DofError{dm.label(s, anatomy::DofIndex{jd.first + k}), {}});
+    dof_joints.push_back(DofJoint{*j, out.dofs.size(), k});
+    for (std::int32_t d = 0; d < 3; ++d) out.dofs.push_back(DofError{dm.label(s, anatomy::DofIndex{jd.first + d}), {}});
   }
   std::vector<Accumulator> dof_acc(out.dofs.size());
 
@@ -81,13 +88,15 @@ TruthErrors compare_with_truth(const model::Skeleton& s, const anatomy::DofModel
     for (std::size_t k = 0; k < 3; ++k)
       if (joints[k]) joint_acc[k].add(math::angle_between(pose.joint_rotations[static_cast<std::size_t>(joints[k]->value)],
                                                           tf.joint_rotations[k]));
-    for (const auto& [j, first] : dof_joints) {
+    for (const auto& [j, first, k] : dof_joints) {
       const auto& jd = dm.joint(j);
       const std::vector<double> solved(q.begin() + jd.first, q.begin() + jd.first + 3);
-      const std::size_t k = static_cast<std::size_t>(
-          std::find(mocap::kTruthJoints.begin(), mocap::kTruthJoints.end(), s.joint(j).name) - mocap::kTruthJoints.begin());
-      const std::vector<double> true_angles = mocap::joint_dof_angles(dm, j, tf.joint_rotations[k], &solved);
-      for (std::size_t d = 0; d < 3; ++d) dof_acc[first + d].add(math::wrap_angle(solved[d] - true_angles[d]));
+      // The true rotation in this model's Euler terms, the solution (of the two, each angle ±2π)
+      // nearest to the solved angles: an error of the angles, not of the Euler branch.
+      const math::EulerFrame ef = anatomy::joint_euler_frame(dm, j);
+      const Eigen::Vector3d s3(solved[0], solved[1], solved[2]);
+      const Eigen::Vector3d truth3 = math::euler_closest(ef.sequence(), ef.decompose(tf.joint_rotations[k]), s3);
+      for (std::size_t d = 0; d < 3; ++d) dof_acc[first + d].add(s3[static_cast<Eigen::Index>(d)] - truth3[static_cast<Eigen::Index>(d)]);
     }
     auto site = [&](model::SiteId id) { return ws.site_position[static_cast<std::size_t>(id.value)]; };
     if (ts) ts_acc.add((site(*ts) - to_trial * tf.point(mocap::TruthPoint::trigonum_spinae)).norm());

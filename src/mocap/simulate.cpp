@@ -97,10 +97,23 @@ std::vector<double> joint_dof_angles(const anatomy::DofModel& dofs, model::Joint
   // DofModel: R = R(a3, q3) R(a2, q2) R(a1, q1) about the frame's axes = extrinsic (s1 s2 s3).
   Eigen::Vector3d a = math::euler_decompose(*es, math::matrix_from_quat(rotation), jd.frame, math::EulerConvention::Extrinsic);
   const std::size_t n = static_cast<std::size_t>(jd.count);
-  if (reference && reference->size() == n) {
-    if (n == 3) a = math::euler_closest(*es, a, Eigen::Vector3d((*reference)[0], (*reference)[1], (*reference)[2]));
-    else
-      for (std::size_t k = 0; k < n; ++k) a[static_cast<Eigen::Index>(k)] = math::unwrap_angle(a[static_cast<Eigen::Index>(k)], (*reference)[k]);
+  const bool has_reference = reference && reference->size() == n;
+  if (n == 3) {
+    // Continuous curves: the solution nearest to the reference (the previous frame). Near gimbal
+    // lock the outer two angles are ill-defined and a jump is inherent; there, and without a
+    // reference, the solution with the smaller angles, so that e.g. GH abduction beyond 90° reads
+    // as such rather than as a folded 80° with the other two DOFs near 180°.
+    const Eigen::Vector3d ref = has_reference ? Eigen::Vector3d((*reference)[0], (*reference)[1], (*reference)[2])
+                                              : Eigen::Vector3d::Zero();
+    if (has_reference && math::gimbal_lock_margin(*es, ref[1]) > math::deg_to_rad(15.0)) {
+      a = math::euler_closest(*es, a, ref);
+    } else {
+      const Eigen::Vector3d b = math::euler_alternative(*es, a);
+      if (b.norm() < a.norm()) a = b;
+    }
+  } else if (has_reference) {
+    for (std::size_t k = 0; k < n; ++k)
+      a[static_cast<Eigen::Index>(k)] = math::unwrap_angle(a[static_cast<Eigen::Index>(k)], (*reference)[k]);
   }
   std::vector<double> out(n);
   for (std::size_t k = 0; k < n; ++k) out[k] = a[static_cast<Eigen::Index>(k)];
@@ -202,6 +215,9 @@ SimulatedTrial simulate(const model::Skeleton& s, const anatomy::DofModel& dofs,
   truth.metadata["frames"] = std::to_string(o.frames);
   truth.metadata["noise_mm"] = number(o.noise_sd_m * 1000.0);
   truth.metadata["sta"] = number(o.artefact.scale);
+  truth.metadata["sta_acromion_mm"] = number(o.artefact.acromion_slide_m * 1000.0);
+  truth.metadata["sta_deltoid_lag"] = number(o.artefact.deltoid_twist_lag);
+  truth.metadata["sta_epicondyle_lag"] = number(o.artefact.epicondyle_twist_lag);
   truth.metadata["sway_deg"] = number(math::rad_to_deg(o.sway_rad));
   truth.metadata["gaps"] = std::to_string(o.gaps);
   truth.metadata["rhythm"] = std::string(anatomy::rhythm_model_name(o.rhythm));

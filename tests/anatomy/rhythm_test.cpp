@@ -217,10 +217,11 @@ TEST(ShoulderRhythm, RestNeedNotBeAtZeroElevation) {
   EXPECT_NEAR(g.scapula.internal_rotation, rest.scapula.internal_rotation, 1e-12);
   EXPECT_NEAR(g.clavicle.posterior_rotation, rest.clavicle.posterior_rotation, 1e-12);
   // 120° of abduction from there: 0.396 · (120 − 2.3) more upward rotation, and the plane term
-  // (weight 1 at 120°, sin 2.3° at rest) changes by −0.079 · (0 − 90 · sin 2.3°).
+  // (weight 1 at 120°, sin² 2.3° at rest) changes by −0.079 · (0 − 90 · sin² 2.3°).
   const GirdleAngles h = rhythm(0.0, deg_to_rad(120));
-  EXPECT_NEAR(rad_to_deg(h.scapula.upward_rotation - rest.scapula.upward_rotation),
-              0.396 * (120 - 2.3) + 0.079 * 90 * std::sin(deg_to_rad(2.3)), 1e-9);
+  const double w0 = std::pow(std::sin(deg_to_rad(2.3)), 2);
+  EXPECT_NEAR(rad_to_deg(h.scapula.upward_rotation - rest.scapula.upward_rotation), 0.396 * (120 - 2.3) + 0.079 * 90 * w0,
+              1e-9);
 }
 
 TEST(ShoulderRhythm, CombinedIsLudewigInTheScapularPlaneAndDeGrootBrandAcrossPlanes) {
@@ -244,6 +245,13 @@ TEST(ShoulderRhythm, CombinedIsLudewigInTheScapularPlaneAndDeGrootBrandAcrossPla
   EXPECT_NEAR(rad_to_deg(abd.scapula.internal_rotation - scap.scapula.internal_rotation), 0.140 * -40, 1e-9);
   EXPECT_NEAR(rad_to_deg(abd.scapula.upward_rotation - scap.scapula.upward_rotation), -0.079 * -40, 1e-9);
   EXPECT_NEAR(abd.clavicle.posterior_rotation, scap.clavicle.posterior_rotation, 1e-12);
+  // The plane is an angle: crossing ±180° (the arm pointing medially) changes nothing abruptly.
+  for (RhythmModel m : {RhythmModel::combined, RhythmModel::de_groot_brand_2001}) {
+    const ShoulderRhythm r(m, rest);
+    const GirdleAngles a = r(deg_to_rad(179.9), deg_to_rad(60)), b = r(deg_to_rad(-179.9), deg_to_rad(60));
+    EXPECT_NEAR(a.scapula.internal_rotation, b.scapula.internal_rotation, deg_to_rad(0.05));
+    EXPECT_NEAR(a.clavicle.retraction, b.clavicle.retraction, deg_to_rad(0.05));
+  }
   EXPECT_EQ(parse_rhythm_model("combined"), RhythmModel::combined);
   EXPECT_EQ(parse_rhythm_model(rhythm_model_name(RhythmModel::ludewig_2009)), RhythmModel::ludewig_2009);
 }
@@ -257,11 +265,12 @@ TEST(ShoulderRhythm, IncrementsAreThePublishedSlopes) {
   const GirdleAngles a = dgb(deg_to_rad(40), deg_to_rad(120));
   EXPECT_NEAR(rad_to_deg(a.scapula.upward_rotation - rest.scapula.upward_rotation), 0.396 * 120 - 0.079 * 40, 1e-9);
   EXPECT_NEAR(rad_to_deg(a.clavicle.retraction - rest.clavicle.retraction), 0.242 * 120 - 0.120 * 40, 1e-9);
-  // Below 90° the plane term is weighted by sin(elevation): at 30°, one half.
+  // Below 90° the plane term is weighted by sin²(elevation): at 30°, one quarter; at 45°, one half.
   const GirdleAngles b = dgb(deg_to_rad(90), deg_to_rad(30));
-  EXPECT_NEAR(rad_to_deg(b.scapula.internal_rotation - rest.scapula.internal_rotation), -0.049 * 30 + 0.140 * 90 * 0.5,
+  EXPECT_NEAR(rad_to_deg(b.scapula.internal_rotation - rest.scapula.internal_rotation), -0.049 * 30 + 0.140 * 90 * 0.25,
               1e-9);
-  EXPECT_NEAR(ShoulderRhythm::plane_weight(deg_to_rad(30)), 0.5, 1e-12);
+  EXPECT_NEAR(ShoulderRhythm::plane_weight(deg_to_rad(30)), 0.25, 1e-12);
+  EXPECT_NEAR(ShoulderRhythm::plane_weight(deg_to_rad(45)), 0.5, 1e-12);
   EXPECT_NEAR(ShoulderRhythm::plane_weight(deg_to_rad(150)), 1.0, 1e-12);
   // Ludewig: the table's change from 0° (extrapolated) and the plane ignored.
   const ShoulderRhythm lud(RhythmModel::ludewig_2009, rest);

@@ -112,6 +112,29 @@ TEST(Simulate, TheGirdleFollowsTheRhythmAndRestsAtTheModelsRestPose) {
   EXPECT_GT(f.truth.frames[mid].girdle.scapula.internal_rotation, top.girdle.scapula.internal_rotation + deg_to_rad(8));
 }
 
+TEST(Simulate, TheGirdleMovesSmoothlyThroughEveryMotion) {
+  // At 200 Hz a 7 s motion moves the girdle well under half a degree a frame; a jump (a plane of
+  // elevation crossing its cut near the rest pose, a gimbal flip) would show here.
+  const Fixture fx;
+  const SimulationOptions o = fx.clean(1400);
+  for (Motion m : {Motion::abduction, Motion::flexion, Motion::external_rotation, Motion::internal_rotation,
+                   Motion::scaption}) {
+    const SimulatedTrial r = fx.run(m, o);
+    double worst = 0.0;
+    for (std::size_t f = 1; f < o.frames; ++f) {
+      const auto& a = r.truth.frames[f - 1].girdle;
+      const auto& b = r.truth.frames[f].girdle;
+      worst = std::max({worst, std::abs(a.clavicle.retraction - b.clavicle.retraction),
+                        std::abs(a.clavicle.elevation - b.clavicle.elevation),
+                        std::abs(a.clavicle.posterior_rotation - b.clavicle.posterior_rotation),
+                        std::abs(a.scapula.internal_rotation - b.scapula.internal_rotation),
+                        std::abs(a.scapula.upward_rotation - b.scapula.upward_rotation),
+                        std::abs(a.scapula.posterior_tilt - b.scapula.posterior_tilt)});
+    }
+    EXPECT_LT(rad_to_deg(worst), 0.5) << motion_code(m);
+  }
+}
+
 TEST(Simulate, NoiseHasTheRequestedSpreadAndIsSeeded) {
   const Fixture fx;
   SimulationOptions clean = fx.clean(1000), noisy = clean;
@@ -228,6 +251,14 @@ TEST(Simulate, DofAnglesRecomposeTheJointRotation) {
     for (int k = 0; k < 3; ++k) full[static_cast<std::size_t>(jd.first + k)] = a[static_cast<std::size_t>(k)];
     EXPECT_LT(math::angle_between(fx.dm.joint_rotation(gh, full), q), 1e-9);
   }
+  // A swing of 110° about the middle axis reads as 110°, not as 70° with the other two near 180°.
+  const auto& jd = fx.dm.joint(gh);
+  const std::size_t middle = static_cast<std::size_t>(jd.sequence[1] - 'x');
+  const Eigen::Quaterniond swing(Eigen::AngleAxisd(deg_to_rad(110), jd.frame.col(static_cast<Eigen::Index>(middle))));
+  const std::vector<double> a = joint_dof_angles(fx.dm, gh, swing);
+  EXPECT_NEAR(rad_to_deg(a[1]), 110.0, 1e-9);
+  EXPECT_NEAR(a[0], 0.0, 1e-9);
+  EXPECT_NEAR(a[2], 0.0, 1e-9);
 }
 
 TEST(Simulate, MissingLandmarksAndBadOptionsAreReported) {

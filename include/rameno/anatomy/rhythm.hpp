@@ -145,11 +145,15 @@ enum class RhythmModel {
 ///
 /// The plane of elevation is undefined with the arm at the side, where the regressions' linear
 /// plane terms would still move the girdle; rameno weights the plane term by
-/// plane_weight(elevation) = sin(min(elevation, 90°)), the horizontal reach of the humerus, so that
-/// it fades in with elevation and is the published one from 90° on. The combined model adds
+/// plane_weight(elevation) = sin²(min(elevation, 90°)), the square of the humerus's horizontal
+/// reach, so that it fades in smoothly with elevation and is the published one from 90° on. (With
+/// the arm near the thorax's axis its plane sweeps through every value as the arm passes; the
+/// square keeps the girdle's change there below a tenth of a degree.) The combined model adds
 /// kDeGrootBrandPlaneSlopes · (plane − kScapularPlane) · plane_weight to Ludewig's table, so that
-/// it is Ludewig's in the scapular plane. The clavicle's axial rotation is Ludewig's where his table
-/// is used, else (de Groot & Brand alone) the one nearest the rest AC relation. Immutable.
+/// it is Ludewig's in the scapular plane. The plane, an angle, enters these linear terms as its
+/// representative within 180° of the scapular plane (the cut, 140° behind the frontal plane,
+/// points behind the body to the other side). The clavicle's axial rotation is Ludewig's where his
+/// table is used, else (de Groot & Brand alone) the one nearest the rest AC relation. Immutable.
 class ShoulderRhythm {
  public:
   /// `rest`: the girdle with the arm at rest, whose humerothoracic plane and elevation (radians)

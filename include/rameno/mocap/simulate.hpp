@@ -94,9 +94,12 @@ struct SimulatedTrial {
                                       const MotionSource& motion, const SimulationOptions& options);
 
 /// The DOF angles (radians) of a joint rotation in `dofs`'s terms for joint j: exact for a joint
-/// with three DOFs (its Euler decomposition about the joint frame, innermost first, the solution
-/// nearest to `reference` when given); for fewer DOFs the rotation is decomposed with the missing
-/// axes outermost and those dropped. Returns one angle per DOF of the joint, in DofModel order.
+/// with three DOFs (its Euler decomposition about the joint frame, innermost first: the solution
+/// nearest to `reference`, for continuous curves, except within 15° of gimbal lock or without a
+/// reference, where it is the one with the smaller angles);
+/// for fewer DOFs the rotation is decomposed with the missing axes outermost and those dropped
+/// (each angle unwrapped towards `reference`). Returns one angle per DOF of the joint, in DofModel
+/// order.
 [[nodiscard]] std::vector<double> joint_dof_angles(const anatomy::DofModel& dofs, model::JointId j,
                                                    const Eigen::Quaterniond& rotation,
                                                    const std::vector<double>* reference = nullptr);
