@@ -17,6 +17,18 @@ echo
 SUBJECT=data/trials/synthetic/ABD.subject.x3d
 [ -f "$SUBJECT" ] || SUBJECT=$MODEL
 echo "== rameno solve $TRIAL --model $SUBJECT --markers thesis -o $OUT"
-"$RAMENO" solve "$TRIAL" --model "$SUBJECT" --markers thesis --threads 2 -o "$OUT"
+"$RAMENO" solve "$TRIAL" --model "$SUBJECT" --markers thesis --threads 2 --format all --reduce-rotation 0.5 --reduce-position 0.001 -o "$OUT"
 echo
-echo "Results are in $OUT/: angles.csv (degrees), residuals.csv (mm per marker and frame), summary.json."
+echo "== rameno view $OUT"
+"$RAMENO" view "$OUT"
+echo
+cat <<EOF
+Results are in $OUT/:
+  angles.csv     joint angles, degrees (shoulder in the anatomical DOFs of docs/SHOULDER.md)
+  residuals.csv  marker errors per frame, mm (OpenSim-style), iterations per chain
+  summary.json   convergence, marker error, errors against the simulator's truth
+  motion.mot     the angles for OpenSim;  motion.bvh for Blender and other animation tools
+  motion.x3d / motion.wrl  the animated H-Anim humanoid (X3D / VRML97), scapula landmarks shown
+  sites.csv      every model Site per frame in the trial's lab axes, metres
+  view.html      open in a browser: skeleton, markers, scapula, timeline and plots
+EOF

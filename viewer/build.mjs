@@ -29,7 +29,18 @@ const result = await esbuild.build({
   legalComments: 'eof',
   logLevel: 'warning',
 });
-const js = result.outputFiles.find((f) => f.path.endsWith('.js')).text;
+// The page carries the licences of the libraries it embeds (both MIT: their notices must travel
+// with every copy).
+const notices = ['three', 'uplot']
+  .map((name) => {
+    const dir = path.join(modules, name);
+    const { version, license } = JSON.parse(readFileSync(path.join(dir, 'package.json'), 'utf8'));
+    const text = readFileSync(path.join(dir, 'LICENSE'), 'utf8').replaceAll('*/', '* /');
+    return `${name} ${version} (${license}):\n${text.trim()}`;
+  })
+  .join('\n\n');
+const js = `/*! rameno viewer. Embedded libraries and their licences:\n\n${notices}\n*/\n` +
+  result.outputFiles.find((f) => f.path.endsWith('.js')).text;
 const css = result.outputFiles.find((f) => f.path.endsWith('.css')).text;
 const template = readFileSync(path.join(here, 'src', 'template.html'), 'utf8');
 if (js.includes('<!--RAMENO-MOTION-->') || js.includes('</script')) throw new Error('the bundle holds text that would break the page');

@@ -570,10 +570,19 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
     b.markers.push_back(BoundMarker{i, e, *site, spec.weight, trial.marker_names[i], spec.name, spec.aliases,
                                     spec.short_name, spec.role});
   }
+  // Entries the trial lacks (a one-sided trial against a two-sided set is common): one warning.
+  std::vector<std::size_t> absent;
   for (std::size_t e = 0; e < set.markers.size(); ++e)
-    if (!chosen[e])
-      warn(trial.source_path, "entry \"" + set.markers[e].name + "\" (site \"" + set.markers[e].site + "\") of " +
-                                  set_label + " has no marker in the trial");
+    if (!chosen[e]) absent.push_back(e);
+  if (absent.size() == 1) {
+    const MarkerSpec& m = set.markers[absent.front()];
+    warn(trial.source_path, "entry \"" + m.name + "\" (site \"" + m.site + "\") of " + set_label + " has no marker in the trial");
+  } else if (!absent.empty()) {
+    std::string names;
+    for (const std::size_t e : absent) names += (names.empty() ? "\"" : ", \"") + set.markers[e].name + "\"";
+    warn(trial.source_path, std::to_string(absent.size()) + " entries of " + set_label +
+                                " have no marker in the trial (their sites are not tracked): " + names);
+  }
   return b;
 }
 

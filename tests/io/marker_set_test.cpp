@@ -397,8 +397,13 @@ TEST(ResolveMarkerSet, BundledThesisSetOnAThesisTrial) {
   const MarkerBinding b = resolve_marker_set(*set, arm(), trial, &w);
   ASSERT_EQ(b.markers.size(), 4u);
   EXPECT_EQ(b.select("EL,EM,D"), (std::vector<std::size_t>{2, 3, 1}));
-  // 18 entries, 4 present in the trial: 14 "has no marker in the trial" warnings.
-  EXPECT_EQ(w.size(), 14u);
+  // 18 entries, 4 present in the trial: the 14 others in one warning, each named.
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(any_warning(w, "14 entries of marker set \"thesis\" have no marker in the trial", w.front().file));
+  for (const char* absent : {"\"l_pelvis\"", "\"vt1\"", "\"r_acromion\"", "\"r_hand\"", "\"l_hand\""})
+    EXPECT_NE(w.front().message.find(absent), std::string::npos) << absent << " in " << w.front().message;
+  for (const char* present : {"\"r_deltoid\"", "\"r_elbow_med\""})
+    EXPECT_EQ(w.front().message.find(present), std::string::npos) << present << " in " << w.front().message;
 }
 
 // Every Site both bundled sets name exists on the bundled default humanoid.
