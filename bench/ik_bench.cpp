@@ -1,7 +1,8 @@
 // Benchmarks of the IK engine on the bundled humanoid (README "Performance"):
 //   the SC–AC–GH chain with the three humerus end effectors D, EL, EM (thesis §9.1), solved
 //   cold (from the rest pose, as the thesis did) and warm (from the previous frame), and the
-//   whole-trial throughput of the thesis's full chain hierarchy on 1 and 2 threads.
+//   whole-trial throughput of the thesis's full chain hierarchy on 1 and 2 threads; the same chain
+//   by damped least squares and the Jacobian transpose (ik/dls.hpp, docs/SOLVERS.md).
 // Heap allocations inside the timed solves are counted by replacing the global operator new.
 #include <benchmark/benchmark.h>
 
@@ -10,9 +11,11 @@
 #include <cstdlib>
 #include <new>
 #include <numbers>
+#include <optional>
 
 #include "rameno/anatomy/defaults.hpp"
 #include "rameno/ik/ccd.hpp"
+#include "rameno/ik/dls.hpp"
 #include "rameno/ik/trial_solver.hpp"
 #include "rameno/io/hanim.hpp"
 
@@ -20,6 +23,11 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// The replacement pairs malloc with free on purpose; GCC's -Wmismatched-new-delete cannot see
+// that the new and delete below belong together once they are inlined.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -120,6 +128,56 @@ BENCHMARK(BM_ShoulderChain_Cold_LeastSquares);
 BENCHMARK(BM_ShoulderChain_Warm_Averaging);
 BENCHMARK(BM_ShoulderChain_Cold_Averaging);
 BENCHMARK(BM_ShoulderChain_Warm_Sequential);
+
+// The same chain and targets solved by damped least squares (ik/dls.hpp, docs/SOLVERS.md), the
+// transpose method, and DLS with the shoulder-rhythm secondary task.
+void run_dls(benchmark::State& state, bool warm, bool transpose, double rhythm_weight, double tolerance_m = 0.02) {
+  const Setup& s = setup();
+  ik::DlsWorkspace ws;
+  ws.resize(s.skel, s.dofs);
+  std::optional<ik::RhythmTask> rhythm;
+  if (rhythm_weight > 0.0) rhythm.emplace(ik::RhythmTask::for_skeleton(s.skel, anatomy::RhythmModel::combined));
+  std::vector<double> q(s.dofs.size(), 0.0);
+  ik::DlsOptions opt;
+  opt.transpose = transpose;
+  opt.rhythm_weight = rhythm_weight;
+  opt.tolerance_m = tolerance_m;
+  std::size_t f = 0;
+  long iterations = 0, failed = 0, solves = 0;
+  const long before = g_allocations.load();
+  for (auto _ : state) {
+    if (!warm) std::fill(q.begin(), q.end(), 0.0);
+    const ik::ChainReport r =
+        ik::solve_dls(s.skel, s.dofs, s.chain, s.targets[f], s.parent, q, opt, ws, rhythm ? &*rhythm : nullptr);
+    benchmark::DoNotOptimize(r);
+    iterations += r.iterations;
+    failed += r.converged ? 0 : 1;
+    ++solves;
+    if (++f == s.targets.size()) {
+      f = 0;
+      if (warm) std::fill(q.begin(), q.end(), 0.0);
+    }
+  }
+  const long allocs = g_allocations.load() - before;
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(solves), benchmark::Counter::kIsRate);
+  state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(std::max(1L, solves));
+  state.counters["failed_pct"] = 100.0 * static_cast<double>(failed) / static_cast<double>(std::max(1L, solves));
+  state.counters["allocs_per_solve"] = static_cast<double>(allocs) / static_cast<double>(std::max(1L, solves));
+}
+
+void BM_ShoulderChain_Warm_Dls(benchmark::State& st) { run_dls(st, true, false, 0.0); }
+void BM_ShoulderChain_Cold_Dls(benchmark::State& st) { run_dls(st, false, false, 0.0); }
+void BM_ShoulderChain_Warm_Jt(benchmark::State& st) { run_dls(st, true, true, 0.0); }
+void BM_ShoulderChain_Warm_Dls_Rhythm(benchmark::State& st) { run_dls(st, true, false, 0.5); }
+// A 1 mm tolerance: every frame iterates (at 2 cm most warm frames are already within tolerance).
+void BM_ShoulderChain_Warm_Dls_1mm(benchmark::State& st) { run_dls(st, true, false, 0.0, 0.001); }
+void BM_ShoulderChain_Warm_Jt_1mm(benchmark::State& st) { run_dls(st, true, true, 0.0, 0.001); }
+BENCHMARK(BM_ShoulderChain_Warm_Dls);
+BENCHMARK(BM_ShoulderChain_Cold_Dls);
+BENCHMARK(BM_ShoulderChain_Warm_Jt);
+BENCHMARK(BM_ShoulderChain_Warm_Dls_Rhythm);
+BENCHMARK(BM_ShoulderChain_Warm_Dls_1mm);
+BENCHMARK(BM_ShoulderChain_Warm_Jt_1mm);
 
 // The whole trial: the shoulder chain's targets as a marker trial, solved frame by frame on
 // 1 or 2 threads from the rest pose (frames are independent then).

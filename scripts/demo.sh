@@ -16,8 +16,13 @@ echo "== rameno info $TRIAL"
 echo
 SUBJECT=data/trials/synthetic/ABD.subject.x3d
 [ -f "$SUBJECT" ] || SUBJECT=$MODEL
-echo "== rameno solve $TRIAL --model $SUBJECT --markers thesis -o $OUT"
-"$RAMENO" solve "$TRIAL" --model "$SUBJECT" --markers thesis --threads 2 --format all --reduce-rotation 0.5 --reduce-position 0.001 -o "$OUT"
+# The recommended shoulder settings (README): one SC-AC-GH chain on the humerus markers, damped
+# least squares from the previous frame, the published rhythm as a secondary task.
+SOLVE=(solve "$TRIAL" --model "$SUBJECT" --markers thesis --chains data/chains/sc-ac-gh.json
+       --solver dls --start previous --rhythm 0.2
+       --format all --reduce-rotation 0.5 --reduce-position 0.001 -o "$OUT")
+echo "== rameno ${SOLVE[*]}"
+"$RAMENO" "${SOLVE[@]}"
 echo
 echo "== rameno view $OUT"
 "$RAMENO" view "$OUT"
@@ -26,7 +31,7 @@ cat <<EOF
 Results are in $OUT/:
   angles.csv     joint angles, degrees (shoulder in the anatomical DOFs of docs/SHOULDER.md)
   residuals.csv  marker errors per frame, mm (OpenSim-style), iterations per chain
-  summary.json   convergence, marker error, errors against the simulator's truth
+  summary.json   convergence, marker error, scapula realism, errors against the simulator's truth
   motion.mot     the angles for OpenSim;  motion.bvh for Blender and other animation tools
   motion.x3d / motion.wrl  the animated H-Anim humanoid (X3D / VRML97), scapula landmarks shown
   sites.csv      every model Site per frame in the trial's lab axes, metres

@@ -99,4 +99,19 @@ std::vector<std::string> split_list(const std::string& text) {
   return out;
 }
 
+mocap::LabAxes parse_axes_option(const std::string& option, const std::string& text) {
+  std::string why;
+  auto axes = mocap::LabAxes::parse(text, &why);
+  if (!axes) throw UsageError(option + ": " + why);
+  return *axes;
+}
+
+io::MarkerFileOptions marker_file_options(bool strip_prefix, bool keep_zero, const std::string& axes) {
+  io::MarkerFileOptions o;
+  o.strip_prefix = strip_prefix;
+  o.read.zero_is_gap = !keep_zero;
+  if (!axes.empty()) o.read.axes = parse_axes_option("--axes", axes);
+  return o;
+}
+
 }  // namespace rameno::cli

@@ -17,6 +17,14 @@ bool is_model_file(const std::string& path);
 /// Loads an H-Anim model or throws Failure with the reader's message. Warnings go to stderr.
 model::Skeleton load_model(const std::string& path, bool quiet = false);
 
+/// A lab-axes option such as `x,z,-y` (model x, y, z in lab terms); throws UsageError naming
+/// `option` when the text is not a proper rotation of the axes.
+mocap::LabAxes parse_axes_option(const std::string& option, const std::string& text);
+
+/// Marker-file reader options from the usual --strip-prefix, --keep-zero and --axes (empty: the
+/// format's own axes); throws UsageError.
+io::MarkerFileOptions marker_file_options(bool strip_prefix, bool keep_zero, const std::string& axes);
+
 /// Loads a marker trial (TSV, TRC, C3D) or throws Failure. Warnings go to stderr (a count past 10).
 mocap::MarkerTrial load_trial(const std::string& path, const io::MarkerFileOptions& options, bool quiet = false);
 

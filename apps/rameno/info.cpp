@@ -134,15 +134,7 @@ const bool registered = register_command(Command{
           model_info(*file, *json, *show_tree);
           return;
         }
-        io::MarkerFileOptions opt;
-        opt.read.zero_is_gap = !*keep_zero;
-        if (!axes->empty()) {
-          std::string why;
-          auto a = mocap::LabAxes::parse(*axes, &why);
-          if (!a) throw UsageError("--axes: " + why);
-          opt.read.axes = *a;
-        }
-        trial_info(*file, *json, opt);
+        trial_info(*file, *json, marker_file_options(false, *keep_zero, *axes));
       };
     }});
 

@@ -25,7 +25,7 @@ struct SimulateArgs {
   mocap::ArtefactOptions artefact;  // the amplitudes --sta scales
   std::uint64_t seed = 1;
   std::size_t frames = 1400, gaps = 0;
-  bool no_perturb = false, quiet = false;
+  bool no_perturb = false, quiet = false, scapula_markers = false;
 };
 
 // The DOF model the truth's angle columns are written in: the one `rameno solve` builds by default
@@ -79,7 +79,7 @@ void run(const SimulateArgs& a) {
   } else if (const auto m = mocap::parse_motion(a.motion)) {
     source = mocap::MotionSource::of(*m);
   } else {
-    throw UsageError("unknown motion \"" + a.motion + "\": use ABD, FLX, EX, IN, SCAPTION or curves:FILE");
+    throw UsageError("unknown motion \"" + a.motion + "\": use ABD, FLX, EX, IN, SCAPTION, STATIC, CIRCUMDUCTION or curves:FILE");
   }
 
   const std::string model_path = resolve_model_path(a.model);
@@ -107,6 +107,8 @@ void run(const SimulateArgs& a) {
   o.gaps = a.gaps;
   o.sway_rad = math::deg_to_rad(a.sway_deg);
   o.rhythm = *rhythm;
+  if (a.scapula_markers)
+    for (const char* m : {"r_angulus_acromialis", "r_trigonum_spinae", "r_angulus_inferior"}) o.markers.emplace_back(m);
   mocap::SimulatedTrial sim;
   try {
     sim = mocap::simulate(subject, dofs, source, o);
@@ -139,7 +141,8 @@ const bool registered = register_command(Command{
       auto a = std::make_shared<SimulateArgs>();
       sub.add_option("MOTION", a->motion,
                      "ABD (abduction), FLX (flexion), EX / IN (external / internal rotation through extreme "
-                     "positions), SCAPTION (scapular-plane elevation), or curves:FILE (angle curves, docs/SIMULATOR.md)")
+                     "positions), SCAPTION (scapular-plane elevation), STATIC (anatomical position with a small sway, for "
+                     "rameno calibrate), CIRCUMDUCTION (arm circles, a functional GH trial), or curves:FILE (angle curves, docs/SIMULATOR.md)")
           ->required();
       sub.add_option("-o,--output", a->output, "Trial to write, TRIAL.tsv; TRIAL.truth.csv and TRIAL.subject.x3d go next to it")
           ->required();
@@ -164,6 +167,9 @@ const bool registered = register_command(Command{
           ->capture_default_str();
       sub.add_option("--model", a->model, "Base H-Anim humanoid, or \"default\"")->capture_default_str();
       sub.add_flag("--no-perturb", a->no_perturb, "Only scale the base humanoid; keep its proportions and joint centres");
+      sub.add_flag("--scapula-markers", a->scapula_markers,
+                   "Also measure the scapula at AA, TS and AI (r_angulus_acromialis, r_trigonum_spinae, "
+                   "r_angulus_inferior; bone-fixed, as a scapula cluster), for the marker set thesis-scapula");
       sub.add_flag("--quiet", a->quiet, "Print nothing but errors");
       return [a] { run(*a); };
     }});

@@ -8,6 +8,10 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "export_options.hpp"
+#include "realism_summary.hpp"
+#include "solve_setup.hpp"
+#include "marker_cleaning.hpp"
+#include "solver_options.hpp"
 #include "truth_summary.hpp"
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/shoulder.hpp"
@@ -29,79 +33,15 @@ struct SolveArgs {
   int threads = 1;
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
   ExportArgs exports;  // --format, --reduce-*, --smooth… (export_options.hpp)
+  CleaningArgs clean;  // --fill, --max-gap, --lowpass (marker_cleaning.hpp)
+  SolverArgs solver;   // --solver, --rhythm, … (solver_options.hpp)
 };
 
-ik::MultiEffector parse_mode(const std::string& s) {
-  if (s == "averaging") return ik::MultiEffector::averaging;
-  if (s == "sequential") return ik::MultiEffector::sequential;
-  if (s == "state") return ik::MultiEffector::state_averaging;
-  if (s == "least-squares") return ik::MultiEffector::least_squares;
-  throw UsageError("--effectors must be averaging, sequential, state or least-squares, not \"" + s + "\"");
-}
-
-// The joint model: the shoulder of the thesis (§8) or a joint description file; every other joint
-// gets the defaults of anatomy/defaults.hpp.
-struct JointModelChoice {
-  anatomy::BuiltJointModel built;
-  std::string source;  ///< "builtin:none" or the file read
-};
-
-JointModelChoice build_joints(const model::Skeleton& skel, const std::string& stiffness, const std::string& limits, bool quiet) {
-  anatomy::JointModelOptions jopt;
-  if (limits == "on") jopt.limits = true;
-  else if (limits == "off") jopt.limits = false;
-  else if (limits != "auto") throw UsageError("--limits must be auto, on or off, not \"" + limits + "\"");
-  JointModelChoice c;
-  anatomy::JointModelSet set;
-  if (stiffness == "none") {
-    // The default: the anatomical shoulder frames where the model has the points they need (a
-    // model without a shoulder complex or without the scapular Sites keeps the default frames).
-    const anatomy::JointModelSet all = anatomy::thesis_shoulder(anatomy::ShoulderModel::none);
-    set = all;
-    set.mirror = false;
-    set.joints.clear();
-    for (const auto& j : all.expanded()) {
-      try {
-        if (!skel.find_joint(j.joint)) continue;
-        (void)anatomy::evaluate_frame(j.frame, skel, j.joint);
-        set.joints.push_back(j);
-      } catch (const std::invalid_argument& e) {
-        if (!quiet) std::cerr << "warning: " << e.what() << "; " << j.joint << " keeps its default frame\n";
-      }
-    }
-    c.source = "builtin:none";
-  } else {
-    std::string path = stiffness;
-    if (stiffness == "model1" || stiffness == "model2")
-      path = (std::filesystem::path(data_dir()) / "joints" / ("shoulder-" + stiffness + ".xml")).string();
-    std::vector<io::Warning> w;
-    auto res = io::read_joint_description(path, &w);
-    if (!res.ok()) throw Failure(res.error().to_string());
-    if (!quiet) print_warnings(w);
-    set = std::move(res).value();
-    c.source = path;
-  }
-  try {
-    c.built = anatomy::build_joint_model(skel, set, jopt);
-  } catch (const std::invalid_argument& e) {
-    throw Failure(e.what());
-  }
-  if (!quiet)
-    for (const auto& w : c.built.warnings) std::cerr << "warning: " << w << "\n";
-  return c;
-}
+// parse_mode, build_joints, bind_markers, order_effectors: solve_setup.hpp (shared with experiment).
 
 void run(const SolveArgs& a) {
   const io::ExportOptions exports = export_options(a.exports, std::filesystem::path(a.trial).stem().string());
-  io::MarkerFileOptions fopt;
-  fopt.strip_prefix = a.strip_prefix;
-  fopt.read.zero_is_gap = !a.keep_zero;
-  if (!a.axes.empty()) {
-    std::string why;
-    auto ax = mocap::LabAxes::parse(a.axes, &why);
-    if (!ax) throw UsageError("--axes: " + why);
-    fopt.read.axes = *ax;
-  }
+  const io::MarkerFileOptions fopt = marker_file_options(a.strip_prefix, a.keep_zero, a.axes);
   std::optional<ik::FrameSelection> sel;
   if (!a.frames.empty()) {
     std::string why;
@@ -130,40 +70,23 @@ void run(const SolveArgs& a) {
   std::vector<io::Warning> warnings;
   auto set = io::load_marker_set(set_path, &warnings);
   if (!set.ok()) throw Failure(set.error().to_string());
-  const mocap::MarkerTrial trial = load_trial(a.trial, fopt, a.quiet);
+  mocap::MarkerTrial trial = load_trial(a.trial, fopt, a.quiet);
   const JointModelChoice joints = build_joints(skel, a.stiffness, a.limits, a.quiet);
   const anatomy::DofModel& dofs = joints.built.dofs;
+  apply_solver_options(a.solver, skel, model_path, opt);
 
   const io::MarkerBinding bound = io::resolve_marker_set(*set, skel, trial, &warnings);
   if (!a.quiet) print_warnings(warnings);
+  // Gap filling (rigid: donors on the same segment, from the binding) and low-pass, before solving.
+  const CleaningReport clean = clean_trial(trial, a.clean, rigid_groups_of(bound, skel), a.quiet);
   if (bound.markers.empty())
     throw Failure("no marker of " + a.trial + " matches the marker set " + set_path + " (is it the right set?)");
 
   std::vector<std::string> excluded_names = split_list(a.exclude);
-  std::vector<ik::MarkerBinding> bindings;
-  std::vector<std::size_t> excluded_idx;
-  std::vector<bool> exclude_flag;
-  for (const auto& name : excluded_names)
-    if (!bound.find(name)) throw UsageError("--exclude-markers: \"" + name + "\" is not a marker of this trial and set");
-  // Tracked markers first, then the excluded ones (reported, never used by the solver).
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const auto& bm : bound.markers) {
-      const bool ex = std::any_of(excluded_names.begin(), excluded_names.end(), [&](const std::string& n) {
-        const auto i = bound.find(n);
-        return i && &bound.markers[*i] == &bm;
-      });
-      if (ex != (pass == 1) || bm.weight <= 0.0) continue;
-      ik::MarkerBinding b;
-      b.marker = bm.trial_index;
-      b.site = bm.site;
-      b.weight = bm.weight;
-      b.label = bm.short_name.value_or(bm.name);
-      b.root = !ex && bm.role == mocap::MarkerRole::root;
-      if (ex) excluded_idx.push_back(bindings.size());
-      bindings.push_back(b);
-    }
-  }
-  const std::size_t tracked = bindings.size() - excluded_idx.size();
+  BoundMarkers bm = bind_markers(bound, excluded_names);
+  std::vector<ik::MarkerBinding>& bindings = bm.bindings;
+  const std::vector<std::size_t>& excluded_idx = bm.excluded_idx;
+  const std::size_t tracked = bm.tracked;
 
   std::vector<ik::ChainSpec> specs;
   std::vector<model::JointId> bases;
@@ -186,20 +109,8 @@ void run(const SolveArgs& a) {
                   "pelvis or thorax markers have \"role\": \"root\"");
   // --order: each chain lists its effectors in that order, and is solved sequentially (§7.3.4).
   const auto keys = split_list(a.order);
-  for (const auto& k : keys) {
-    const bool known = std::any_of(specs.begin(), specs.end(), [&](const ik::ChainSpec& c) {
-      return std::find(c.effectors.begin(), c.effectors.end(), k) != c.effectors.end();
-    });
-    if (!known) throw UsageError("--order: \"" + k + "\" is not an end effector of any chain");
-  }
-  if (!keys.empty()) {
-    for (auto& c : specs) {
-      std::stable_sort(c.effectors.begin(), c.effectors.end(), [&](const std::string& x, const std::string& y) {
-        return std::find(keys.begin(), keys.end(), x) < std::find(keys.begin(), keys.end(), y);
-      });
-    }
-    opt.ccd.mode = ik::MultiEffector::sequential;
-  }
+  order_effectors(specs, keys);
+  if (!keys.empty()) opt.ccd.mode = ik::MultiEffector::sequential;
   ik::Plan plan;
   try {
     plan = ik::make_plan(skel, dofs, bindings, specs, placement, trial.marker_names);
@@ -214,6 +125,7 @@ void run(const SolveArgs& a) {
   if (sol.frames.empty()) throw Failure("the frame selection " + a.frames + " picks no frame of " + a.trial);
 
   io::SolveRecord rec{skel, dofs, plan, trial, sol, excluded_idx};
+  rec.report_filled = clean.fill_requested();
   nlohmann::json settings = {{"model", model_path}, {"markers", set_path}, {"chains", a.chains}, {"effectors", a.effectors},
                              {"order", a.order}, {"tolerance_m", a.tolerance}, {"max_iterations", a.max_iterations},
                              {"frames", a.frames.empty() ? ":" : a.frames}, {"start", a.start}, {"threads", opt.threads},
@@ -221,11 +133,15 @@ void run(const SolveArgs& a) {
                              {"lab_axes", trial.lab_axes.to_string()}, {"stiffness", a.stiffness},
                              {"joints", joints.source}, {"limits", joints.built.limits ? "on" : "off"},
                              {"limits_option", a.limits}};
+  settings["fill"] = fill_json(clean, trial);
+  settings["lowpass"] = lowpass_json(clean);
+  add_solver_settings(a.solver, opt, settings);
   std::vector<std::string> inputs{a.trial, model_path, set_path};
   if (joints.source.rfind("builtin:", 0) != 0) inputs.push_back(joints.source);
   if (wants_csv(exports)) {
     if (auto e = io::write_solve_outputs(a.outdir, rec, settings, inputs)) throw Failure(*e);
     add_truth_to_summary(a.trial, a.outdir, rec, settings, inputs, a.quiet);  // TRIAL.truth.csv, if any
+    add_realism_to_summary(a.trial, a.outdir, rec, inputs, a.quiet);  // posture realism (eval/realism.hpp)
   }
   write_animation_outputs(a.outdir, rec, exports, inputs);
   if (a.verbose || sol.frames.size() <= 50) {
@@ -234,7 +150,7 @@ void run(const SolveArgs& a) {
     std::cout << "the 5 frames with the largest marker error (--verbose prints every frame):\n"
               << io::format_frame_lines(rec, 5);
   }
-  std::cout << format_solve_summary(rec);
+  std::cout << format_cleaning_summary(clean) << format_solve_summary(rec);
   std::cout << fmt::format("chains: ");
   for (std::size_t c = 0; c < plan.chains.size(); ++c) {
     std::cout << (c ? " -> " : "") << plan.chains[c].name << " [";
@@ -246,7 +162,9 @@ void run(const SolveArgs& a) {
   const io::SolveStats st = io::solve_stats(rec);
   if (st.median_marker_error_m > 0.03)
     std::cout << fmt::format("warning: the median marker error is {:.0f} mm: the model does not seem to match this subject "
-                             "(try rameno calibrate, or check --axes and the marker set)\n",
+                             "(scale it to the subject: rameno calibrate STATIC_TRIAL --model MODEL --markers SET -o "
+                             "subject.x3d, then solve with --model subject.x3d, docs/CALIBRATION.md; or check --axes and "
+                             "the marker set)\n",
                              st.median_marker_error_m * 1000);
   const std::filesystem::path out(a.outdir);
   if (wants_csv(exports))
@@ -255,7 +173,7 @@ void run(const SolveArgs& a) {
 }
 
 const bool registered = register_command(Command{
-    "solve", "Solve joint angles from a marker trial by inverse kinematics (CCD, thesis ch. 7)",
+    "solve", "Solve joint angles from a marker trial by inverse kinematics (CCD, thesis ch. 7, or damped least squares)",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<SolveArgs>();
       sub.add_option("TRIAL", a->trial, "Marker trial: Qualisys .tsv, OpenSim .trc or .c3d")->required();
@@ -294,6 +212,8 @@ const bool registered = register_command(Command{
       sub.add_flag("--verbose", a->verbose, "Print one line per frame (marker error RMS, max, worst marker)");
       sub.add_option("-o,--output", a->outdir, "Output folder (angles.csv, residuals.csv, summary.json)")->required();
       add_export_options(sub, a->exports);
+      add_cleaning_options(sub, a->clean, false);
+      add_solver_options(sub, a->solver);
       return [a] { run(*a); };
     }});
 

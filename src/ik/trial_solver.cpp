@@ -77,16 +77,41 @@ std::vector<std::size_t> FrameSelection::pick(const mocap::MarkerTrial& trial) c
 FrameWorkspace::FrameWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan)
     : fk(s), pose(s) {
   ccd.resize(s, dm);
+  dls.resize(s, dm);
   targets.resize(kMaxEffectors);
   model_points.resize(plan.placement.bindings.size());
   measured_points.resize(plan.placement.bindings.size());
   weights.resize(plan.placement.bindings.size());
 }
 
+DlsOptions effective_dls_options(const TrialSolveOptions& options) {
+  DlsOptions d = options.dls;
+  d.tolerance_m = options.ccd.tolerance_m;
+  d.max_iterations = options.ccd.max_iterations;
+  d.limits = options.ccd.limits;
+  d.stiffness = options.ccd.stiffness;
+  d.position_weight = options.ccd.position_weight;
+  d.orientation_weight = options.ccd.orientation_weight;
+  d.transpose = options.solver == SolverKind::jt;
+  return d;
+}
+
 FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                         const mocap::MarkerTrial& trial, std::size_t f, std::span<double> q,
                         const CcdOptions& options, FrameWorkspace& ws, ChainReport* reports,
                         double* marker_errors, mocap::RigidTransform* placement) {
+  TrialSolveOptions o;
+  o.ccd = options;
+  return solve_frame(s, dm, plan, trial, f, q, o, ws, reports, marker_errors, placement, nullptr);
+}
+
+FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
+                        const mocap::MarkerTrial& trial, std::size_t f, std::span<double> q,
+                        const TrialSolveOptions& trial_options, FrameWorkspace& ws, ChainReport* reports,
+                        double* marker_errors, mocap::RigidTransform* placement, const RhythmTask* rhythm) {
+  const CcdOptions& options = trial_options.ccd;
+  const bool jacobian = trial_options.solver != SolverKind::ccd;
+  const DlsOptions dls_options = jacobian ? effective_dls_options(trial_options) : DlsOptions{};
   FrameResult r;
   r.frame = trial.frame_numbers[f];
   r.time = f < trial.times.size() ? trial.times[f] : 0.0;
@@ -158,8 +183,12 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
       ws.targets[e].orientation.reset();
     }
     const ParentFrame parent = parent_frame(s, ws.pose, ws.fk, chain.top);
-    const ChainReport rep = solve_ccd(s, dm, chain, std::span<const Target>(ws.targets.data(), bind.size()), parent,
-                                      q, options, ws.ccd);
+    const std::span<const Target> targets(ws.targets.data(), bind.size());
+    // The thorax stays where the chains before this one put it, unless this chain moves it.
+    const Eigen::Matrix3d* thorax =
+        rhythm ? &ws.fk.joint_rotation[static_cast<std::size_t>(rhythm->frames().thorax.value)] : nullptr;
+    const ChainReport rep = jacobian ? solve_dls(s, dm, chain, targets, parent, q, dls_options, ws.dls, rhythm, thorax)
+                                     : solve_ccd(s, dm, chain, targets, parent, q, options, ws.ccd);
     if (reports) reports[c] = rep;
     r.iterations += rep.iterations;
     r.converged = r.converged && rep.converged;
@@ -197,12 +226,17 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
   sol.marker_count = plan.markers.size();
   sol.marker_error_m.assign(n * plan.markers.size(), 0.0);
 
+  std::optional<RhythmTask> rhythm;
+  if (options.solver == SolverKind::dls && options.dls.rhythm_weight > 0.0)
+    rhythm.emplace(RhythmTask::for_skeleton(s, options.rhythm_model));
+  const RhythmTask* task = rhythm ? &*rhythm : nullptr;
+
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> done{0};
   auto solve_one = [&](std::size_t i, FrameWorkspace& ws, std::span<double> q) {
-    sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options.ccd, ws,
+    sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws,
                                 sol.chain_reports.data() + i * plan.chains.size(),
-                                sol.marker_error_m.data() + i * plan.markers.size(), &sol.placement[i]);
+                                sol.marker_error_m.data() + i * plan.markers.size(), &sol.placement[i], task);
     const std::size_t d = ++done;
     if (progress) progress(d, n);
   };

@@ -238,6 +238,7 @@ class SetReader {
   std::optional<ParseError> string_member(const json& obj, const std::string& path, const char* key, std::string& out,
                                           bool required);
   std::optional<ParseError> marker(const json& obj, const std::string& path, MarkerSpec& m);
+  std::optional<ParseError> scaling(const json& arr, MarkerSet& set);
 
   std::string_view text_;
   const std::string& file_;
@@ -275,11 +276,12 @@ std::optional<ParseError> SetReader::marker(const json& obj, const std::string& 
   if (!obj.is_object())
     return error(path, std::string("each entry of \"markers\" must be an object, found ") + type_name(obj));
   for (const auto& [key, value] : obj.items()) {
-    static constexpr std::string_view known[] = {"name", "site", "weight", "short", "role", "landmark", "aliases", "description"};
+    static constexpr std::string_view known[] = {"name",    "site",    "weight",      "short",   "role",
+                                                 "landmark", "aliases", "description", "segment", "place"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       warn(path + "/" + pointer_escape(key),
            "unknown key \"" + key + "\" in a marker entry is ignored (known: name, site, weight, short, role, "
-           "landmark, aliases, description)");
+           "landmark, aliases, description, segment, place)");
     (void)value;
   }
   if (auto e = string_member(obj, path, "name", m.name, true)) return e;
@@ -324,6 +326,68 @@ std::optional<ParseError> SetReader::marker(const json& obj, const std::string& 
     }
   }
   if (auto e = string_member(obj, path, "description", m.description, false)) return e;
+  if (obj.contains("segment")) {
+    std::string seg;
+    if (auto e = string_member(obj, path, "segment", seg, false)) return e;
+    if (seg.empty()) return error(path + "/segment", "\"segment\" must not be empty (leave it out when the model has the site)");
+    m.segment = seg;
+  }
+  if (const auto it = obj.find("place"); it != obj.end()) {
+    if (!it->is_boolean())
+      return error(path + "/place", std::string("\"place\" must be true or false, found ") + type_name(*it));
+    m.place = it->get<bool>();
+  }
+  return std::nullopt;
+}
+
+std::optional<ParseError> SetReader::scaling(const json& arr, MarkerSet& set) {
+  if (!arr.is_array())
+    return error("/scaling", std::string("\"scaling\" must be an array of scaling rules, found ") + type_name(arr));
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string path = "/scaling/" + std::to_string(i);
+    const json& obj = arr[i];
+    if (!obj.is_object())
+      return error(path, std::string("each scaling rule must be an object, found ") + type_name(obj));
+    for (const auto& [key, value] : obj.items()) {
+      static constexpr std::string_view known[] = {"name", "joints", "pairs", "description"};
+      if (std::find(std::begin(known), std::end(known), key) == std::end(known))
+        warn(path + "/" + pointer_escape(key),
+             "unknown key \"" + key + "\" in a scaling rule is ignored (known: name, joints, pairs, description)");
+      (void)value;
+    }
+    mocap::ScalingRule r;
+    if (auto e = string_member(obj, path, "name", r.name, false)) return e;
+    std::string description;
+    if (auto e = string_member(obj, path, "description", description, false)) return e;
+    const auto joints = obj.find("joints");
+    if (joints == obj.end() || !joints->is_array() || joints->empty())
+      return error(joints == obj.end() ? path : path + "/joints",
+                   "\"joints\" must be a non-empty array of joint names (\"*\" = every joint no other rule names)");
+    for (std::size_t k = 0; k < joints->size(); ++k) {
+      const json& j = (*joints)[k];
+      if (!j.is_string() || j.get<std::string>().empty())
+        return error(path + "/joints/" + std::to_string(k), std::string("a joint must be a non-empty string, found ") +
+                                                                 (j.is_string() ? "an empty string" : type_name(j)));
+      r.joints.push_back(j.get<std::string>());
+    }
+    const auto pairs = obj.find("pairs");
+    if (pairs == obj.end() || !pairs->is_array() || pairs->empty())
+      return error(pairs == obj.end() ? path : path + "/pairs",
+                   "\"pairs\" must be a non-empty array of [A, B] pairs of markers or \"joint:NAME\"");
+    for (std::size_t k = 0; k < pairs->size(); ++k) {
+      const json& pr = (*pairs)[k];
+      const std::string pp = path + "/pairs/" + std::to_string(k);
+      if (!pr.is_array() || pr.size() != 2 || !pr[0].is_string() || !pr[1].is_string())
+        return error(pp, std::string("a pair must be an array of two strings [A, B], found ") + type_name(pr));
+      mocap::ScalingPair sp{pr[0].get<std::string>(), pr[1].get<std::string>()};
+      for (const std::string* end : {&sp.a, &sp.b})
+        if (!mocap::scaling_joint(*end) && !set.find_by_marker(*end))
+          return error(pp, "\"" + *end + "\" is neither a marker of this set nor \"joint:NAME\"");
+      if (sp.a == sp.b) return error(pp, "a pair joins \"" + sp.a + "\" to itself");
+      r.pairs.push_back(std::move(sp));
+    }
+    set.scaling.push_back(std::move(r));
+  }
   return std::nullopt;
 }
 
@@ -365,10 +429,10 @@ Result<MarkerSet> SetReader::run() {
   MarkerSet set;
   set.source_path = file_;
   for (const auto& [key, value] : root.items()) {
-    static constexpr std::string_view known[] = {"format", "version", "name", "description", "markers"};
+    static constexpr std::string_view known[] = {"format", "version", "name", "description", "markers", "scaling"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       warn("/" + pointer_escape(key), "unknown key \"" + key + "\" is ignored (known: format, version, name, "
-                                      "description, markers)");
+                                      "description, markers, scaling)");
     (void)value;
   }
   std::string format;
@@ -423,6 +487,8 @@ Result<MarkerSet> SetReader::run() {
       warn(path + "/site",
            fmt::format("markers \"{}\" and \"{}\" both map to site \"{}\"", set.markers[it->second].name, m.name, m.site));
   }
+  if (const auto it = root.find("scaling"); it != root.end())
+    if (auto e = scaling(*it, set)) return *e;
   if (auto why = set.validate()) return error("/markers", *why);
   return set;
 }
@@ -459,7 +525,20 @@ std::string format_marker_set(const MarkerSet& set) {
     if (m.landmark) e["landmark"] = *m.landmark;
     if (!m.aliases.empty()) e["aliases"] = m.aliases;
     if (!m.description.empty()) e["description"] = m.description;
+    if (m.segment) e["segment"] = *m.segment;
+    if (m.place) e["place"] = *m.place;
     root["markers"].push_back(std::move(e));
+  }
+  if (!set.scaling.empty()) {
+    root["scaling"] = nlohmann::ordered_json::array();
+    for (const mocap::ScalingRule& r : set.scaling) {
+      nlohmann::ordered_json e;
+      if (!r.name.empty()) e["name"] = r.name;
+      e["joints"] = r.joints;
+      e["pairs"] = nlohmann::ordered_json::array();
+      for (const auto& p : r.pairs) e["pairs"].push_back({p.a, p.b});
+      root["scaling"].push_back(std::move(e));
+    }
   }
   return root.dump(2) + "\n";
 }

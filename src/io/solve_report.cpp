@@ -35,6 +35,32 @@ std::string num(double v, int decimals) {
   if (!std::isfinite(v)) return "";
   return fmt::format("{:.{}f}", v, decimals);
 }
+
+// The trial row of each solved frame (the solution holds frame numbers).
+std::vector<std::size_t> trial_rows(const SolveRecord& r) {
+  const auto& fn = r.trial.frame_numbers;
+  const bool sorted = std::is_sorted(fn.begin(), fn.end());
+  std::vector<std::size_t> rows;
+  rows.reserve(r.solution.frames.size());
+  for (const auto& fr : r.solution.frames) {
+    const auto it = sorted ? std::lower_bound(fn.begin(), fn.end(), fr.frame) : std::find(fn.begin(), fn.end(), fr.frame);
+    rows.push_back(static_cast<std::size_t>(it - fn.begin()));
+  }
+  return rows;
+}
+
+// Plan marker b's position in trial row `row` was gap-filled (mocap/gaps).
+bool is_filled(const SolveRecord& r, std::size_t row, std::size_t b) {
+  const std::size_t i = row * r.trial.marker_count() + r.plan.markers[b].marker;
+  return i < r.trial.filled.size() && r.trial.filled[i] != 0;
+}
+
+// Tracked markers whose position in the row was gap-filled.
+std::size_t filled_in_frame(const SolveRecord& r, std::size_t row) {
+  std::size_t n = 0;
+  for (std::size_t b = 0; b < r.solution.marker_count; ++b) n += !is_excluded(r, b) && is_filled(r, row, b);
+  return n;
+}
 }  // namespace
 
 std::vector<anatomy::DofIndex> solved_dofs(const SolveRecord& r) {
@@ -137,7 +163,13 @@ std::string format_residuals_csv(const SolveRecord& r) {
   for (std::size_t b = 0; b < sol.marker_count; ++b)
     out += "," + csv(marker_name(r, b) + (is_excluded(r, b) ? "_excluded_mm" : "_mm"));
   for (const auto& c : r.plan.chains) out += "," + csv(c.name + ".iterations") + "," + csv(c.name + ".converged");
-  out += ",iterations,converged\n";
+  out += ",iterations,converged";
+  if (r.report_filled) {
+    out += ",filled";
+    for (std::size_t b = 0; b < sol.marker_count; ++b) out += "," + csv(marker_name(r, b) + "_filled");
+  }
+  out += "\n";
+  const std::vector<std::size_t> rows = r.report_filled ? trial_rows(r) : std::vector<std::size_t>{};
   for (std::size_t f = 0; f < sol.frames.size(); ++f) {
     const auto& fr = sol.frames[f];
     double sq = 0.0, mx = 0.0;
@@ -160,7 +192,12 @@ std::string format_residuals_csv(const SolveRecord& r) {
       const auto& rep = sol.chain_reports[f * sol.chain_count + c];
       out += fmt::format(",{},{}", rep.iterations, rep.converged ? 1 : 0);
     }
-    out += fmt::format(",{},{}\n", fr.iterations, fr.converged ? 1 : 0);
+    out += fmt::format(",{},{}", fr.iterations, fr.converged ? 1 : 0);
+    if (r.report_filled) {
+      out += fmt::format(",{}", filled_in_frame(r, rows[f]));
+      for (std::size_t b = 0; b < sol.marker_count; ++b) out += is_filled(r, rows[f], b) ? ",1" : ",0";
+    }
+    out += "\n";
   }
   return out;
 }
@@ -206,21 +243,26 @@ nlohmann::json summary_json(const SolveRecord& r, const nlohmann::json& settings
   }
   j["chains"] = chains;
   nlohmann::json markers = nlohmann::json::object();
+  const std::vector<std::size_t> rows = trial_rows(r);
+  std::size_t filled_samples = 0;
   for (std::size_t b = 0; b < r.solution.marker_count; ++b) {
     double sq = 0, mx = 0;
-    std::size_t n = 0;
+    std::size_t n = 0, filled = 0;
     for (std::size_t f = 0; f < st.frames; ++f) {
       const double e = r.solution.marker_error_m[f * r.solution.marker_count + b];
       if (!std::isfinite(e)) continue;
       sq += e * e;
       mx = std::max(mx, e);
       ++n;
+      filled += is_filled(r, rows[f], b);
     }
+    if (!is_excluded(r, b)) filled_samples += filled;
     markers[marker_name(r, b)] = {{"rms_m", n ? std::sqrt(sq / static_cast<double>(n)) : 0.0}, {"max_m", mx},
-                                  {"frames", n}, {"excluded", is_excluded(r, b)},
+                                  {"frames", n}, {"filled_frames", filled}, {"excluded", is_excluded(r, b)},
                                   {"root", r.plan.markers[b].root}};
   }
   j["markers"] = markers;
+  j["filled_samples"] = filled_samples;
   j["settings"] = settings;
   return j;
 }
@@ -255,8 +297,10 @@ std::string format_frame_lines(const SolveRecord& r, std::size_t only_worst) {
     std::size_t f;
     double rms, max;
     std::string worst;
+    std::size_t filled;
   };
   std::vector<Line> lines;
+  const std::vector<std::size_t> rows = r.trial.filled.empty() ? std::vector<std::size_t>{} : trial_rows(r);
   for (std::size_t f = 0; f < sol.frames.size(); ++f) {
     double sq = 0.0, mx = 0.0;
     std::size_t n = 0;
@@ -271,7 +315,7 @@ std::string format_frame_lines(const SolveRecord& r, std::size_t only_worst) {
         worst = marker_name(r, b);
       }
     }
-    lines.push_back(Line{f, n ? std::sqrt(sq / static_cast<double>(n)) : 0.0, mx, worst});
+    lines.push_back(Line{f, n ? std::sqrt(sq / static_cast<double>(n)) : 0.0, mx, worst, rows.empty() ? 0 : filled_in_frame(r, rows[f])});
   }
   if (only_worst > 0 && lines.size() > only_worst) {
     std::partial_sort(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(only_worst), lines.end(),
@@ -282,8 +326,9 @@ std::string format_frame_lines(const SolveRecord& r, std::size_t only_worst) {
   std::string s;
   for (const auto& l : lines) {
     const auto& fr = sol.frames[l.f];
-    s += fmt::format("frame {} (t = {:.3f} s): marker error RMS = {:.1f} mm, max = {:.1f} mm ({}), {} iterations{}\n",
-                     fr.frame, fr.time, l.rms * 1000, l.max * 1000, l.worst, fr.iterations,
+    s += fmt::format("frame {} (t = {:.3f} s): marker error RMS = {:.1f} mm, max = {:.1f} mm ({}){}, {} iterations{}\n",
+                     fr.frame, fr.time, l.rms * 1000, l.max * 1000, l.worst,
+                     l.filled ? fmt::format(", {} gap-filled", l.filled) : std::string(), fr.iterations,
                      fr.placed ? (fr.converged ? "" : ", not converged") : ", root not placed (too few root markers)");
   }
   return s;

@@ -96,6 +96,37 @@ ArmPosture circuit(const std::array<Key, N>& keys, double u) {
   return p;
 }
 
+// STATIC: the anatomical position held, with the small involuntary motion of a standing subject:
+// the arm swings up to 2° from the side and the trunk rocks ±0.5° (a few slow cycles, no random
+// stream, so that the motion is the same for every seed).
+ArmPosture static_pose(double u) {
+  ArmPosture p;
+  p.elevation = deg_to_rad(1.0) * (1.0 - std::cos(math::kTwoPi * 2.0 * u));
+  p.plane_of_elevation = deg_to_rad(20.0) * std::sin(math::kTwoPi * 1.5 * u);
+  p.trunk_flexion = deg_to_rad(0.5) * std::sin(math::kTwoPi * 3.0 * u);
+  p.trunk_lateral_bending = deg_to_rad(0.3) * std::sin(math::kTwoPi * 2.5 * u);
+  return p;
+}
+
+// CIRCUMDUCTION: from rest the arm rises into a circle of the humerus about a centre direction at
+// 45° of elevation (±25° of elevation, ±35° of plane), four circles while the centre's plane moves
+// from −20° (behind the frontal plane) to 100° (past the sagittal plane), then back to rest. The
+// elevation stays below 70°, where the acromion marker does not yet slide (simulate.hpp), and the
+// elbow, forearm and wrist are still (15° of elbow flexion), so only the glenohumeral joint and the
+// girdle move: a functional trial for the GH centre.
+ArmPosture circumduction(double u) {
+  constexpr double kCircles = 4.0;
+  const double x = std::clamp((u - kStart) / (kEnd - kStart), 0.0, 1.0);
+  // Envelope: in over the first eighth, out over the last.
+  const double envelope = min_jerk(x * 8.0) * (1.0 - min_jerk((x - 0.875) * 8.0));
+  const double phase = math::kTwoPi * kCircles * x;
+  ArmPosture p;
+  p.elevation = envelope * deg_to_rad(45.0 + 25.0 * std::sin(phase));
+  p.plane_of_elevation = deg_to_rad(-20.0 + 120.0 * x + 35.0 * std::cos(phase));
+  p.elbow_flexion = deg_to_rad(15.0);
+  return p;
+}
+
 }  // namespace
 
 std::optional<Motion> parse_motion(std::string_view code) {
@@ -106,6 +137,8 @@ std::optional<Motion> parse_motion(std::string_view code) {
   if (up == "EX") return Motion::external_rotation;
   if (up == "IN") return Motion::internal_rotation;
   if (up == "SCAPTION") return Motion::scaption;
+  if (up == "STATIC") return Motion::static_pose;
+  if (up == "CIRCUMDUCTION") return Motion::circumduction;
   return std::nullopt;
 }
 
@@ -116,6 +149,8 @@ std::string_view motion_code(Motion m) {
     case Motion::external_rotation: return "EX";
     case Motion::internal_rotation: return "IN";
     case Motion::scaption: return "SCAPTION";
+    case Motion::static_pose: return "STATIC";
+    case Motion::circumduction: return "CIRCUMDUCTION";
   }
   return "?";
 }
@@ -124,6 +159,8 @@ ArmPosture builtin_arm_motion(Motion m, double u) {
   u = std::clamp(u, 0.0, 1.0);
   if (m == Motion::external_rotation) return circuit(kExternal, u);
   if (m == Motion::internal_rotation) return circuit(kInternal, u);
+  if (m == Motion::static_pose) return static_pose(u);
+  if (m == Motion::circumduction) return circumduction(u);
   const double s = out_and_back(u);
   ArmPosture p;
   // Full elevation: 165° humerothoracic in abduction and flexion, 160° in the scapular plane. Frontal

@@ -19,6 +19,12 @@ std::optional<MarkerRole> parse_marker_role(std::string_view text) {
   return std::nullopt;
 }
 
+std::optional<std::string_view> scaling_joint(std::string_view point) {
+  constexpr std::string_view prefix = "joint:";
+  if (point.substr(0, prefix.size()) != prefix) return std::nullopt;
+  return point.substr(prefix.size());
+}
+
 std::optional<std::size_t> MarkerSet::find_by_marker(std::string_view trial_name) const {
   for (std::size_t i = 0; i < markers.size(); ++i)
     if (markers[i].name == trial_name) return i;
@@ -73,6 +79,24 @@ std::optional<std::string> MarkerSet::validate() const {
     if (m.short_name) {
       if (m.short_name->empty()) return "marker \"" + m.name + "\" has an empty short name";
       if (auto e = claim(*m.short_name, i, "short name")) return e;
+    }
+    if (m.segment && m.segment->empty()) return "marker \"" + m.name + "\" has an empty segment name";
+  }
+  for (const ScalingRule& r : scaling) {
+    const std::string label = r.name.empty() ? std::string("a scaling rule") : "scaling rule \"" + r.name + "\"";
+    if (r.joints.empty()) return label + " names no joint to scale";
+    if (r.pairs.empty()) return label + " has no distance pair";
+    for (const auto& j : r.joints)
+      if (j.empty()) return label + " names an empty joint";
+    for (const ScalingPair& p : r.pairs) {
+      for (const std::string* end : {&p.a, &p.b}) {
+        if (const auto j = scaling_joint(*end)) {
+          if (j->empty()) return label + ": \"joint:\" needs a joint name";
+        } else if (!find_by_marker(*end)) {
+          return label + ": \"" + *end + "\" is neither a marker of the set nor \"joint:NAME\"";
+        }
+      }
+      if (p.a == p.b) return label + ": a pair joins \"" + p.a + "\" to itself";
     }
   }
   return std::nullopt;

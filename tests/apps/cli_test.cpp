@@ -14,8 +14,10 @@
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/qualisys_tsv.hpp"
 #include "rameno/model/pose.hpp"
+#include "cli_support.hpp"
 
 namespace fs = std::filesystem;
+using rameno::clitest::slurp;
 
 namespace {
 
@@ -41,13 +43,6 @@ CliRun run(const std::string& args) {
   r.out = slurp(o);
   r.err = slurp(e);
   return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 const std::string kModel = std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d";

@@ -24,39 +24,14 @@
 #include "rameno/math/angle.hpp"
 #include "rameno/mocap/simulate.hpp"
 #include "rameno/mocap/subject.hpp"
+#include "cli_support.hpp"
 
 namespace fs = std::filesystem;
+using rameno::clitest::TempDir;
+using rameno::clitest::run;
+using rameno::clitest::slurp;
 
 namespace {
-
-int run(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(RAMENO_CLI) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  std::string text;
-  char buf[4096];
-  std::size_t k;
-  while ((k = std::fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, k);
-  const int status = ::pclose(p);
-  if (out) *out = text;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("rameno-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
 
 const fs::path kBundled = fs::path(RAMENO_DATA_DIR) / "trials" / "synthetic";
 

@@ -1,6 +1,6 @@
 // Runs the built `rameno` binary with the thesis's shoulder models (§8.3.8, §9.3): with model 1 and
 // limits on no output angle leaves its range (the second-swing rule included), and model 2 gives
-// other angles than no stiffness at all. Also `rameno convert-joints`.
+// other angles than no stiffness at all. Also `rameno convert` of joint descriptions.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,32 +20,18 @@
 #include "rameno/io/joint_description.hpp"
 #include "rameno/io/qualisys_tsv.hpp"
 #include "rameno/model/pose.hpp"
+#include "cli_support.hpp"
 
 namespace fs = std::filesystem;
+using rameno::clitest::CliResult;
+using rameno::clitest::cli;
+using rameno::clitest::slurp;
 using namespace rameno;
 
 namespace {
 
 const std::string kModel = std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d";
 const std::string kJoints = std::string(RAMENO_DATA_DIR) + "/joints/";
-
-struct CliResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliResult cli(const fs::path& dir, const std::string& args) {
-  const std::string o = (dir / "stdout").string(), e = (dir / "stderr").string();
-  const int status = std::system((std::string(RAMENO_CLI) + " " + args + " >" + o + " 2>" + e).c_str());
-  return CliResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), slurp(e)};
-}
 
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
@@ -218,20 +204,20 @@ TEST_F(SolveLimits, BadChoicesAreReported) {
 
 TEST_F(SolveLimits, ConvertJointsBothWays) {
   const std::string legacy = (dir / "m1.txt").string(), xml = (dir / "m1.xml").string();
-  const CliResult a = cli(dir, "convert-joints builtin:model1 " + legacy + " --model default");
+  const CliResult a = cli(dir, "convert builtin:model1 " + legacy + " --model default");
   ASSERT_EQ(a.code, 0) << a.err;
   EXPECT_NE(slurp(legacy).find("<joint_coords>"), std::string::npos);
-  const CliResult b = cli(dir, "convert-joints " + legacy + " " + xml);
+  const CliResult b = cli(dir, "convert " + legacy + " " + xml);
   ASSERT_EQ(b.code, 0) << b.err;
   const auto back = io::read_joint_description(xml);
   ASSERT_TRUE(back.ok()) << back.error().to_string();
   EXPECT_EQ(back->joints, anatomy::thesis_shoulder(anatomy::ShoulderModel::model1).expanded());
   // The shipped legacy example converts to the shipped XML model.
-  const CliResult c = cli(dir, "convert-joints " + kJoints + "shoulder-model1-legacy.txt " + xml);
+  const CliResult c = cli(dir, "convert " + kJoints + "shoulder-model1-legacy.txt " + xml);
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_EQ(io::read_joint_description(xml)->joints, io::read_joint_description(kJoints + "shoulder-model1.xml")->expanded());
-  EXPECT_EQ(cli(dir, "convert-joints " + xml + " " + xml).code, 1) << "never writes over its input";
-  EXPECT_EQ(cli(dir, "convert-joints builtin:model9 " + xml).code, 2);
+  EXPECT_EQ(cli(dir, "convert " + xml + " " + xml).code, 1) << "never writes over its input";
+  EXPECT_EQ(cli(dir, "convert builtin:model9 " + xml).code, 2);
 }
 
 }  // namespace

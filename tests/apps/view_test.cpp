@@ -27,10 +27,12 @@
 #include "rameno/math/rotation.hpp"
 #include "rameno/math/slerp.hpp"
 #include "rameno/model/pose.hpp"
+#include "cli_support.hpp"
 
 extern char** environ;
 
 namespace fs = std::filesystem;
+using rameno::clitest::slurp;
 
 namespace {
 
@@ -50,13 +52,6 @@ ShellRun sh(const std::string& cmd) {
   const int status = ::pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 const std::string kCli = RAMENO_CLI;

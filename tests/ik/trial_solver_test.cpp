@@ -93,6 +93,35 @@ TEST(SolveTrial, EveryFrameReachesItsMarkers) {
   }
 }
 
+// The Jacobian solvers through solve_trial: chain reports filled as CCD fills them, warm and cold.
+TEST(SolveTrial, JacobianSolversReachEveryFrameAndFillTheChainReports) {
+  Synthetic syn;
+  const Plan plan = syn.plan();
+  for (const SolverKind kind : {SolverKind::dls, SolverKind::jt}) {
+    for (const StartPose start : {StartPose::rest, StartPose::previous}) {
+      TrialSolveOptions opt;
+      opt.solver = kind;
+      opt.start = start;
+      opt.ccd.max_iterations = 3000;
+      const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
+      ASSERT_EQ(sol.frames.size(), syn.trial.frame_count());
+      for (std::size_t f = 0; f < sol.frames.size(); ++f) {
+        EXPECT_TRUE(sol.frames[f].converged) << solver_kind_name(kind) << " frame " << f;
+        int iterations = 0;
+        for (std::size_t c = 0; c < sol.chain_count; ++c) {
+          const ChainReport& r = sol.chain_reports[f * sol.chain_count + c];
+          EXPECT_EQ(r.effector_count, plan.chains[c].effectors.size());
+          EXPECT_LE(r.max_residual_m(), opt.ccd.tolerance_m + 1e-12);
+          iterations += r.iterations;
+        }
+        EXPECT_EQ(iterations, sol.frames[f].iterations);
+        for (std::size_t m = 0; m < sol.marker_count; ++m)
+          EXPECT_LE(sol.marker_error_m[f * sol.marker_count + m], 0.02 + 1e-9);
+      }
+    }
+  }
+}
+
 TEST(SolveTrial, ParallelFramesGiveTheSameAnswerAsSerial) {
   Synthetic syn(80);
   const Plan plan = syn.plan();

@@ -14,6 +14,7 @@
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/ik/ccd.hpp"
+#include "rameno/ik/dls.hpp"
 #include "rameno/ik/plan.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/mocap/placement.hpp"
@@ -38,6 +39,12 @@ enum class StartPose {
 
 struct TrialSolveOptions {
   CcdOptions ccd;
+  /// Which solver moves the chains (ik/dls.hpp). The tolerance, iteration cap, limits, stiffness
+  /// and weights of `ccd` apply to every solver; `dls` holds what is the Jacobian solvers' own.
+  SolverKind solver = SolverKind::ccd;
+  DlsOptions dls;
+  /// The regression the rhythm secondary task follows (solver dls with dls.rhythm_weight > 0).
+  anatomy::RhythmModel rhythm_model = anatomy::RhythmModel::combined;
   StartPose start = StartPose::rest;
   std::optional<FrameSelection> frames;   ///< none = every frame
   int threads = 1;                        ///< >1: frames in parallel (only with StartPose::rest)
@@ -46,6 +53,7 @@ struct TrialSolveOptions {
 /// Everything a thread needs to solve frames; sized once.
 struct FrameWorkspace {
   CcdWorkspace ccd;
+  DlsWorkspace dls;
   model::KinematicsWorkspace fk;
   model::Pose pose;
   std::vector<Target> targets;
@@ -88,9 +96,22 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
                         const CcdOptions& options, FrameWorkspace& ws, ChainReport* reports,
                         double* marker_errors, mocap::RigidTransform* placement);
 
+/// As above with the solver chosen by `options` (CCD, DLS or the transpose method). `rhythm` is
+/// the secondary task of the DLS solver (null: none).
+FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
+                        const mocap::MarkerTrial& trial, std::size_t frame_index, std::span<double> q,
+                        const TrialSolveOptions& options, FrameWorkspace& ws, ChainReport* reports,
+                        double* marker_errors, mocap::RigidTransform* placement, const RhythmTask* rhythm = nullptr);
+
+/// The options of the Jacobian solvers for a trial: options.dls with the settings common to every
+/// solver taken from options.ccd, and the transpose method for SolverKind::jt.
+DlsOptions effective_dls_options(const TrialSolveOptions& options);
+
 /// Progress callback: frames done, frames in all. Called from the solving threads.
 using Progress = std::function<void(std::size_t, std::size_t)>;
 
+/// With SolverKind::dls and options.dls.rhythm_weight > 0 the rhythm task is built from the
+/// skeleton's ISB landmarks; std::invalid_argument when it lacks them.
 TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                           const mocap::MarkerTrial& trial, const TrialSolveOptions& options,
                           const Progress& progress = {});

@@ -26,6 +26,11 @@ struct SolveRecord {
   /// Indices into plan.markers that were left out of the solve (--exclude-markers): their errors
   /// validate the model's prediction and are reported apart.
   std::vector<std::size_t> excluded;
+  /// Gap filling was asked for (`--fill`, docs/LABFILES.md): residuals.csv then gains a `filled`
+  /// column (tracked markers filled in the frame) and one `NAME_filled` flag per marker (1 = the
+  /// position was gap-filled, mocap::MarkerTrial::filled). Counts of filled samples are reported
+  /// in summary.json and the frame lines whenever the trial has any.
+  bool report_filled = false;
 };
 
 /// Summary statistics, as summary.json reports them.

@@ -44,9 +44,13 @@ enum class Motion : std::uint8_t {
                       ///< adduction in front of the body, the humerus rotating externally
   internal_rotation,  ///< IN: the same circuit the other way round, the humerus rotating internally
   scaption,           ///< SCAPTION: elevation in the scapular plane (40° in front of the frontal plane)
+  static_pose,        ///< STATIC: the anatomical position (arm at the side, elbow straight) with a
+                      ///< small sway of the arm and trunk, for subject calibration (ik/calibrate.hpp)
+  circumduction,      ///< CIRCUMDUCTION: a functional glenohumeral trial: four arm circles whose
+                      ///< centre moves from the frontal to the sagittal plane, the elbow still
 };
 
-/// "ABD", "FLX", "EX", "IN", "SCAPTION" (case-insensitive); nullopt otherwise.
+/// "ABD", "FLX", "EX", "IN", "SCAPTION", "STATIC", "CIRCUMDUCTION" (case-insensitive); nullopt otherwise.
 [[nodiscard]] std::optional<Motion> parse_motion(std::string_view code);
 [[nodiscard]] std::string_view motion_code(Motion m);
 

@@ -38,6 +38,14 @@ struct MarkerSpec {
   /// may be placed on the measured marker; false for soft-tissue, technical or virtual points;
   /// nullopt when the set does not say.
   std::optional<bool> landmark;
+  /// For subject calibration: the segment (or the joint that moves it) carrying a technical marker
+  /// — a cluster marker or any point the model has no Site for. Calibration then creates the Site
+  /// `site` on that segment where the static trial measured the marker. nullopt: the Site must
+  /// exist in the model.
+  std::optional<std::string> segment;
+  /// For subject calibration: true moves the Site to where the static trial measured the marker,
+  /// false keeps it; nullopt = move it unless `landmark` is true (anatomical landmarks stay).
+  std::optional<bool> place;
   /// Other names labs use for the same marker ("RAC", "R.AC"); matched when `name` is absent.
   std::vector<std::string> aliases;
   /// Free text: the anatomical landmark.
@@ -46,10 +54,33 @@ struct MarkerSpec {
   bool operator==(const MarkerSpec&) const = default;
 };
 
+/// A distance measured between two points, for scaling (ik/calibrate.hpp). A point is a marker of
+/// the set (by name or alias) or a model joint centre written "joint:NAME".
+struct ScalingPair {
+  std::string a, b;
+  bool operator==(const ScalingPair&) const = default;
+};
+
+/// One scale factor (docs/MARKERSETS.md, "scaling"; as OpenSim's Scale tool's measurements): the
+/// ratio of the measured to the model's distances of `pairs`, averaged, scales the segments of
+/// `joints` (each the segment the joint moves). A joint "*" stands for every joint no other rule
+/// names.
+struct ScalingRule {
+  std::string name;
+  std::vector<std::string> joints;
+  std::vector<ScalingPair> pairs;
+  bool operator==(const ScalingRule&) const = default;
+};
+
+/// "joint:NAME" -> NAME; nullopt for a marker name.
+std::optional<std::string_view> scaling_joint(std::string_view point);
+
 struct MarkerSet {
   std::string name;
   std::string description;
   std::vector<MarkerSpec> markers;
+  /// Scaling measurements for subject calibration; empty = the set gives none.
+  std::vector<ScalingRule> scaling;
   /// File the set was read from (for messages); not part of equality.
   std::string source_path;
 
@@ -67,7 +98,7 @@ struct MarkerSet {
   [[nodiscard]] std::optional<std::string> validate() const;
 
   bool operator==(const MarkerSet& o) const {
-    return name == o.name && description == o.description && markers == o.markers;
+    return name == o.name && description == o.description && markers == o.markers && scaling == o.scaling;
   }
 };
 

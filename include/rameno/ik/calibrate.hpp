@@ -1,0 +1,159 @@
+#pragma once
+/// \file
+/// Subject calibration (docs/CALIBRATION.md; thesis §7.1.1, §7.5, §10.3.1): the base humanoid
+/// scaled to a subject from a static trial, its technical-marker Sites placed where the static
+/// trial measured them, and joint centres found functionally by a sphere fit.
+///
+/// 1. The static posture is estimated by IK (ik/trial_solver.hpp) on the static frames.
+/// 2. Each scaling rule of the marker set (mocap::ScalingRule; as OpenSim's Scale tool's
+///    measurement sets) gives a factor s = mean over its pairs of (measured distance averaged over
+///    the frames) / (the model's distance); the segment a joint moves is scaled uniformly about the
+///    joint's centre, so everything distal moves with it. Steps 1-2 repeat until the factors settle
+///    (a joint-centre end point depends on the posture the scaled model takes).
+/// 3. Sites of technical markers (and any marker whose set entry asks for it) move to the mean of
+///    where the static trial measured them, expressed in their segment.
+/// 4. Functional trials: the markers carried by a joint, expressed in the frame of a proximal
+///    segment — posed by its own markers as a rigid cluster when it has three, else by IK from the
+///    markers outside the joint's subtree — lie on spheres about the joint centre (one radius per
+///    marker); the centre of the least-squares fit replaces the joint's centre.
+/// Library code prints nothing; warnings are collected in the result.
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rameno/anatomy/dof_model.hpp"
+#include "rameno/ik/ccd.hpp"
+#include "rameno/ik/trial_solver.hpp"
+#include "rameno/mocap/marker_set.hpp"
+#include "rameno/mocap/marker_trial.hpp"
+#include "rameno/model/skeleton.hpp"
+
+namespace rameno::ik {
+
+/// A least-squares sphere fit with one centre and one radius per group of points.
+struct SphereFit {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  std::vector<double> radii;   ///< one per group
+  double rms_m = 0.0;          ///< RMS of |p − c| − r over every point
+  std::size_t points = 0;
+  int iterations = 0;          ///< Gauss-Newton steps of the geometric refinement
+};
+
+/// Fits spheres with a common centre to groups of points (each group: one marker's positions),
+/// first algebraically (linear least squares in c and r_k² − |c|²: 2 p·c + e_k = p·p), then
+/// geometrically (Gauss-Newton on Σ (|p − c| − r_k)², started from the algebraic fit). Non-finite
+/// points are skipped. nullopt (and *why) when the points cannot determine a centre: fewer than
+/// 4 + groups usable points, or all on a plane or a line.
+[[nodiscard]] std::optional<SphereFit> fit_sphere(const std::vector<std::vector<Eigen::Vector3d>>& groups,
+                                                  std::string* why = nullptr);
+/// One group.
+[[nodiscard]] std::optional<SphereFit> fit_sphere(std::span<const Eigen::Vector3d> points, std::string* why = nullptr);
+
+/// The DOF model calibration solves with by default: the thesis's anatomical shoulder frames
+/// (anatomy::thesis_shoulder, no stiffness model) where the skeleton has their points, the defaults
+/// elsewhere — what `rameno solve` uses with --stiffness none.
+[[nodiscard]] anatomy::DofModel default_calibration_dofs(const model::Skeleton& skeleton);
+
+/// A functional trial for one joint.
+struct FunctionalTrial {
+  const mocap::MarkerTrial* trial = nullptr;
+  std::string joint = "r_shoulder";   ///< the joint whose centre is fitted
+  /// The segment frame the markers are expressed in: a joint proximal to `joint`; empty = its parent.
+  std::string frame_joint;
+  std::optional<FrameSelection> frames;
+};
+
+struct CalibrationOptions {
+  std::optional<FrameSelection> frames;   ///< static frames (frame numbers); none = all
+  std::size_t max_static_frames = 60;     ///< evenly sampled from the selection
+  std::size_t max_functional_frames = 300;
+  int scaling_iterations = 6;             ///< at most; stops when every factor changes < 1e-5
+  int functional_iterations = 4;          ///< re-solve and re-fit with the moved centre
+  bool scale = true;
+  bool place_markers = true;
+  CcdOptions ccd = [] {
+    CcdOptions c;
+    c.mode = MultiEffector::least_squares;
+    c.tolerance_m = 1e-4;
+    c.max_iterations = 300;
+    return c;
+  }();
+  /// Builds the DOF model for a (scaled) skeleton; empty = default_calibration_dofs.
+  std::function<anatomy::DofModel(const model::Skeleton&)> dof_model;
+};
+
+struct ScalePairReport {
+  std::string a, b;
+  double measured_m = 0.0;   ///< mean over the static frames
+  double model_m = 0.0;      ///< the base model's distance
+  std::size_t frames = 0;
+};
+struct ScaleReport {
+  std::string rule;
+  std::vector<std::string> joints;  ///< as the rule names them ("*" expanded to a count in `covers`)
+  std::size_t covers = 0;           ///< joints scaled by this factor
+  double factor = 1.0;
+  std::vector<ScalePairReport> pairs;
+};
+struct MarkerResidual {
+  std::string marker, site;
+  bool before_known = false;        ///< the base model had the Site
+  double before_rms_m = 0.0, before_max_m = 0.0;
+  double after_rms_m = 0.0, after_max_m = 0.0;
+  std::size_t frames = 0;
+};
+struct JointMove {
+  std::string joint;
+  Eigen::Vector3d before = Eigen::Vector3d::Zero(), after = Eigen::Vector3d::Zero();  ///< model space, rest
+  std::string how;                  ///< "scaled" or "functional (TRIAL)"
+  [[nodiscard]] double distance_m() const { return (after - before).norm(); }
+};
+struct SitePlacement {
+  std::string site, marker, joint;
+  bool created = false;             ///< the base model lacked the Site
+  Eigen::Vector3d scaled = Eigen::Vector3d::Zero();   ///< where scaling put it (created: the placed value)
+  Eigen::Vector3d placed = Eigen::Vector3d::Zero();
+  double spread_m = 0.0;            ///< RMS over the static frames of the measured position about the mean
+};
+struct FunctionalReport {
+  std::string trial, joint, frame_joint;
+  /// How the frame segment was posed: "cluster" (rigid registration of its own three or more
+  /// markers each frame) or "ik" (the IK solution, from the markers outside the joint's subtree).
+  std::string frame_method;
+  std::size_t frames = 0, points = 0;
+  double fit_rms_m = 0.0;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();    ///< model space, rest
+  Eigen::Vector3d scaled_center = Eigen::Vector3d::Zero();  ///< the scaled estimate it replaced
+  std::vector<std::pair<std::string, double>> radii;   ///< marker, radius
+};
+
+struct CalibrationResult {
+  model::Skeleton subject;
+  std::vector<ScaleReport> scales;
+  std::vector<MarkerResidual> residuals;
+  double before_rms_m = 0.0, before_max_m = 0.0;   ///< markers the base model had Sites for
+  double after_rms_m = 0.0, after_max_m = 0.0;     ///< the same markers, calibrated model
+  double after_all_rms_m = 0.0, after_all_max_m = 0.0;  ///< every bound marker, calibrated model
+  std::vector<JointMove> joints;                   ///< joints that moved more than 0.1 mm
+  std::vector<SitePlacement> sites;
+  std::vector<FunctionalReport> functional;
+  std::size_t static_frames = 0;
+  int scaling_iterations = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Calibrates `base` to the subject of `static_trial`. Markers are matched to set entries by
+/// name, alias, or the part after a "Subject:" prefix. Throws std::invalid_argument naming the
+/// problem: no usable static frame, fewer than three markers to place the root, a scaling rule
+/// naming a joint or marker the model or trial lacks, a technical marker whose segment the model
+/// lacks, a functional trial whose joint carries fewer than one marker or whose fit fails.
+[[nodiscard]] CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set,
+                                          const mocap::MarkerTrial& static_trial,
+                                          const std::vector<FunctionalTrial>& functional = {},
+                                          const CalibrationOptions& options = {});
+
+}  // namespace rameno::ik

@@ -1,0 +1,804 @@
+#include "rameno/ik/calibrate.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include "rameno/anatomy/joint_frame.hpp"
+#include "rameno/anatomy/joint_model.hpp"
+#include "rameno/anatomy/shoulder.hpp"
+#include "rameno/ik/plan.hpp"
+#include "rameno/mocap/placement.hpp"
+#include "rameno/model/pose.hpp"
+
+namespace rameno::ik {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- sphere fit ---------------------------------------------------------------------------------
+
+// Gauss-Newton on Σ (|p − c| − r_k)²; unknowns c (3) and r_k per group.
+void refine_sphere(const std::vector<std::vector<Eigen::Vector3d>>& groups, SphereFit& fit) {
+  const std::size_t g = groups.size();
+  const Eigen::Index n = static_cast<Eigen::Index>(3 + g);
+  for (int it = 0; it < 100; ++it) {
+    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(n);
+    for (std::size_t k = 0; k < g; ++k) {
+      for (const auto& p : groups[k]) {
+        if (!p.allFinite()) continue;
+        const Eigen::Vector3d d = p - fit.center;
+        const double len = d.norm();
+        if (!(len > 1e-12)) continue;
+        Eigen::VectorXd row = Eigen::VectorXd::Zero(n);
+        row.head<3>() = -d / len;
+        row[static_cast<Eigen::Index>(3 + k)] = -1.0;
+        const double r = len - fit.radii[k];
+        jtj.noalias() += row * row.transpose();
+        jtr.noalias() += row * r;
+      }
+    }
+    const Eigen::VectorXd step = jtj.ldlt().solve(-jtr);
+    if (!step.allFinite()) break;
+    fit.center += step.head<3>();
+    for (std::size_t k = 0; k < g; ++k) fit.radii[k] += step[static_cast<Eigen::Index>(3 + k)];
+    fit.iterations = it + 1;
+    if (step.norm() < 1e-12) break;
+  }
+}
+
+// ---- editable geometry of a skeleton --------------------------------------------------------
+
+struct NewSite {
+  model::Site site;  // joint id valid in the base skeleton
+};
+
+struct Geometry {
+  std::vector<Eigen::Vector3d> centers, sites, coms;
+  std::vector<double> masses;
+  std::vector<NewSite> extra;  // Sites the base lacks, appended after its own
+
+  explicit Geometry(const model::Skeleton& s) {
+    for (const auto& j : s.joints()) centers.push_back(j.center);
+    for (const auto& x : s.sites()) sites.push_back(x.position);
+    for (const auto& g : s.segments()) {
+      coms.push_back(g.center_of_mass);
+      masses.push_back(g.mass);
+    }
+  }
+};
+
+// Scales the base: the root about the model origin, every segment about its joint's centre by its
+// factor; each child's centre keeps its offset from the parent scaled by the parent's factor.
+Geometry scaled_geometry(const model::Skeleton& base, const std::vector<double>& f) {
+  Geometry g(base);
+  const auto& joints = base.joints();
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (!joints[j].parent) {
+      g.centers[j] = f[j] * joints[j].center;
+    } else {
+      const auto p = static_cast<std::size_t>(joints[j].parent->value);
+      g.centers[j] = g.centers[p] + f[p] * (joints[j].center - joints[p].center);
+    }
+  }
+  for (std::size_t i = 0; i < base.sites().size(); ++i) {
+    const auto j = static_cast<std::size_t>(base.sites()[i].joint.value);
+    g.sites[i] = g.centers[j] + f[j] * (base.sites()[i].position - joints[j].center);
+  }
+  for (std::size_t i = 0; i < base.segments().size(); ++i) {
+    const auto j = static_cast<std::size_t>(base.segments()[i].joint.value);
+    g.coms[i] = g.centers[j] + f[j] * (base.segments()[i].center_of_mass - joints[j].center);
+    g.masses[i] = base.segments()[i].mass * f[j] * f[j] * f[j];
+  }
+  return g;
+}
+
+model::Skeleton build_skeleton(const model::Skeleton& base, const Geometry& g, const model::HumanoidInfo& info) {
+  model::SkeletonBuilder b;
+  b.info(info);
+  for (std::size_t i = 0; i < base.joint_count(); ++i) {
+    model::Joint j = base.joints()[i];
+    j.center = g.centers[i];
+    j.children.clear();
+    if (j.parent) b.add_joint(j, std::string_view(base.joint(*j.parent).name));
+    else b.add_joint(j);
+  }
+  for (std::size_t i = 0; i < base.segments().size(); ++i) {
+    model::Segment seg = base.segments()[i];
+    seg.center_of_mass = g.coms[i];
+    seg.mass = g.masses[i];
+    b.add_segment(seg, base.joint(seg.joint).name);
+  }
+  for (std::size_t i = 0; i < base.sites().size(); ++i) {
+    model::Site site = base.sites()[i];
+    site.position = g.sites[i];
+    b.add_site(site, base.joint(site.joint).name);
+  }
+  for (const auto& e : g.extra) b.add_site(e.site, base.joint(e.site.joint).name);
+  return std::move(b).build();
+}
+
+// ---- markers --------------------------------------------------------------------------------
+
+struct Bound {
+  std::size_t column = 0;       // trial column
+  std::size_t entry = 0;        // set entry
+  std::string name;             // set entry name
+  std::string site;             // Site name
+  model::JointId joint;         // carrying joint (base skeleton ids)
+  bool in_base = false;         // the base model has the Site
+  bool place = false;           // calibration moves or creates the Site
+  bool root = false;
+  double weight = 1.0;
+};
+
+std::optional<std::size_t> trial_column(const mocap::MarkerSet& set, std::size_t e, const mocap::MarkerTrial& t) {
+  const auto& spec = set.markers[e];
+  auto matches = [&](std::string_view n) {
+    if (n == spec.name) return 0;
+    for (const auto& a : spec.aliases)
+      if (n == a) return 1;
+    if (const std::size_t c = n.rfind(':'); c != std::string_view::npos) {
+      const std::string_view tail = n.substr(c + 1);
+      if (tail == spec.name) return 2;
+      for (const auto& a : spec.aliases)
+        if (tail == a) return 2;
+    }
+    return 3;
+  };
+  std::optional<std::size_t> best;
+  int quality = 3;
+  for (std::size_t i = 0; i < t.marker_count(); ++i) {
+    const int q = matches(t.marker_names[i]);
+    if (q < quality) {
+      quality = q;
+      best = i;
+    }
+  }
+  return best;
+}
+
+std::optional<model::JointId> segment_joint(const model::Skeleton& s, const std::string& name) {
+  if (auto seg = s.find_segment(name)) return s.segment(*seg).joint;
+  return s.find_joint(name);
+}
+
+std::vector<Bound> bind(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,
+                        std::vector<std::string>& warnings) {
+  std::vector<Bound> out;
+  std::string absent;  // set entries the trial lacks, reported in one warning
+  for (std::size_t e = 0; e < set.markers.size(); ++e) {
+    const auto& spec = set.markers[e];
+    const auto col = trial_column(set, e, trial);
+    if (!col) {
+      absent += (absent.empty() ? "" : ", ") + spec.name;
+      continue;
+    }
+    Bound b;
+    b.column = *col;
+    b.entry = e;
+    b.name = spec.name;
+    b.site = spec.site;
+    b.root = spec.role == mocap::MarkerRole::root;
+    b.weight = spec.weight;
+    if (const auto site = base.find_site(spec.site)) {
+      b.in_base = true;
+      b.joint = base.site(*site).joint;
+      if (spec.segment) {
+        const auto j = segment_joint(base, *spec.segment);
+        if (!j || *j != b.joint)
+          warnings.push_back("marker \"" + spec.name + "\": the model's Site " + spec.site + " is carried by " +
+                             base.joint(b.joint).name + ", not by \"" + *spec.segment + "\"; the model's is used");
+      }
+      b.place = spec.place.value_or(!spec.landmark.value_or(false));
+    } else if (spec.segment) {
+      const auto j = segment_joint(base, *spec.segment);
+      if (!j)
+        throw std::invalid_argument("calibrate: marker \"" + spec.name + "\" of " + set.source_path + " is on segment \"" +
+                                    *spec.segment + "\", which is neither a segment nor a joint of the model");
+      b.joint = *j;
+      b.place = true;
+      if (spec.place && !*spec.place)
+        warnings.push_back("marker \"" + spec.name + "\": \"place\": false, but the model has no Site " + spec.site +
+                           "; it is created where the static trial measured it");
+    } else {
+      warnings.push_back("marker \"" + spec.name + "\": the model has no Site " + spec.site +
+                         " and the set gives no \"segment\" to create it on; the marker is not used");
+      continue;
+    }
+    out.push_back(std::move(b));
+  }
+  if (!absent.empty()) warnings.push_back("markers of the set not in " + trial.source_path + ": " + absent);
+  return out;
+}
+
+// ---- solving frames -------------------------------------------------------------------------
+
+struct Solver {
+  const model::Skeleton& s;
+  anatomy::DofModel dofs;
+  Plan plan;
+  std::vector<std::size_t> bound_of;  // plan marker -> index into the Bound list
+
+  Solver(const model::Skeleton& sk, anatomy::DofModel dm, const std::vector<Bound>& bound, const mocap::MarkerTrial& trial,
+         bool all_markers, std::vector<std::string>* warnings, const std::vector<bool>* exclude = nullptr)
+      : s(sk), dofs(std::move(dm)) {
+    std::vector<MarkerBinding> bindings;
+    std::size_t roots = 0;
+    for (std::size_t i = 0; i < bound.size(); ++i) {
+      const auto site = s.find_site(bound[i].site);
+      if (!site || bound[i].weight <= 0.0) continue;
+      if (!all_markers && !bound[i].in_base) continue;
+      if (exclude && (*exclude)[i]) continue;
+      MarkerBinding b;
+      b.marker = bound[i].column;
+      b.site = *site;
+      b.weight = bound[i].weight;
+      b.label = bound[i].name;
+      b.root = bound[i].root;
+      roots += b.root ? 1 : 0;
+      bindings.push_back(b);
+      bound_of.push_back(i);
+    }
+    if (bindings.size() < 3)
+      throw std::invalid_argument("calibrate: fewer than three markers of the static trial have a Site in the model");
+    if (roots < 3) {
+      // The root markers are technical (no Site yet) or too few: place the root on every marker the
+      // model has a Site for, at the rest pose; the chains then take the posture.
+      if (warnings)
+        warnings->push_back("fewer than three root markers have a Site in the model; the root is placed on every "
+                            "marker that has one");
+      for (auto& b : bindings) b.root = true;
+    }
+    const auto specs = plan_chains(s, dofs, bindings);
+    plan = make_plan(s, dofs, bindings, specs, PlacementMethod::rigid, trial.marker_names);
+  }
+
+  // Solves the frames in order (each from the previous solution) and calls f(frame, fk) for each
+  // frame whose root could be placed.
+  template <class F>
+  std::size_t run(const mocap::MarkerTrial& trial, const std::vector<std::size_t>& frames, const CcdOptions& opt, F&& f) {
+    FrameWorkspace ws(s, dofs, plan);
+    std::vector<double> q(dofs.size(), 0.0);
+    std::size_t used = 0;
+    for (const std::size_t fr : frames) {
+      const FrameResult r = solve_frame(s, dofs, plan, trial, fr, q, opt, ws, nullptr, nullptr, nullptr);
+      if (!r.placed) {
+        std::fill(q.begin(), q.end(), 0.0);
+        continue;
+      }
+      f(fr, ws.fk);
+      ++used;
+    }
+    return used;
+  }
+};
+
+std::vector<std::size_t> sample(std::vector<std::size_t> frames, std::size_t max) {
+  if (max == 0 || frames.size() <= max) return frames;
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < max; ++k)
+    out.push_back(frames[(k * (frames.size() - 1)) / (max - 1 > 0 ? max - 1 : 1)]);
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<std::size_t> select_frames(const mocap::MarkerTrial& t, const std::optional<FrameSelection>& sel) {
+  if (sel) return sel->pick(t);
+  std::vector<std::size_t> all(t.frame_count());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return all;
+}
+
+struct Residuals {
+  std::vector<double> sum2, max;
+  std::vector<std::size_t> n;
+  explicit Residuals(std::size_t k) : sum2(k, 0.0), max(k, 0.0), n(k, 0) {}
+};
+
+// Per Bound marker: RMS and max distance of the marker from its Site over the frames.
+Residuals residuals(Solver& solver, const std::vector<Bound>& bound, const mocap::MarkerTrial& trial,
+                    const std::vector<std::size_t>& frames, const CcdOptions& opt) {
+  Residuals r(bound.size());
+  solver.run(trial, frames, opt, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+    for (std::size_t b = 0; b < solver.plan.markers.size(); ++b) {
+      const Eigen::Vector3d& m = trial.at(f, solver.plan.markers[b].marker);
+      if (!m.allFinite()) continue;
+      const double e = (fk.site_position[static_cast<std::size_t>(solver.plan.markers[b].site.value)] - m).norm();
+      const std::size_t i = solver.bound_of[b];
+      r.sum2[i] += e * e;
+      r.max[i] = std::max(r.max[i], e);
+      ++r.n[i];
+    }
+  });
+  return r;
+}
+
+}  // namespace
+
+std::optional<SphereFit> fit_sphere(const std::vector<std::vector<Eigen::Vector3d>>& groups, std::string* why) {
+  auto fail = [&](std::string m) -> std::optional<SphereFit> {
+    if (why) *why = std::move(m);
+    return std::nullopt;
+  };
+  const std::size_t g = groups.size();
+  if (g == 0) return fail("sphere fit: no group of points");
+  std::size_t n = 0;
+  for (const auto& grp : groups)
+    for (const auto& p : grp) n += p.allFinite() ? 1 : 0;
+  if (n < 4 + g) return fail("sphere fit: " + std::to_string(n) + " points cannot determine a centre and " +
+                             std::to_string(g) + " radii (need at least " + std::to_string(4 + g) + ")");
+  // Algebraic fit, centred for conditioning: 2 (p − m)·c' + e_k = |p − m|², c = m + c'.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& grp : groups)
+    for (const auto& p : grp)
+      if (p.allFinite()) mean += p;
+  mean /= static_cast<double>(n);
+  const Eigen::Index cols = static_cast<Eigen::Index>(3 + g);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), cols);
+  Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+  Eigen::Index row = 0;
+  for (std::size_t k = 0; k < g; ++k) {
+    for (const auto& p : groups[k]) {
+      if (!p.allFinite()) continue;
+      const Eigen::Vector3d d = p - mean;
+      a.block<1, 3>(row, 0) = 2.0 * d.transpose();
+      a(row, static_cast<Eigen::Index>(3 + k)) = 1.0;
+      rhs[row] = d.squaredNorm();
+      ++row;
+    }
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sv = svd.singularValues();
+  if (!(sv[sv.size() - 1] > 1e-9 * sv[0]))
+    return fail("sphere fit: the points lie on a plane or a line (or a group has a single point): the centre is not "
+                "determined; the motion must rotate the segment about more than one axis");
+  const Eigen::VectorXd x = svd.solve(rhs);
+  SphereFit fit;
+  fit.center = mean + x.head<3>();
+  fit.radii.resize(g);
+  for (std::size_t k = 0; k < g; ++k) {
+    const double r2 = x[static_cast<Eigen::Index>(3 + k)] + x.head<3>().squaredNorm();
+    fit.radii[k] = std::sqrt(std::max(r2, 0.0));
+  }
+  refine_sphere(groups, fit);
+  double s2 = 0.0;
+  for (std::size_t k = 0; k < g; ++k)
+    for (const auto& p : groups[k])
+      if (p.allFinite()) s2 += std::pow((p - fit.center).norm() - fit.radii[k], 2);
+  fit.points = n;
+  fit.rms_m = std::sqrt(s2 / static_cast<double>(n));
+  if (!fit.center.allFinite()) return fail("sphere fit: the fit did not converge");
+  return fit;
+}
+
+std::optional<SphereFit> fit_sphere(std::span<const Eigen::Vector3d> points, std::string* why) {
+  return fit_sphere(std::vector<std::vector<Eigen::Vector3d>>{std::vector<Eigen::Vector3d>(points.begin(), points.end())},
+                    why);
+}
+
+anatomy::DofModel default_calibration_dofs(const model::Skeleton& skel) {
+  const anatomy::JointModelSet all = anatomy::thesis_shoulder(anatomy::ShoulderModel::none);
+  anatomy::JointModelSet set = all;
+  set.mirror = false;
+  set.joints.clear();
+  for (const auto& j : all.expanded()) {
+    if (!skel.find_joint(j.joint)) continue;
+    try {
+      (void)anatomy::evaluate_frame(j.frame, skel, j.joint);
+      set.joints.push_back(j);
+    } catch (const std::invalid_argument&) {
+      // a joint whose frame points the model lacks keeps its default frame (as rameno solve)
+    }
+  }
+  return anatomy::build_joint_model(skel, set).dofs;
+}
+
+CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,
+                            const std::vector<FunctionalTrial>& functional, const CalibrationOptions& o) {
+  if (auto why = set.validate()) throw std::invalid_argument("calibrate: marker set " + set.source_path + ": " + *why);
+  CalibrationResult res;
+  auto build_dofs = [&](const model::Skeleton& s) {
+    return o.dof_model ? o.dof_model(s) : default_calibration_dofs(s);
+  };
+  const std::vector<Bound> bound = bind(base, set, trial, res.warnings);
+  const std::vector<std::size_t> frames = sample(select_frames(trial, o.frames), o.max_static_frames);
+  if (frames.empty()) throw std::invalid_argument("calibrate: the frame selection picks no frame of " + trial.source_path);
+  res.static_frames = frames.size();
+  const std::size_t nj = base.joint_count();
+
+  // Scaling rules -> per-joint rule index.
+  std::vector<int> rule_of(nj, -1);
+  int default_rule = -1;
+  for (std::size_t r = 0; r < set.scaling.size(); ++r) {
+    for (const auto& name : set.scaling[r].joints) {
+      if (name == "*") {
+        default_rule = static_cast<int>(r);
+        continue;
+      }
+      const auto j = base.find_joint(name);
+      if (!j)
+        throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name + "\" of " + set.source_path +
+                                    " names joint \"" + name + "\", which the model lacks");
+      rule_of[static_cast<std::size_t>(j->value)] = static_cast<int>(r);
+    }
+  }
+  if (default_rule >= 0)
+    for (auto& r : rule_of)
+      if (r < 0) r = default_rule;
+
+  // A scaling pair's end: a bound marker (measured; the model's Site) or a joint centre. A pair
+  // with a marker the static trial lacks is left out; a rule left without pairs is not measured and
+  // its joints take the factor of the "*" rule (or 1).
+  struct End {
+    std::optional<std::size_t> bound;  // index into `bound`
+    std::optional<model::JointId> joint;
+  };
+  std::vector<std::vector<std::pair<End, End>>> rule_pairs(set.scaling.size());
+  std::vector<std::vector<std::size_t>> rule_pair_index(set.scaling.size());
+  for (std::size_t r = 0; r < set.scaling.size(); ++r) {
+    for (std::size_t pi = 0; pi < set.scaling[r].pairs.size(); ++pi) {
+      const auto& p = set.scaling[r].pairs[pi];
+      auto end = [&](const std::string& name) -> std::optional<End> {
+        End e;
+        if (const auto jn = mocap::scaling_joint(name)) {
+          e.joint = base.find_joint(*jn);
+          if (!e.joint)
+            throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name + "\" of " + set.source_path +
+                                        " measures from joint \"" + std::string(*jn) + "\", which the model lacks");
+          return e;
+        }
+        const auto entry = set.find_by_marker(name);
+        for (std::size_t b = 0; b < bound.size(); ++b)
+          if (entry && bound[b].entry == *entry) e.bound = b;
+        if (!e.bound) return std::nullopt;
+        if (!bound[*e.bound].in_base)
+          throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name + "\" of " + set.source_path +
+                                      " measures from marker \"" + name +
+                                      "\", which has no Site in the model (a technical marker cannot scale)");
+        return e;
+      };
+      const auto a = end(p.a), b = end(p.b);
+      if (!a || !b) continue;
+      rule_pairs[r].push_back({*a, *b});
+      rule_pair_index[r].push_back(pi);
+    }
+    if (rule_pairs[r].empty() && o.scale) {
+      res.warnings.push_back("scaling rule \"" + set.scaling[r].name + "\": the static trial lacks its markers; " +
+                             (default_rule >= 0 && static_cast<int>(r) != default_rule
+                                  ? "its joints take the factor of rule \"" + set.scaling[static_cast<std::size_t>(default_rule)].name + "\""
+                                  : std::string("its joints are not scaled")));
+      for (auto& ro : rule_of)
+        if (ro == static_cast<int>(r)) ro = static_cast<int>(r) == default_rule ? -1 : default_rule;
+    }
+  }
+  if (set.scaling.empty() && o.scale)
+    res.warnings.push_back("the marker set " + set.source_path + " has no \"scaling\" rules; the model is not scaled");
+
+  std::vector<double> factor(set.scaling.size(), 1.0);
+  auto joint_factors = [&] {
+    std::vector<double> f(nj, 1.0);
+    for (std::size_t j = 0; j < nj; ++j)
+      if (rule_of[j] >= 0) f[j] = factor[static_cast<std::size_t>(rule_of[j])];
+    return f;
+  };
+  model::HumanoidInfo info = base.info();
+
+  // Residuals of the base model (only the markers it has Sites for).
+  std::vector<std::string> solver_warnings;
+  Solver base_solver(base, build_dofs(base), bound, trial, false, &solver_warnings);
+  const Residuals before = residuals(base_solver, bound, trial, frames, o.ccd);
+
+  // 1-2. Posture, then scale, until the factors settle.
+  Geometry geo(base);
+  model::Skeleton current = base;
+  std::vector<ScaleReport> reports(set.scaling.size());
+  if (o.scale && !set.scaling.empty()) {
+    for (int it = 0; it < o.scaling_iterations; ++it) {
+      Solver solver(current, build_dofs(current), bound, trial, false, nullptr);
+      std::vector<std::vector<double>> sum(set.scaling.size());
+      std::vector<std::vector<std::size_t>> count(set.scaling.size());
+      for (std::size_t r = 0; r < set.scaling.size(); ++r) {
+        sum[r].assign(rule_pairs[r].size(), 0.0);
+        count[r].assign(rule_pairs[r].size(), 0);
+      }
+      solver.run(trial, frames, o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+        auto at = [&](const End& e) -> Eigen::Vector3d {
+          if (e.joint) return fk.joint_position[static_cast<std::size_t>(e.joint->value)];
+          return trial.at(f, bound[*e.bound].column);
+        };
+        for (std::size_t r = 0; r < rule_pairs.size(); ++r)
+          for (std::size_t p = 0; p < rule_pairs[r].size(); ++p) {
+            const Eigen::Vector3d a = at(rule_pairs[r][p].first), b = at(rule_pairs[r][p].second);
+            if (!a.allFinite() || !b.allFinite()) continue;
+            sum[r][p] += (a - b).norm();
+            ++count[r][p];
+          }
+      });
+      double change = 0.0;
+      for (std::size_t r = 0; r < rule_pairs.size(); ++r) {
+        auto model_pos = [&](const model::Skeleton& s, const End& e) -> Eigen::Vector3d {
+          if (e.joint) return s.joint(*e.joint).center;
+          return s.site(s.site_id(bound[*e.bound].site)).position;
+        };
+        double ratio = 0.0;
+        std::size_t used = 0;
+        reports[r].pairs.clear();
+        for (std::size_t p = 0; p < rule_pairs[r].size(); ++p) {
+          ScalePairReport pr;
+          pr.a = set.scaling[r].pairs[rule_pair_index[r][p]].a;
+          pr.b = set.scaling[r].pairs[rule_pair_index[r][p]].b;
+          pr.frames = count[r][p];
+          pr.model_m = (model_pos(base, rule_pairs[r][p].first) - model_pos(base, rule_pairs[r][p].second)).norm();
+          const double now =
+              (model_pos(current, rule_pairs[r][p].first) - model_pos(current, rule_pairs[r][p].second)).norm();
+          if (count[r][p] > 0 && now > 1e-6) {
+            pr.measured_m = sum[r][p] / static_cast<double>(count[r][p]);
+            ratio += pr.measured_m / now;
+            ++used;
+          } else {
+            pr.measured_m = kNaN;
+          }
+          reports[r].pairs.push_back(pr);
+        }
+        if (rule_pairs[r].empty()) continue;
+        if (used == 0)
+          throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name +
+                                      "\": no pair was measured in any static frame");
+        ratio /= static_cast<double>(used);
+        change = std::max(change, std::abs(ratio - 1.0));
+        factor[r] *= ratio;
+      }
+      geo = scaled_geometry(base, joint_factors());
+      current = build_skeleton(base, geo, info);
+      res.scaling_iterations = it + 1;
+      if (change < 1e-5) break;
+    }
+  }
+  for (std::size_t r = 0; r < set.scaling.size(); ++r) {
+    reports[r].rule = set.scaling[r].name;
+    reports[r].joints = set.scaling[r].joints;
+    reports[r].factor = factor[r];
+    reports[r].covers = static_cast<std::size_t>(std::count(rule_of.begin(), rule_of.end(), static_cast<int>(r)));
+  }
+  res.scales = reports;
+  const Geometry scaled = geo;
+
+  // 3. Marker placement: the mean of the measured positions in the carrying segment's rest frame.
+  auto place = [&](std::vector<SitePlacement>* out, bool all_markers) {
+    Solver solver(current, build_dofs(current), bound, trial, all_markers, nullptr);
+    std::vector<Eigen::Vector3d> sum(bound.size(), Eigen::Vector3d::Zero());
+    std::vector<std::vector<Eigen::Vector3d>> samples(bound.size());
+    solver.run(trial, frames, o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+      for (std::size_t b = 0; b < bound.size(); ++b) {
+        if (!bound[b].place) continue;
+        const Eigen::Vector3d& m = trial.at(f, bound[b].column);
+        if (!m.allFinite()) continue;
+        const auto j = static_cast<std::size_t>(bound[b].joint.value);
+        samples[b].push_back(current.joints()[j].center + fk.joint_rotation[j].transpose() * (m - fk.joint_position[j]));
+      }
+    });
+    std::vector<NewSite> extra;
+    for (std::size_t b = 0; b < bound.size(); ++b) {
+      if (!bound[b].place) continue;
+      if (samples[b].empty()) {
+        if (!all_markers)  // said once, on the first placement
+          res.warnings.push_back("marker \"" + bound[b].name + "\" is missing in every static frame; its Site is not placed");
+        if (!bound[b].in_base) continue;
+      }
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : samples[b]) mean += p;
+      double spread = 0.0;
+      if (!samples[b].empty()) {
+        mean /= static_cast<double>(samples[b].size());
+        for (const auto& p : samples[b]) spread += (p - mean).squaredNorm();
+        spread = std::sqrt(spread / static_cast<double>(samples[b].size()));
+      }
+      SitePlacement sp;
+      sp.site = bound[b].site;
+      sp.marker = bound[b].name;
+      sp.joint = base.joint(bound[b].joint).name;
+      sp.created = !bound[b].in_base;
+      sp.spread_m = spread;
+      if (bound[b].in_base) {
+        const auto id = static_cast<std::size_t>(base.site_id(bound[b].site).value);
+        sp.scaled = scaled.sites[id];
+        if (!samples[b].empty()) geo.sites[id] = mean;
+        sp.placed = geo.sites[id];
+      } else {
+        model::Site site;
+        site.name = bound[b].site;
+        site.joint = bound[b].joint;
+        site.position = mean;
+        extra.push_back(NewSite{site});
+        sp.scaled = sp.placed = mean;
+      }
+      if (out) out->push_back(sp);
+    }
+    geo.extra = std::move(extra);
+    current = build_skeleton(base, geo, info);
+  };
+  // Placed Sites change the posture the IK finds once they are tracked too (a technical root
+  // marker changes the root placement): place again on the posture every marker gives, until the
+  // Sites settle.
+  if (o.place_markers) {
+    place(&res.sites, false);
+    for (int it = 0; it < 4; ++it) {
+      std::vector<SitePlacement> again;
+      place(&again, true);
+      double moved = 0.0;
+      for (std::size_t i = 0; i < again.size() && i < res.sites.size(); ++i) {
+        moved = std::max(moved, (again[i].placed - res.sites[i].placed).norm());
+        res.sites[i].placed = again[i].placed;
+        res.sites[i].spread_m = again[i].spread_m;
+      }
+      if (moved < 1e-4) break;
+    }
+  }
+
+  // 4. Functional joint centres.
+  for (const FunctionalTrial& ft : functional) {
+    if (!ft.trial) throw std::invalid_argument("calibrate: a functional trial without data");
+    const mocap::MarkerTrial& tr = *ft.trial;
+    const auto joint = base.find_joint(ft.joint);
+    if (!joint) throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": the model has no joint \"" + ft.joint + "\"");
+    if (!base.joint(*joint).parent)
+      throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": joint \"" + ft.joint + "\" is the root");
+    model::JointId frame_joint = *base.joint(*joint).parent;
+    if (!ft.frame_joint.empty()) {
+      const auto fj = base.find_joint(ft.frame_joint);
+      if (!fj || !base.is_ancestor(*fj, *joint) || *fj == *joint)
+        throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": \"" + ft.frame_joint +
+                                    "\" is not a joint proximal to " + ft.joint);
+      frame_joint = *fj;
+    }
+    std::vector<std::string> w;
+    const std::vector<Bound> fbound = bind(base, set, tr, w);
+    std::vector<std::size_t> distal;
+    // The proximal frame is posed by the markers outside the joint's subtree only, so that the
+    // centre being fitted does not bias it; it needs markers of its own (or of a segment between).
+    std::vector<bool> in_subtree(fbound.size(), false);
+    bool frame_marked = false;
+    for (std::size_t b = 0; b < fbound.size(); ++b) {
+      if (!current.find_site(fbound[b].site)) continue;
+      if (fbound[b].joint == *joint) distal.push_back(b);
+      in_subtree[b] = base.is_ancestor(*joint, fbound[b].joint);
+      if (!in_subtree[b] && base.is_ancestor(frame_joint, fbound[b].joint) && fbound[b].weight > 0.0) frame_marked = true;
+    }
+    if (distal.empty())
+      throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": no marker of the set is carried by " +
+                                  ft.joint);
+    std::vector<std::size_t> cluster;  // markers carried by the frame segment itself
+    for (std::size_t b = 0; b < fbound.size(); ++b)
+      if (fbound[b].joint == frame_joint && fbound[b].weight > 0.0 && current.find_site(fbound[b].site)) cluster.push_back(b);
+    if (!frame_marked)
+      res.warnings.push_back("functional trial " + tr.source_path + ": no marker is carried by " + base.joint(frame_joint).name +
+                             " or a segment between it and " + ft.joint + "; its pose follows the " + ft.joint +
+                             " markers and the fitted centre is biased (track the segment, e.g. a scapula cluster)");
+    const std::vector<std::size_t> fframes = sample(select_frames(tr, ft.frames), o.max_functional_frames);
+    FunctionalReport rep;
+    rep.trial = tr.source_path;
+    rep.joint = base.joint(*joint).name;
+    rep.frame_joint = base.joint(frame_joint).name;
+    rep.scaled_center = scaled.centers[static_cast<std::size_t>(joint->value)];
+    const Eigen::Vector3d start_center = geo.centers[static_cast<std::size_t>(joint->value)];
+    std::optional<SphereFit> fit;
+    for (int it = 0; it < std::max(1, o.functional_iterations); ++it) {
+      std::vector<std::vector<Eigen::Vector3d>> groups(distal.size());
+      const auto fj = static_cast<std::size_t>(frame_joint.value);
+      std::size_t used = 0;
+      if (cluster.size() >= 3) {
+        // The frame segment carries three or more markers: its pose per frame is the rigid
+        // registration of their Sites (a cluster), free of any joint model.
+        rep.frame_method = "cluster";
+        std::vector<Eigen::Vector3d> model_pts(cluster.size()), measured(cluster.size());
+        for (std::size_t k = 0; k < cluster.size(); ++k)
+          model_pts[k] = current.site(current.site_id(fbound[cluster[k]].site)).position;
+        for (const std::size_t f : fframes) {
+          for (std::size_t k = 0; k < cluster.size(); ++k) measured[k] = tr.at(f, fbound[cluster[k]].column);
+          const auto reg = mocap::register_rigid(model_pts, measured);
+          if (!reg) continue;
+          ++used;
+          for (std::size_t k = 0; k < distal.size(); ++k) {
+            const Eigen::Vector3d& m = tr.at(f, fbound[distal[k]].column);
+            if (m.allFinite()) groups[k].push_back(reg->transform.rotation.conjugate() * (m - reg->transform.translation));
+          }
+        }
+      } else {
+        rep.frame_method = "ik";
+        Solver solver(current, build_dofs(current), fbound, tr, true, nullptr, frame_marked ? &in_subtree : nullptr);
+        used = solver.run(tr, fframes, o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+          for (std::size_t k = 0; k < distal.size(); ++k) {
+            const Eigen::Vector3d& m = tr.at(f, fbound[distal[k]].column);
+            if (!m.allFinite()) continue;
+            groups[k].push_back(current.joints()[fj].center + fk.joint_rotation[fj].transpose() * (m - fk.joint_position[fj]));
+          }
+        });
+      }
+      rep.frames = used;
+      std::string why;
+      fit = fit_sphere(groups, &why);
+      if (!fit) throw std::invalid_argument("calibrate: functional trial " + tr.source_path + " for " + ft.joint + ": " + why);
+      // The fitted centre is in the frame joint's rest frame, which is model space at rest.
+      const Eigen::Vector3d old = geo.centers[static_cast<std::size_t>(joint->value)];
+      geo.centers[static_cast<std::size_t>(joint->value)] = fit->center;
+      for (std::size_t i = 0; i < base.sites().size(); ++i)
+        if (base.sites()[i].joint == *joint && (geo.sites[i] - old).norm() < 1e-3) geo.sites[i] = fit->center;
+      current = build_skeleton(base, geo, info);
+      if ((fit->center - old).norm() < 1e-5 || rep.frame_method == "cluster") break;
+    }
+    rep.center = fit->center;
+    rep.points = fit->points;
+    rep.fit_rms_m = fit->rms_m;
+    for (std::size_t k = 0; k < distal.size(); ++k) rep.radii.emplace_back(fbound[distal[k]].name, fit->radii[k]);
+    res.functional.push_back(rep);
+    (void)start_center;
+  }
+  if (!functional.empty() && o.place_markers) {
+    std::vector<SitePlacement> again;
+    place(&again, true);  // technical Sites again, on the posture the moved centres give
+    for (std::size_t i = 0; i < again.size() && i < res.sites.size(); ++i) res.sites[i].placed = again[i].placed;
+  }
+
+  // 5. Report.
+  for (std::size_t j = 0; j < nj; ++j) {
+    const Eigen::Vector3d& b = base.joints()[j].center;
+    const Eigen::Vector3d& a = geo.centers[j];
+    if ((a - b).norm() < 1e-4) continue;
+    JointMove mv{base.joints()[j].name, b, a, "scaled"};
+    for (const auto& f : res.functional)
+      if (f.joint == mv.joint) mv.how = "functional (" + f.trial + ")";
+    res.joints.push_back(mv);
+  }
+  info.info["description"] = "rameno calibrate: " + base.info().name + " scaled and its markers placed from " +
+                             trial.source_path + (functional.empty() ? "" : ", functional joint centres");
+  if (base.info().info.count("height") && rule_of[0] >= 0) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f", std::stod(base.info().info.at("height")) * factor[static_cast<std::size_t>(rule_of[0])]);
+    info.info["height"] = buf;
+  }
+  res.subject = build_skeleton(base, geo, info);
+
+  Solver after_solver(res.subject, build_dofs(res.subject), bound, trial, true, nullptr);
+  const Residuals after = residuals(after_solver, bound, trial, frames, o.ccd);
+  double b2 = 0.0, a2 = 0.0, all2 = 0.0;
+  std::size_t bn = 0, an = 0, alln = 0;
+  for (std::size_t b = 0; b < bound.size(); ++b) {
+    MarkerResidual mr;
+    mr.marker = bound[b].name;
+    mr.site = bound[b].site;
+    mr.before_known = before.n[b] > 0;
+    if (mr.before_known) {
+      mr.before_rms_m = std::sqrt(before.sum2[b] / static_cast<double>(before.n[b]));
+      mr.before_max_m = before.max[b];
+    }
+    mr.frames = after.n[b];
+    if (after.n[b] > 0) {
+      mr.after_rms_m = std::sqrt(after.sum2[b] / static_cast<double>(after.n[b]));
+      mr.after_max_m = after.max[b];
+    }
+    if (mr.before_known && after.n[b] > 0) {
+      b2 += before.sum2[b];
+      bn += before.n[b];
+      a2 += after.sum2[b];
+      an += after.n[b];
+      res.before_max_m = std::max(res.before_max_m, mr.before_max_m);
+      res.after_max_m = std::max(res.after_max_m, mr.after_max_m);
+    }
+    all2 += after.sum2[b];
+    alln += after.n[b];
+    res.after_all_max_m = std::max(res.after_all_max_m, mr.after_max_m);
+    res.residuals.push_back(mr);
+  }
+  res.before_rms_m = bn ? std::sqrt(b2 / static_cast<double>(bn)) : 0.0;
+  res.after_rms_m = an ? std::sqrt(a2 / static_cast<double>(an)) : 0.0;
+  res.after_all_rms_m = alln ? std::sqrt(all2 / static_cast<double>(alln)) : 0.0;
+  for (auto& w : solver_warnings) res.warnings.push_back(w);
+  return res;
+}
+
+}  // namespace rameno::ik

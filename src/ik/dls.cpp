@@ -1,0 +1,435 @@
+#include "rameno/ik/dls.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace rameno::ik {
+
+std::optional<SolverKind> parse_solver_kind(std::string_view name) {
+  if (name == "ccd") return SolverKind::ccd;
+  if (name == "dls") return SolverKind::dls;
+  if (name == "jt") return SolverKind::jt;
+  return std::nullopt;
+}
+
+std::string_view solver_kind_name(SolverKind kind) {
+  switch (kind) {
+    case SolverKind::ccd: return "ccd";
+    case SolverKind::dls: return "dls";
+    case SolverKind::jt: return "jt";
+  }
+  return "ccd";
+}
+
+namespace {
+
+// The subject's own rest girdle and rest arm direction, from which the rhythm's changes are
+// counted (as mocap/simulate.cpp does, so a solve and a simulation agree on what "the rhythm" is).
+anatomy::ShoulderRhythm make_rhythm(const anatomy::IsbShoulderFrames& f, anatomy::RhythmModel model) {
+  const Eigen::Matrix3d t0t = f.thorax_rest.transpose();
+  anatomy::GirdleAngles rest;
+  rest.clavicle = anatomy::clavicle_angles(t0t * f.clavicle_rest);
+  rest.scapula = anatomy::scapula_angles(t0t * f.scapula_rest);
+  const anatomy::HumerothoracicAngles dir = anatomy::humerus_direction_angles((t0t * f.humerus_rest).col(1));
+  return anatomy::ShoulderRhythm(model, rest, dir.plane_of_elevation, dir.elevation);
+}
+
+}  // namespace
+
+RhythmTask::RhythmTask(const anatomy::IsbShoulderFrames& frames, anatomy::RhythmModel model)
+    : frames_(frames), rhythm_(make_rhythm(frames, model)) {}
+
+RhythmTask RhythmTask::for_skeleton(const model::Skeleton& s, anatomy::RhythmModel model) {
+  std::string why;
+  const auto f = anatomy::isb_shoulder_frames(s, &why);
+  if (!f) throw std::invalid_argument("the shoulder-rhythm task needs the model's ISB shoulder frames: " + why);
+  return RhythmTask(*f, model);
+}
+
+void RhythmTask::desired(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& humerus_world,
+                         Eigen::Matrix3d& clavicle_isb_world, Eigen::Matrix3d& scapula_isb_world) const {
+  const Eigen::Matrix3d thorax_isb = thorax_world * frames_.thorax_rest;
+  const Eigen::Matrix3d h_rel = thorax_isb.transpose() * (humerus_world * frames_.humerus_rest);
+  const anatomy::HumerothoracicAngles dir = anatomy::humerus_direction_angles(h_rel.col(1));
+  const anatomy::GirdleAngles g = rhythm_(dir.plane_of_elevation, dir.elevation);
+  clavicle_isb_world = thorax_isb * anatomy::clavicle_rotation(g.clavicle);
+  scapula_isb_world = thorax_isb * anatomy::scapula_rotation(g.scapula);
+}
+
+void RhythmTask::errors(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& sc_world, const Eigen::Matrix3d& ac_world,
+                        const Eigen::Matrix3d& gh_world, Eigen::Vector3d& clavicle_error, Eigen::Vector3d& scapula_error) const {
+  Eigen::Matrix3d c, sc;
+  desired(thorax_world, gh_world, c, sc);
+  clavicle_error = orientation_error(c, sc_world * frames_.clavicle_rest);
+  scapula_error = orientation_error(sc, ac_world * frames_.scapula_rest);
+}
+
+void DlsWorkspace::resize(const model::Skeleton& s, const anatomy::DofModel& dm) {
+  frames.resize(s, dm);
+  const std::size_t n = dm.size();
+  jacobian.assign(static_cast<std::size_t>(kMaxGram) * n, 0.0);
+  weighted.assign(static_cast<std::size_t>(kMaxGram) * n, 0.0);
+  w.assign(n, 0.0);
+  dq.assign(n, 0.0);
+  dy.assign(n, 0.0);
+  z.assign(n, 0.0);
+  tmp_n.assign(n, 0.0);
+  q_old.assign(n, 0.0);
+  state.assign(n, 0);
+  e.setZero(kMaxGram);
+  e_left.setZero(kMaxGram);
+  tmp_m.setZero(kMaxGram);
+  coef.setZero(kMaxGram);
+  gram.setZero(kMaxGram, kMaxGram);
+  eigen = std::make_unique<Eigen::SelfAdjointEigenSolver<Gram>>(kMaxGram);
+}
+
+DlsWorkspace::DlsWorkspace(const DlsWorkspace& o)
+    : frames(o.frames), jacobian(o.jacobian), weighted(o.weighted), w(o.w), dq(o.dq), dy(o.dy), z(o.z), tmp_n(o.tmp_n),
+      q_old(o.q_old), state(o.state), e(o.e), e_left(o.e_left), tmp_m(o.tmp_m), coef(o.coef), gram(o.gram),
+      eigen(o.eigen ? std::make_unique<Eigen::SelfAdjointEigenSolver<Gram>>(*o.eigen) : nullptr) {}
+
+DlsWorkspace& DlsWorkspace::operator=(const DlsWorkspace& o) {
+  if (this != &o) *this = DlsWorkspace(o);
+  return *this;
+}
+
+namespace {
+
+enum : std::uint8_t { kFree = 0, kFixed = 1, kClamped = 2 };
+
+using MapM = Eigen::Map<Eigen::MatrixXd>;
+using MapV = Eigen::Map<Eigen::VectorXd>;
+
+struct Dls {
+  const model::Skeleton& s;
+  const anatomy::DofModel& dm;
+  const Chain& chain;
+  std::span<const Target> targets;
+  const ParentFrame& parent;
+  std::span<double> q;
+  const DlsOptions& opt;
+  DlsWorkspace& ws;
+  const RhythmTask* rhythm;
+  const Eigen::Matrix3d* thorax_given;
+
+  std::size_t n = 0, n_ee = 0;
+  JacobianRows rows;
+  Eigen::Index m = 0;
+  double tol2 = 0.0, weight_sum = 0.0;
+  // The secondary task: the thorax's world rotation it reads (null when off).
+  const Eigen::Matrix3d* thorax_rot = nullptr;
+
+  void update() { update_chain_frames(s, dm, chain, parent, q, ws.frames); }
+
+  [[nodiscard]] bool use_orientation(std::size_t e) const { return rows.orientation[e] >= 0; }
+
+  // Weighted sum of squared effector errors, the objective the steps decrease.
+  [[nodiscard]] double error_sq() const {
+    double sum = 0.0;
+    for (std::size_t e = 0; e < n_ee; ++e) {
+      if (!targets[e].active()) continue;
+      const double we = chain.effectors[e].weight;
+      sum += we * opt.position_weight * (targets[e].position - ws.frames.ee_position[e]).squaredNorm();
+      if (use_orientation(e))
+        sum += we * opt.orientation_weight * orientation_error(*targets[e].orientation, ws.frames.ee_rotation[e]).squaredNorm();
+    }
+    return sum;
+  }
+
+  [[nodiscard]] bool within_tolerance() const {
+    for (std::size_t e = 0; e < n_ee; ++e)
+      if (targets[e].active() && (targets[e].position - ws.frames.ee_position[e]).squaredNorm() > tol2) return false;
+    return true;
+  }
+
+  // J and e with their rows weighted by √(effector weight · task weight); position errors clamped.
+  void build_task(MapM& J) {
+    geometric_jacobian(chain, ws.frames, rows, J);
+    for (std::size_t e = 0; e < n_ee; ++e) {
+      if (rows.position[e] < 0) continue;
+      const double we = chain.effectors[e].weight;
+      const Eigen::Index r = rows.position[e];
+      Eigen::Vector3d d = targets[e].position - ws.frames.ee_position[e];
+      const double len = d.norm();
+      if (len > opt.max_error_m) d *= opt.max_error_m / len;
+      const double sp = std::sqrt(we * opt.position_weight);
+      ws.e.segment<3>(r) = sp * d;
+      J.middleRows<3>(r) *= sp;
+      if (use_orientation(e)) {
+        const Eigen::Index ro = rows.orientation[e];
+        const double so = std::sqrt(we * opt.orientation_weight);
+        ws.e.segment<3>(ro) = so * orientation_error(*targets[e].orientation, ws.frames.ee_rotation[e]);
+        J.middleRows<3>(ro) *= so;
+      }
+    }
+  }
+
+  // z: the gradient of the rhythm task in y = W⁻¹ q coordinates (W z_q), radians per step.
+  void build_secondary(MapV& z) {
+    z.setZero();
+    if (!thorax_rot) return;
+    // The girdle and the humerus as q poses them (thorax → SC → AC → GH): the humerus need not be
+    // in this chain (the thesis's hierarchy solves SC before AC–GH), then it is where q has it.
+    const model::JointId sc = rhythm->frames().clavicle, ac = rhythm->frames().scapula, gh = rhythm->frames().humerus;
+    const Eigen::Matrix3d sc_w = *thorax_rot * dm.joint_rotation(sc, q).toRotationMatrix();
+    const Eigen::Matrix3d ac_w = sc_w * dm.joint_rotation(ac, q).toRotationMatrix();
+    const Eigen::Matrix3d gh_w = ac_w * dm.joint_rotation(gh, q).toRotationMatrix();
+    Eigen::Vector3d ec, es;
+    rhythm->errors(*thorax_rot, sc_w, ac_w, gh_w, ec, es);
+    for (std::size_t k = 0; k < n; ++k) {
+      const model::JointId j = dm.dof(chain.dofs[k]).joint;
+      double g = 0.0;
+      if (s.is_ancestor(j, sc)) g += ws.frames.axis[k].dot(ec);
+      if (s.is_ancestor(j, ac)) g += ws.frames.axis[k].dot(es);
+      z[static_cast<Eigen::Index>(k)] = opt.rhythm_weight * ws.w[k] * g;
+    }
+  }
+
+  // Δy for the free columns and the residual e_left; the null-space part goes to tmp_n too.
+  void solve_dy(const MapM& J, MapM& Jw, MapV& dy, const MapV& z, MapV& null_part, bool secondary) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto c = static_cast<Eigen::Index>(k);
+      if (ws.state[k] == kFree) Jw.col(c) = ws.w[k] * J.col(c);
+      else Jw.col(c).setZero();
+    }
+    auto e = ws.e_left.head(m);
+    null_part.setZero();
+    if (opt.transpose) {
+      dy.noalias() = Jw.transpose() * e;
+      ws.tmp_m.head(m).noalias() = Jw * dy;
+      const double den = ws.tmp_m.head(m).squaredNorm();
+      const double alpha = den > 1e-300 ? e.dot(ws.tmp_m.head(m)) / den : 0.0;
+      dy *= alpha;
+      return;
+    }
+    const double eps = opt.damping_threshold, lmax2 = opt.damping_max * opt.damping_max;
+    auto filter = [&](double sigma2) {  // σ / (σ² + λ²) · 1/σ, i.e. 1 / (σ² + λ²)
+      const double sigma = std::sqrt(std::max(sigma2, 0.0));
+      const double r = sigma / eps;
+      const double l2 = sigma < eps ? lmax2 * (1.0 - r * r) : 0.0;
+      const double den = std::max(sigma2, 0.0) + l2;
+      return den > 1e-300 ? 1.0 / den : 0.0;
+    };
+    auto& es = *ws.eigen;
+    if (m <= static_cast<Eigen::Index>(n)) {
+      // G = J_W J_Wᵀ = U Σ² Uᵀ;  Δy = J_Wᵀ U f(Σ²) Uᵀ e.
+      ws.gram.resize(m, m);
+      ws.gram = Jw.lazyProduct(Jw.transpose());
+      es.compute(ws.gram);
+      const auto& U = es.eigenvectors();
+      const auto& lam = es.eigenvalues();
+      auto coef = ws.coef.head(m);
+      coef.noalias() = U.transpose() * e;
+      for (Eigen::Index i = 0; i < m; ++i) coef[i] *= filter(lam[i]);
+      ws.tmp_m.head(m).noalias() = U * coef;
+      dy.noalias() = Jw.transpose() * ws.tmp_m.head(m);
+      if (secondary) {
+        // (I − J_W⁺ J_W) z with the exact range of J_W: z − J_Wᵀ U_r Σ_r⁻² U_rᵀ J_W z.
+        const double floor = std::max(lam[m - 1], 0.0) * 1e-12 + 1e-300;
+        ws.tmp_m.head(m).noalias() = Jw * z;
+        coef.noalias() = U.transpose() * ws.tmp_m.head(m);
+        for (Eigen::Index i = 0; i < m; ++i) coef[i] = lam[i] > floor ? coef[i] / lam[i] : 0.0;
+        ws.tmp_m.head(m).noalias() = U * coef;
+        null_part.noalias() = Jw.transpose() * ws.tmp_m.head(m);
+        null_part = z - null_part;
+      }
+    } else {
+      // G = J_Wᵀ J_W = V Σ² Vᵀ;  Δy = V f(Σ²) Vᵀ J_Wᵀ e.
+      const auto nn = static_cast<Eigen::Index>(n);
+      ws.gram.resize(nn, nn);
+      ws.gram = Jw.transpose().lazyProduct(Jw);
+      es.compute(ws.gram);
+      const auto& V = es.eigenvectors();
+      const auto& lam = es.eigenvalues();
+      auto coef = ws.coef.head(nn);
+      dy.noalias() = Jw.transpose() * e;
+      coef.noalias() = V.transpose() * dy;
+      for (Eigen::Index i = 0; i < nn; ++i) coef[i] *= filter(lam[i]);
+      dy.noalias() = V * coef;
+      if (secondary) {
+        const double floor = std::max(lam[nn - 1], 0.0) * 1e-12 + 1e-300;
+        coef.noalias() = V.transpose() * z;
+        for (Eigen::Index i = 0; i < nn; ++i) coef[i] = lam[i] > floor ? coef[i] : 0.0;
+        null_part.noalias() = V * coef;
+        null_part = z - null_part;
+      }
+    }
+    dy += null_part;
+  }
+
+  // One step Δq (ws.dq, chain order) from the current frames; returns the largest secondary
+  // component of the step (radians).
+  double compute_step(bool secondary) {
+    const auto nn = static_cast<Eigen::Index>(n);
+    MapM J(ws.jacobian.data(), m, nn), Jw(ws.weighted.data(), m, nn);
+    MapV dy(ws.dy.data(), nn), z(ws.z.data(), nn), null_part(ws.tmp_n.data(), nn);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double wk = opt.stiffness ? std::clamp(dm.stiffness(chain.dofs[k], q), 0.0, 1.0) : 1.0;
+      ws.w[k] = wk;
+      ws.state[k] = wk > 0.0 ? kFree : kFixed;
+      ws.dq[k] = 0.0;
+    }
+    build_task(J);
+    ws.e_left.head(m) = ws.e.head(m);
+    if (secondary) build_secondary(z);
+    // Baerlocher & Boulic: solve, clamp the DOFs that would cross a limit, solve the rest again.
+    for (std::size_t pass = 0; pass <= n; ++pass) {
+      solve_dy(J, Jw, dy, z, null_part, secondary);
+      double largest = 0.0;
+      for (std::size_t k = 0; k < n; ++k)
+        if (ws.state[k] == kFree) {
+          ws.dq[k] = ws.w[k] * dy[static_cast<Eigen::Index>(k)];
+          largest = std::max(largest, std::abs(ws.dq[k]));
+        }
+      if (largest > opt.max_step_rad) {
+        const double f = opt.max_step_rad / largest;
+        for (std::size_t k = 0; k < n; ++k)
+          if (ws.state[k] == kFree) ws.dq[k] *= f;
+      }
+      if (!opt.limits) break;
+      bool clamped = false;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (ws.state[k] != kFree) continue;
+        const auto d = static_cast<std::size_t>(chain.dofs[k].value);
+        const anatomy::Range r = dm.range(chain.dofs[k], q);
+        const double now = q[d], next = now + ws.dq[k];
+        // A DOF already outside its range (the range moved: the second-swing rule of §8.1.1, or a
+        // warm start from another model) may move back in, never further out.
+        double bound;
+        if (next > r.upper) {
+          if (now > r.upper && next <= now) continue;
+          bound = now <= r.upper ? r.upper : now;
+        } else if (next < r.lower) {
+          if (now < r.lower && next >= now) continue;
+          bound = now >= r.lower ? r.lower : now;
+        } else {
+          continue;
+        }
+        ws.dq[k] = bound - q[d];
+        ws.state[k] = kClamped;
+        ws.e_left.head(m) -= J.col(static_cast<Eigen::Index>(k)) * ws.dq[k];
+        clamped = true;
+      }
+      if (!clamped) break;
+    }
+    double sec = 0.0;
+    if (secondary)
+      for (std::size_t k = 0; k < n; ++k)
+        if (ws.state[k] == kFree) sec = std::max(sec, std::abs(ws.w[k] * null_part[static_cast<Eigen::Index>(k)]));
+    return sec;
+  }
+
+  void fill_report(ChainReport& r) const {
+    r.effector_count = n_ee;
+    for (std::size_t e = 0; e < n_ee; ++e)
+      r.residual_m[e] = targets[e].active() ? (ws.frames.ee_position[e] - targets[e].position).norm()
+                                            : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  [[nodiscard]] bool in_chain(model::JointId j) const {
+    return std::binary_search(chain.joints.begin(), chain.joints.end(), j,
+                              [](model::JointId a, model::JointId b) { return a.value < b.value; });
+  }
+  [[nodiscard]] bool moves_joint(model::JointId j) const {
+    return std::any_of(chain.dofs.begin(), chain.dofs.end(), [&](anatomy::DofIndex d) { return dm.dof(d).joint == j; });
+  }
+
+  void setup_secondary() {
+    if (!rhythm || !(opt.rhythm_weight > 0.0) || opt.transpose) return;
+    const auto& f = rhythm->frames();
+    if (!moves_joint(f.clavicle) && !moves_joint(f.scapula)) return;
+    if (in_chain(f.thorax)) thorax_rot = &ws.frames.joint_rotation[static_cast<std::size_t>(f.thorax.value)];
+    else if (s.joint(chain.top).parent && *s.joint(chain.top).parent == f.thorax) thorax_rot = &parent.rotation;
+    else if (thorax_given) thorax_rot = thorax_given;
+  }
+
+  ChainReport run() {
+    ChainReport r;
+    n = chain.dofs.size();
+    n_ee = chain.effectors.size();
+    rows = jacobian_rows(targets, opt.orientation_weight > 0.0);
+    m = rows.count;
+    tol2 = opt.tolerance_m * opt.tolerance_m;
+    for (std::size_t e = 0; e < n_ee; ++e)
+      if (targets[e].active()) weight_sum += chain.effectors[e].weight;
+    update();
+    if (m == 0) {
+      r.converged = true;
+      fill_report(r);
+      return r;
+    }
+    setup_secondary();
+    const bool secondary = thorax_rot != nullptr;
+    double err = error_sq();
+    bool within = within_tolerance();
+    if (within && !secondary) {
+      r.converged = true;
+      fill_report(r);
+      return r;
+    }
+    int extra = 0;
+    for (int it = 0; it < opt.max_iterations; ++it) {
+      r.iterations = it + 1;
+      const double sec = compute_step(secondary);
+      for (auto d : chain.dofs) ws.q_old[static_cast<std::size_t>(d.value)] = q[static_cast<std::size_t>(d.value)];
+      // Backtracking: halve a step that would increase the error (with the secondary task, a step
+      // that keeps every effector within tolerance is taken as it is).
+      double scale = 1.0, next = err;
+      bool accepted = false, next_within = within;
+      for (int h = 0; h <= opt.max_halvings; ++h, scale *= 0.5) {
+        for (std::size_t k = 0; k < n; ++k) {
+          const auto d = static_cast<std::size_t>(chain.dofs[k].value);
+          q[d] = ws.q_old[d] + scale * ws.dq[k];
+        }
+        update();
+        next = error_sq();
+        next_within = within_tolerance();
+        if (next <= err * (1.0 + 1e-12) + 1e-24 || (secondary && within && next_within)) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) {  // no descent along this step: a local minimum of the error
+        for (auto d : chain.dofs) q[static_cast<std::size_t>(d.value)] = ws.q_old[static_cast<std::size_t>(d.value)];
+        update();
+        break;
+      }
+      const double change = std::abs(std::sqrt(err / weight_sum) - std::sqrt(next / weight_sum));
+      err = next;
+      within = next_within;
+      if (within) {
+        if (!secondary || scale * sec < opt.secondary_tolerance_rad || ++extra > opt.secondary_iterations) break;
+      } else if (change < opt.min_error_change_m) {
+        break;
+      }
+    }
+    r.converged = within;
+    fill_report(r);
+    return r;
+  }
+};
+
+}  // namespace
+
+ChainReport solve_dls(const model::Skeleton& s, const anatomy::DofModel& dm, const Chain& chain,
+                      std::span<const Target> targets, const ParentFrame& parent, std::span<double> q,
+                      const DlsOptions& options, DlsWorkspace& ws, const RhythmTask* rhythm,
+                      const Eigen::Matrix3d* thorax_world) {
+  if (targets.size() != chain.effectors.size())
+    throw std::invalid_argument("solve_dls: " + std::to_string(targets.size()) + " targets for " +
+                                std::to_string(chain.effectors.size()) + " end effectors");
+  if (q.size() != dm.size()) throw std::invalid_argument("solve_dls: q has the wrong size");
+  if (ws.frames.joint_rotation.size() != s.joint_count() || ws.w.size() != dm.size() || !ws.eigen)
+    throw std::invalid_argument("solve_dls: workspace was sized for another model");
+  if (!(options.max_step_rad > 0.0) || !(options.max_error_m > 0.0) || !(options.damping_threshold > 0.0) ||
+      options.damping_max < 0.0)
+    throw std::invalid_argument("solve_dls: step limits and the damping threshold must be positive");
+  Dls solver{s, dm, chain, targets, parent, q, options, ws, rhythm, thorax_world};
+  return solver.run();
+}
+
+}  // namespace rameno::ik

@@ -1,0 +1,238 @@
+// Subject calibration (ik/calibrate.hpp, `rameno calibrate`) against simulated subjects whose true
+// model the simulator knows (mocap/subject.hpp: stature, perturbed arm lengths and joint centres),
+// and the errors of the command line.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "rameno/ik/calibrate.hpp"
+#include "rameno/io/hanim.hpp"
+#include "rameno/io/marker_set.hpp"
+#include "rameno/mocap/simulate.hpp"
+#include "rameno/mocap/subject.hpp"
+#include "cli_support.hpp"
+
+namespace fs = std::filesystem;
+using rameno::clitest::TempDir;
+using rameno::clitest::run;
+
+namespace {
+
+using namespace rameno;
+
+model::Skeleton default_humanoid() {
+  auto r = io::read_hanim(std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d");
+  if (!r.ok()) throw std::runtime_error(r.error().to_string());
+  return std::move(r).value();
+}
+
+mocap::MarkerSet bundled_set(const std::string& name) {
+  auto r = io::load_marker_set(std::string(RAMENO_DATA_DIR) + "/markersets/" + name + ".json");
+  if (!r.ok()) throw std::runtime_error(r.error().to_string());
+  return std::move(r).value();
+}
+
+double length(const model::Skeleton& s, const char* a, const char* b) {
+  return (s.joint(s.joint_id(a)).center - s.joint(s.joint_id(b)).center).norm();
+}
+
+struct Subject {
+  double height;
+  std::uint64_t seed;
+};
+
+// The joint-centre distances that a static trial of the thesis markers determines: trunk and pelvis
+// (uniform stature scaling), forearm and hand (the epicondyles and styloids bracket their centres).
+// Not here: segments ending at the SC, AC or GH centres, which the simulator moves relative to the
+// bones (mocap/subject.hpp) and no static marker sees; GH is the functional trial's job.
+constexpr std::pair<const char*, const char*> kStaticLengths[] = {
+    {"HumanoidRoot", "vt1"}, {"r_hip", "l_hip"}, {"r_hip", "r_knee"}, {"vt1", "skullbase"},
+    {"r_elbow", "r_wrist"},  {"vt1", "r_sternoclavicular"},
+};
+
+TEST(Calibrate, StaticTrialRecoversTheSubjectsSegmentLengthsWithin5mm) {
+  const model::Skeleton base = default_humanoid();
+  const mocap::MarkerSet set = bundled_set("thesis");
+  for (const Subject subj : {Subject{1.62, 3}, Subject{1.75, 11}, Subject{1.90, 7}}) {
+    mocap::SubjectOptions so;
+    so.height_m = subj.height;
+    so.seed = subj.seed;
+    const model::Skeleton subject = mocap::make_subject(base, so);
+    mocap::SimulationOptions o;
+    o.frames = 300;
+    o.seed = subj.seed;
+    const auto sim = mocap::simulate(subject, ik::default_calibration_dofs(subject),
+                                     mocap::MotionSource::of(mocap::Motion::static_pose), o);
+    const ik::CalibrationResult res = ik::calibrate(base, set, sim.markers);
+    for (const auto& [a, b] : kStaticLengths)
+      EXPECT_NEAR(length(res.subject, a, b), length(subject, a, b), 0.005)
+          << a << "-" << b << ", height " << subj.height << ", seed " << subj.seed;
+    // The default humanoid is 1.72 m: the segments really had to change.
+    EXPECT_GT(std::abs(length(base, "r_elbow", "r_wrist") - length(subject, "r_elbow", "r_wrist")), 0.005);
+    EXPECT_LT(res.after_rms_m, res.before_rms_m);
+    EXPECT_EQ(res.static_frames, 60u);
+  }
+}
+
+TEST(Calibrate, CircumductionTrialFindsTheGlenohumeralCentreWithin10mm) {
+  const model::Skeleton base = default_humanoid();
+  const mocap::MarkerSet set = bundled_set("thesis-scapula");
+  for (const Subject subj : {Subject{1.62, 3}, Subject{1.80, 5}}) {
+    mocap::SubjectOptions so;
+    so.height_m = subj.height;
+    so.seed = subj.seed;
+    const model::Skeleton subject = mocap::make_subject(base, so);
+    const anatomy::DofModel dofs = ik::default_calibration_dofs(subject);
+    mocap::SimulationOptions o;
+    o.seed = subj.seed;
+    for (const char* m : {"r_angulus_acromialis", "r_trigonum_spinae", "r_angulus_inferior"}) o.markers.emplace_back(m);
+    o.frames = 300;
+    const auto still = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::static_pose), o);
+    o.frames = 1400;
+    const auto circles = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::circumduction), o);
+    ik::FunctionalTrial ft;
+    ft.trial = &circles.markers;
+    ft.joint = "r_shoulder";
+    const ik::CalibrationResult res = ik::calibrate(base, set, still.markers, {ft});
+    const auto gh = subject.joint_id("r_shoulder");
+    const double err = (res.subject.joint(gh).center - subject.joint(gh).center).norm();
+    EXPECT_LT(err, 0.010) << "height " << subj.height << ", seed " << subj.seed;
+    ASSERT_EQ(res.functional.size(), 1u);
+    EXPECT_EQ(res.functional[0].frame_method, "cluster");
+    // The fit's residual is of the order of the 1 mm marker noise.
+    EXPECT_LT(res.functional[0].fit_rms_m, 0.003);
+    // With the fitted centre the upper arm's length is right too.
+    EXPECT_NEAR(length(res.subject, "r_shoulder", "r_elbow"), length(subject, "r_shoulder", "r_elbow"), 0.005);
+  }
+}
+
+TEST(Calibrate, TechnicalMarkersGetSitesWhereTheStaticTrialMeasuredThem) {
+  const model::Skeleton base = default_humanoid();
+  mocap::MarkerSet set = bundled_set("thesis");
+  // A cluster marker on the forearm that the model has no Site for: the simulated subject's Site
+  // "r_wrist_rad" measured under another name, placed on r_elbow's segment.
+  mocap::MarkerSpec tech;
+  tech.name = "FA1";
+  tech.site = "fa1_cluster";
+  tech.segment = "r_elbow";
+  set.markers.push_back(tech);
+  mocap::SubjectOptions so;
+  so.height_m = 1.70;
+  so.seed = 2;
+  const model::Skeleton subject = mocap::make_subject(base, so);
+  mocap::SimulationOptions o;
+  o.frames = 200;
+  o.seed = 2;
+  o.markers.emplace_back("r_wrist_rad");  // measured twice: once as itself, once as FA1
+  auto sim = mocap::simulate(subject, ik::default_calibration_dofs(subject),
+                             mocap::MotionSource::of(mocap::Motion::static_pose), o);
+  sim.markers.marker_names.back() = "FA1";
+  const ik::CalibrationResult res = ik::calibrate(base, set, sim.markers);
+  const auto site = res.subject.find_site("fa1_cluster");
+  ASSERT_TRUE(site);
+  EXPECT_EQ(res.subject.joint(res.subject.site(*site).joint).name, "r_elbow");
+  // Where the subject has that point, within the noise and the model's remaining mismatch.
+  EXPECT_LT((res.subject.site(*site).position - subject.site(subject.site_id("r_wrist_rad")).position).norm(), 0.006);
+  // Anatomical landmarks stay where scaling put them.
+  bool moved_landmark = false;
+  for (const auto& s : res.sites) moved_landmark = moved_landmark || s.site == "r_wrist_rad";
+  EXPECT_FALSE(moved_landmark);
+}
+
+TEST(Calibrate, BadInputsAreNamed) {
+  const model::Skeleton base = default_humanoid();
+  mocap::MarkerSet set = bundled_set("thesis");
+  mocap::SimulationOptions o;
+  o.frames = 50;
+  const auto sim = mocap::simulate(base, ik::default_calibration_dofs(base),
+                                   mocap::MotionSource::of(mocap::Motion::static_pose), o);
+  // A scaling rule naming a joint the model lacks.
+  mocap::MarkerSet bad = set;
+  bad.scaling[1].joints = {"r_clavicle_typo"};
+  try {
+    (void)ik::calibrate(base, bad, sim.markers);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("r_clavicle_typo"), std::string::npos) << e.what();
+  }
+  // A technical marker on a segment the model lacks.
+  bad = set;
+  mocap::MarkerSpec tech;
+  tech.name = "r_hand";  // replaces the hand entry
+  tech.site = "cluster_site";
+  tech.segment = "r_tentacle";
+  bad.markers.back() = tech;
+  bad.markers.erase(std::find_if(bad.markers.begin(), bad.markers.end(), [](auto& m) { return m.name == "r_hand" && m.site == "r_hand"; }));
+  bad.scaling.clear();
+  try {
+    (void)ik::calibrate(base, bad, sim.markers);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("r_tentacle"), std::string::npos) << e.what();
+  }
+  // A functional trial in which the joint's segment carries no marker.
+  ik::FunctionalTrial ft;
+  ft.trial = &sim.markers;
+  ft.joint = "l_shoulder";
+  try {
+    (void)ik::calibrate(base, set, sim.markers, {ft});
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no marker of the set is carried by l_shoulder"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CalibrateCli, WritesASubjectModelThatSolveReadsAndAReport) {
+  TempDir dir("calibrate-cli");
+  const std::string st = (dir.path / "STATIC.tsv").string(), abd = (dir.path / "ABD.tsv").string();
+  ASSERT_EQ(run("simulate STATIC --frames 200 --height 1.66 --seed 4 --quiet -o " + st), 0);
+  ASSERT_EQ(run("simulate ABD --frames 300 --height 1.66 --seed 4 --quiet -o " + abd), 0);
+  const std::string subj = (dir.path / "subject.x3d").string();
+  std::string out;
+  ASSERT_EQ(run("calibrate " + st + " --model default --markers thesis -o " + subj, &out), 0) << out;
+  EXPECT_NE(out.find("scale factors"), std::string::npos) << out;
+  std::ifstream rep(dir.path / "subject.calibration.json");
+  ASSERT_TRUE(rep.good());
+  const nlohmann::json j = nlohmann::json::parse(rep);
+  EXPECT_EQ(j["format"], "rameno-calibration");
+  EXPECT_LT(j["marker_error_m"]["after"]["rms"].get<double>(), j["marker_error_m"]["before"]["rms"].get<double>());
+  EXPECT_TRUE(fs::exists(dir.path / "subject.calibration.txt"));
+  // The calibrated model solves the subject's ABD closer than the default humanoid does.
+  ASSERT_EQ(run("solve " + abd + " --model default --quiet -o " + (dir.path / "d").string(), &out), 0) << out;
+  ASSERT_EQ(run("solve " + abd + " --model " + subj + " --quiet -o " + (dir.path / "c").string(), &out), 0) << out;
+  auto rms = [&](const char* d) {
+    std::ifstream in(dir.path / d / "summary.json");
+    return nlohmann::json::parse(in)["marker_error_m"]["rms"].get<double>();
+  };
+  EXPECT_LT(rms("c"), rms("d"));
+}
+
+TEST(CalibrateCli, MalformedInputsGiveClearErrors) {
+  TempDir dir("calibrate-bad");
+  const std::string st = (dir.path / "S.tsv").string();
+  ASSERT_EQ(run("simulate STATIC --frames 50 --quiet -o " + st), 0);
+  std::string out;
+  EXPECT_EQ(run("calibrate " + st + " -o " + (dir.path / "x.wrl").string(), &out), 2);
+  EXPECT_NE(out.find("X3D"), std::string::npos) << out;
+  // A scaling pair naming a marker the set lacks: file, line and what is wrong.
+  const fs::path set = dir.path / "set.json";
+  std::ofstream(set) << "{\n  \"markers\": [ { \"name\": \"a\" }, { \"name\": \"b\" } ],\n  \"scaling\": [\n"
+                        "    { \"name\": \"arm\", \"joints\": [\"r_shoulder\"], \"pairs\": [[\"a\", \"c\"]] }\n  ]\n}\n";
+  EXPECT_EQ(run("calibrate " + st + " --markers " + set.string() + " -o " + (dir.path / "s.x3d").string(), &out), 1);
+  EXPECT_NE(out.find("set.json:4"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"c\" is neither a marker of this set"), std::string::npos) << out;
+  // A functional trial naming a joint the model lacks.
+  EXPECT_EQ(run("calibrate " + st + " --functional " + st + ":r_wing -o " + (dir.path / "s.x3d").string(), &out), 1);
+  EXPECT_NE(out.find("no joint \"r_wing\""), std::string::npos) << out;
+  // A missing static trial.
+  EXPECT_EQ(run("calibrate " + (dir.path / "none.tsv").string() + " -o " + (dir.path / "s.x3d").string(), &out), 1);
+  EXPECT_FALSE(fs::exists(dir.path / "s.x3d"));
+}
+
+}  // namespace

@@ -1,0 +1,91 @@
+// Runs the built `rameno` binary with the Jacobian solvers (docs/SOLVERS.md) on the bundled
+// synthetic abduction trial: --solver and --rhythm are checked, recorded in summary.json's
+// settings, and the rhythm task brings the scapula nearer the simulation's truth.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTrials = std::string(RAMENO_DATA_DIR) + "/trials/synthetic/";
+
+int cli(const fs::path& dir, const std::string& args) {
+  const std::string o = (dir / "stdout").string(), e = (dir / "stderr").string();
+  const int status = std::system((std::string(RAMENO_CLI) + " " + args + " >" + o + " 2>" + e).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json summary(const fs::path& out) {
+  std::ifstream in(out / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+struct Tmp {
+  fs::path dir;
+  Tmp() {
+    dir = fs::temp_directory_path() / ("rameno-solver-" + std::to_string(::getpid()) + "-" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Tmp() { fs::remove_all(dir); }
+};
+
+std::string abd(const std::string& extra, const fs::path& out) {
+  return kTrials + "ABD.tsv --model " + kTrials + "ABD.subject.x3d --quiet " + extra + " -o " + out.string();
+}
+
+TEST(SolveSolver, DlsAndJtAreRecordedInTheSettings) {
+  Tmp t;
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--solver dls --frames 1:1400:100 --stiffness model1 --limits on", t.dir / "dls")), 0);
+  const auto d = summary(t.dir / "dls");
+  EXPECT_EQ(d["settings"]["solver"], "dls");
+  EXPECT_EQ(d["settings"]["dls"]["method"], "damped-least-squares");
+  EXPECT_NEAR(d["settings"]["dls"]["max_step_deg"].get<double>(), 5.7295779513, 1e-9);
+  EXPECT_EQ(d["settings"]["rhythm_weight"], 0.0);
+  EXPECT_EQ(d["frames"], 14);
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--solver jt --frames 1:1400:100", t.dir / "jt")), 0);
+  const auto j = summary(t.dir / "jt");
+  EXPECT_EQ(j["settings"]["solver"], "jt");
+  EXPECT_EQ(j["settings"]["dls"]["method"], "transpose");
+  EXPECT_EQ(j["converged"], 14);
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--frames 1:1400:100", t.dir / "ccd")), 0);
+  const auto c = summary(t.dir / "ccd");
+  EXPECT_EQ(c["settings"]["solver"], "ccd");
+  EXPECT_FALSE(c["settings"].contains("dls"));
+}
+
+TEST(SolveSolver, BadSolverOptionsAreUsageErrors) {
+  Tmp t;
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--solver newton", t.dir / "a")), 2);
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--solver ccd --rhythm 0.5", t.dir / "b")), 2);
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--solver dls --rhythm -1", t.dir / "c")), 2);
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--solver dls --rhythm 0.5 --rhythm-model nobody", t.dir / "d")), 2);
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--solver dls --max-step 0", t.dir / "e")), 2);
+}
+
+// The trial was simulated with the combined rhythm (its truth file says where the scapula was):
+// the task that follows the same regression must bring the solved scapula nearer to it.
+TEST(SolveSolver, RhythmTaskBringsTheScapulaNearerTheTruth) {
+  Tmp t;
+  const std::string common = "--solver dls --start previous --frames 500:900";
+  ASSERT_EQ(cli(t.dir, "solve " + abd(common, t.dir / "plain")), 0);
+  ASSERT_EQ(cli(t.dir, "solve " + abd(common + " --rhythm 0.5", t.dir / "rhythm")), 0);
+  const auto p = summary(t.dir / "plain"), r = summary(t.dir / "rhythm");
+  ASSERT_TRUE(r.contains("truth"));
+  EXPECT_EQ(r["settings"]["rhythm_weight"], 0.5);
+  EXPECT_EQ(r["settings"]["rhythm_model"], "combined");
+  EXPECT_EQ(r["converged"], r["frames"]);
+  EXPECT_LE(r["marker_error_m"]["max"].get<double>(), 0.02 + 1e-9);
+  EXPECT_LT(r["truth"]["scapula_orientation_rms_deg"].get<double>(), p["truth"]["scapula_orientation_rms_deg"].get<double>());
+}
+
+}  // namespace
