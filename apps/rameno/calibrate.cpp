@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
@@ -90,7 +91,11 @@ nlohmann::json report_json(const ik::CalibrationResult& r, const nlohmann::json&
     j["functional"].push_back({{"trial", f.trial}, {"joint", f.joint}, {"frame_joint", f.frame_joint}, {"frame_method", f.frame_method}, {"frames", f.frames},
                                {"points", f.points}, {"fit_rms_m", f.fit_rms_m}, {"center_m", vec_json(f.center)},
                                {"scaled_center_m", vec_json(f.scaled_center)},
-                               {"moved_m", (f.center - f.scaled_center).norm()}, {"radii_m", radii}});
+                               {"moved_m", (f.center - f.scaled_center).norm()}, {"radii_m", radii}, {"fit", f.fit}});
+    if (f.fit == "axis") {
+      j["functional"].back()["axis"] = vec_json(f.axis);
+      j["functional"].back()["swept_deg"] = f.swept_rad * 180.0 / std::numbers::pi;
+    }
   }
   j["warnings"] = r.warnings;
   return j;
@@ -122,11 +127,20 @@ std::string report_text(const ik::CalibrationResult& r, const std::string& subje
                        s.created ? "created" : fmt::format("moved {:.1f} mm", (s.placed - s.scaled).norm() * 1e3),
                        fmt::format(", spread {:.1f} mm", s.spread_m * 1e3));
   }
-  for (const auto& f : r.functional)
-    t += fmt::format("\nfunctional {} from {} ({} frames, in the {} frame posed by {}): centre {} mm, {:.1f} mm from the "
-                     "scaled estimate, fit RMS {:.2f} mm\n",
-                     f.joint, f.trial, f.frames, f.frame_joint, f.frame_method == "cluster" ? "its markers" : "IK",
-                     vec_mm(f.center), (f.center - f.scaled_center).norm() * 1e3, f.fit_rms_m * 1e3);
+  for (const auto& f : r.functional) {
+    if (f.fit == "axis")
+      t += fmt::format("\nfunctional {} axis from {} ({} frames, in the {} frame posed by {}): direction ({:.3f}, {:.3f}, "
+                       "{:.3f}), swept {:.0f} deg; centre moved onto it {} mm, {:.1f} mm from the scaled estimate, circle fit "
+                       "RMS {:.2f} mm\n",
+                       f.joint, f.trial, f.frames, f.frame_joint, f.frame_method == "cluster" ? "its markers" : "IK",
+                       f.axis.x(), f.axis.y(), f.axis.z(), f.swept_rad * 180.0 / std::numbers::pi, vec_mm(f.center),
+                       (f.center - f.scaled_center).norm() * 1e3, f.fit_rms_m * 1e3);
+    else
+      t += fmt::format("\nfunctional {} from {} ({} frames, in the {} frame posed by {}): centre {} mm, {:.1f} mm from the "
+                       "scaled estimate, fit RMS {:.2f} mm\n",
+                       f.joint, f.trial, f.frames, f.frame_joint, f.frame_method == "cluster" ? "its markers" : "IK",
+                       vec_mm(f.center), (f.center - f.scaled_center).norm() * 1e3, f.fit_rms_m * 1e3);
+  }
   // The shoulder complex and arms joint by joint (the point of rameno); the rest as a count (the
   // JSON report lists every joint).
   t += "\njoint centres moved (mm; model space at rest):\n";
@@ -210,12 +224,13 @@ const bool registered = register_command(Command{
       sub.add_option("--model", a->model, "H-Anim model to calibrate, or \"default\"")->capture_default_str();
       sub.add_option("--markers", a->markers,
                      "Marker set with \"scaling\" rules and technical markers' \"segment\" (docs/MARKERSETS.md), or a "
-                     "bundled set: thesis, isb, ktk-wheelchair")
+                     "bundled set: thesis, isb, thesis-scapula, ktk-wheelchair")
           ->capture_default_str();
       sub.add_option("--functional", a->functional,
                      "Functional trial TRIAL[:JOINT[:FRAME_JOINT]] (default joint r_shoulder, frame its parent): the "
-                     "joint centre by a sphere fit; may be repeated");
-      sub.add_option("--frames", a->frames, "Static frames start:stop[:step], inclusive (default: all)");
+                     "joint centre by a sphere fit, or for an elbow (TRIAL:r_elbow, a flexion trial) the flexion axis "
+                     "by an axis fit and the centre moved onto it; may be repeated");
+      sub.add_option("--frames", a->frames, "Static frames start:stop[:step], inclusive (default: all; at most 60 of them, evenly spaced, are used)");
       sub.add_option("--axes", a->axes, "Lab axes as model x,y,z, e.g. x,z,-y (default: the format's)");
       sub.add_flag("--no-scale", a->no_scale, "Keep the model's size; only place markers (and fit joint centres)");
       sub.add_flag("--no-place", a->no_place, "Keep every Site where the (scaled) model has it");

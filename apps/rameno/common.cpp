@@ -51,6 +51,15 @@ std::string bundled(const std::string& name, const std::string& folder, const st
   if (name.find('/') == std::string::npos && name.find('.') == std::string::npos) {
     const fs::path p = fs::path(data_dir()) / folder / (name + ext);
     if (fs::exists(p, ec)) return p.string();
+    // A bare name that is neither a file nor bundled: say what there is.
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(fs::path(data_dir()) / folder, ec))
+      if (e.path().extension() == ext) names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw UsageError("\"" + name + "\" is neither a file nor a bundled " + std::string(folder == "markersets" ? "marker set" : "model") +
+                     (list.empty() ? std::string() : " (bundled: " + list + ")"));
   }
   return name;
 }

@@ -372,9 +372,11 @@ const bool registered = register_command(Command{
       sub.add_option("--model", a->model,
                      "subject (TRIAL.subject.x3d when there is one, else the default humanoid), default, or a model file")
           ->capture_default_str();
-      sub.add_option("--markers", a->markers, "Marker set file, or a bundled set: thesis, isb")->capture_default_str();
+      sub.add_option("--markers", a->markers, "Marker set file, or a bundled set: thesis, isb, thesis-scapula, ktk-wheelchair")->capture_default_str();
       sub.add_option("--solver", a->solver, "ccd (the thesis's), dls or jt (ik/dls.hpp)")->capture_default_str();
-      sub.add_option("--threads", a->threads, "Frames solved in parallel (0: one per core)")->capture_default_str();
+      sub.add_option("--threads", a->threads, "Frames solved in parallel (0: one per core)")
+          ->check(CLI::Range(0, 1024))
+          ->capture_default_str();
       sub.add_flag("--quiet", a->quiet, "No progress lines on stderr, no summary on stdout");
       sub.add_option("-o,--output", a->outdir, "Output folder (tables.md, results.json, frames/*.csv, plots/*.svg)")
           ->required();

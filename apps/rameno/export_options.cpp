@@ -14,9 +14,11 @@ void add_export_options(CLI::App& sub, ExportArgs& a) {
                  "json (for rameno view), sites (model Sites in lab axes), or all")
       ->capture_default_str();
   sub.add_option("--reduce-position", a.reduce_position_m,
-                 "X3D/VRML key reduction (Douglas-Peucker): root and marker paths within this distance, metres");
+                 "X3D/VRML key reduction (Douglas-Peucker): root and marker paths within this distance, metres (default: off)")
+      ->check(CLI::Range(0.0, 10.0));
   sub.add_option("--reduce-rotation", a.reduce_rotation_deg,
-                 "X3D/VRML key reduction: every joint rotation within this angle of the original, degrees");
+                 "X3D/VRML key reduction: every joint rotation within this angle of the original, degrees (default: off)")
+      ->check(CLI::Range(0.0, 180.0));
   sub.add_flag("--smooth{6}", a.smooth_hz,
                "Zero-lag 4th-order Butterworth on the exported rotation curves; --smooth=HZ sets the cut-off "
                "(default 6 Hz)");

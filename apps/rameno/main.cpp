@@ -40,7 +40,11 @@ int main(int argc, char** argv) {
                "rameno"};
   app.set_version_flag("--version", std::string("rameno ") + RAMENO_VERSION);
   app.require_subcommand(1);
-  app.failure_message(CLI::FailureMessage::help);
+  app.failure_message([](const CLI::App* failed, const CLI::Error& e) {
+    std::string path;
+    for (const CLI::App* a = failed; a; a = a->get_parent()) path = a->get_name() + (path.empty() ? "" : " " + path);
+    return "rameno: " + std::string(e.what()) + "\nRun '" + path + " --help' for the options.\n";
+  });
   std::function<void()> action;
   std::sort(commands().begin(), commands().end(), [](const Command& a, const Command& b) { return a.name < b.name; });
   for (auto& c : commands()) {

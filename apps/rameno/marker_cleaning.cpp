@@ -17,7 +17,9 @@ void add_cleaning_options(CLI::App& sub, CleaningArgs& a, bool rigid_group_optio
                  "Gap filling before use: none, linear, spline (not-a-knot cubic through the samples around the gap), "
                  "rigid (from three or more other markers on the same segment); never past the trial's ends")
       ->capture_default_str();
-  sub.add_option("--max-gap", a.max_gap, "Longest gap filled, frames (longer gaps stay gaps)")->capture_default_str();
+  sub.add_option("--max-gap", a.max_gap, "Longest gap filled, frames (longer gaps stay gaps)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
+      ->capture_default_str();
   sub.add_option("--lowpass", a.lowpass_hz,
                  "Zero-lag 4th-order Butterworth on the markers, cut-off in Hz (6 is common; default off), per "
                  "continuous segment between gaps, after filling");

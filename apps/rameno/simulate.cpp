@@ -79,7 +79,7 @@ void run(const SimulateArgs& a) {
   } else if (const auto m = mocap::parse_motion(a.motion)) {
     source = mocap::MotionSource::of(*m);
   } else {
-    throw UsageError("unknown motion \"" + a.motion + "\": use ABD, FLX, EX, IN, SCAPTION, STATIC, CIRCUMDUCTION or curves:FILE");
+    throw UsageError("unknown motion \"" + a.motion + "\": use ABD, FLX, EX, IN, SCAPTION, STATIC, CIRCUMDUCTION, ELBOWFLEX or curves:FILE");
   }
 
   const std::string model_path = resolve_model_path(a.model);
@@ -142,7 +142,7 @@ const bool registered = register_command(Command{
       sub.add_option("MOTION", a->motion,
                      "ABD (abduction), FLX (flexion), EX / IN (external / internal rotation through extreme "
                      "positions), SCAPTION (scapular-plane elevation), STATIC (anatomical position with a small sway, for "
-                     "rameno calibrate), CIRCUMDUCTION (arm circles, a functional GH trial), or curves:FILE (angle curves, docs/SIMULATOR.md)")
+                     "rameno calibrate), CIRCUMDUCTION (arm circles, a functional GH trial), ELBOWFLEX (elbow flexion, a functional elbow trial), or curves:FILE (angle curves, docs/SIMULATOR.md)")
           ->required();
       sub.add_option("-o,--output", a->output, "Trial to write, TRIAL.tsv; TRIAL.truth.csv and TRIAL.subject.x3d go next to it")
           ->required();

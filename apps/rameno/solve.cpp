@@ -1,6 +1,7 @@
 // rameno solve TRIAL --model MODEL --markers SET -o OUTDIR: joint angles from marker trajectories.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -26,7 +27,7 @@ namespace {
 
 struct SolveArgs {
   std::string trial, model = "default", markers = "thesis", chains = "auto", effectors = "least-squares";
-  std::string order, frames, start = "rest", exclude, placement = "rigid", axes, outdir, limit_stage = "after";
+  std::string order, frames, start = "previous", exclude, placement = "rigid", axes, outdir, limit_stage = "after";
   std::string stiffness = "none", limits = "auto";
   double tolerance = 0.02;
   int max_iterations = 1000;
@@ -59,6 +60,10 @@ void run(const SolveArgs& a) {
   opt.threads = std::max(1, a.threads);
   if (a.start == "previous") opt.start = ik::StartPose::previous;
   else if (a.start != "rest") throw UsageError("--start must be rest or previous");
+  if (a.start == "previous" && a.threads > 1) {
+    if (!a.quiet) std::cerr << "warning: --threads needs --start rest (a warm start solves the frames in order); using 1 thread\n";
+    opt.threads = 1;
+  }
   ik::PlacementMethod placement = ik::PlacementMethod::rigid;
   if (a.placement == "thesis") placement = ik::PlacementMethod::thesis_pelvis;
   else if (a.placement == "none") placement = ik::PlacementMethod::none;
@@ -160,6 +165,11 @@ void run(const SolveArgs& a) {
   }
   std::cout << "\n";
   const io::SolveStats st = io::solve_stats(rec);
+  if (!sol.frames.empty() && std::none_of(sol.frames.begin(), sol.frames.end(), [](const ik::FrameResult& f) { return f.placed; }))
+    throw Failure(fmt::format("{}: no frame could be solved: the root could not be placed in any frame (fewer than three "
+                              "root markers measured that the model has Sites for); check --markers, --placement, or "
+                              "place the subject's markers with rameno calibrate",
+                              a.trial));
   if (st.median_marker_error_m > 0.03)
     std::cout << fmt::format("warning: the median marker error is {:.0f} mm: the model does not seem to match this subject "
                              "(scale it to the subject: rameno calibrate STATIC_TRIAL --model MODEL --markers SET -o "
@@ -179,7 +189,7 @@ const bool registered = register_command(Command{
       sub.add_option("TRIAL", a->trial, "Marker trial: Qualisys .tsv, OpenSim .trc or .c3d")->required();
       sub.add_option("--model", a->model, "H-Anim model file, or \"default\" (the bundled anatomical humanoid)")
           ->capture_default_str();
-      sub.add_option("--markers", a->markers, "Marker set file, or a bundled set: thesis, isb")->capture_default_str();
+      sub.add_option("--markers", a->markers, "Marker set file, or a bundled set: thesis, isb, thesis-scapula, ktk-wheelchair")->capture_default_str();
       sub.add_option("--chains", a->chains, "auto (the thesis's hierarchy, §7.3.5) or a chain file (docs/CHAINS.md)")
           ->capture_default_str();
       sub.add_option("--effectors", a->effectors,
@@ -199,9 +209,11 @@ const bool registered = register_command(Command{
       sub.add_option("--tolerance", a->tolerance, "Every end effector within this distance, metres")->capture_default_str();
       sub.add_option("--max-iterations", a->max_iterations, "Iteration cap per chain and frame")->capture_default_str();
       sub.add_option("--frames", a->frames, "Frame numbers start:stop[:step], inclusive, e.g. 80:1200:10");
-      sub.add_option("--start", a->start, "Each frame from the rest pose (rest) or the previous solution (previous)")
+      sub.add_option("--start", a->start, "Each frame from the previous solution (previous: continuous curves) or from the rest pose (rest: the thesis, §9.1; frames independent, parallel with --threads)")
           ->capture_default_str();
-      sub.add_option("--threads", a->threads, "Frames solved in parallel (with --start rest)")->capture_default_str();
+      sub.add_option("--threads", a->threads, "Frames solved in parallel (with --start rest)")
+          ->check(CLI::Range(1, 1024))
+          ->capture_default_str();
       sub.add_option("--exclude-markers", a->exclude, "Markers left out of the solve and reported for validation, A,B,…");
       sub.add_option("--placement", a->placement, "Root placement: rigid (least squares), thesis (§7.3.2), none")
           ->capture_default_str();

@@ -47,6 +47,10 @@ JointModelChoice build_joints(const model::Skeleton& skel, const std::string& st
     std::string path = stiffness;
     if (stiffness == "model1" || stiffness == "model2")
       path = (std::filesystem::path(data_dir()) / "joints" / ("shoulder-" + stiffness + ".xml")).string();
+    else if (std::error_code ec; !std::filesystem::exists(path, ec) && stiffness.find('/') == std::string::npos &&
+                                  stiffness.find('.') == std::string::npos)
+      throw UsageError("--stiffness: \"" + stiffness + "\" is none, model1, model2 or a joint description file "
+                       "(docs/SHOULDER.md); no such file");
     std::vector<io::Warning> w;
     auto res = io::read_joint_description(path, &w);
     if (!res.ok()) throw Failure(res.error().to_string());

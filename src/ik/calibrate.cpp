@@ -11,6 +11,7 @@
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/ik/plan.hpp"
+#include "rameno/math/angle.hpp"
 #include "rameno/mocap/placement.hpp"
 #include "rameno/model/pose.hpp"
 
@@ -381,6 +382,131 @@ std::optional<SphereFit> fit_sphere(std::span<const Eigen::Vector3d> points, std
                     why);
 }
 
+std::optional<AxisFit> fit_axis(const std::vector<std::vector<Eigen::Vector3d>>& groups, const Eigen::Vector3d& near,
+                                std::string* why, double min_swept_rad) {
+  auto fail = [&](std::string m) -> std::optional<AxisFit> {
+    if (why) *why = std::move(m);
+    return std::nullopt;
+  };
+  const std::size_t g = groups.size();
+  if (g == 0) return fail("axis fit: no group of points");
+  // Direction: the least-variance direction of the trajectories about their own means.
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (const auto& grp : groups) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    std::size_t k = 0;
+    for (const auto& p : grp)
+      if (p.allFinite()) {
+        m += p;
+        ++k;
+      }
+    if (k == 0) continue;
+    m /= static_cast<double>(k);
+    for (const auto& p : grp)
+      if (p.allFinite()) scatter.noalias() += (p - m) * (p - m).transpose();
+    mean += m * static_cast<double>(k);
+    n += k;
+  }
+  if (n < 3 + g) return fail("axis fit: " + std::to_string(n) + " points cannot determine an axis and " + std::to_string(g) +
+                             " radii (need at least " + std::to_string(3 + g) + ")");
+  mean /= static_cast<double>(n);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  Eigen::Vector3d dir = eig.eigenvectors().col(0).normalized();
+  Eigen::Vector3d u = eig.eigenvectors().col(2).normalized();
+  Eigen::Vector3d w = dir.cross(u);
+  // Circles with a common centre in the plane (u, w): 2 q·c + e_k = |q|², then Gauss-Newton.
+  const Eigen::Index cols = static_cast<Eigen::Index>(2 + g);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), cols);
+  Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+  std::vector<std::vector<Eigen::Vector2d>> q(g);
+  Eigen::Index row = 0;
+  for (std::size_t k = 0; k < g; ++k)
+    for (const auto& p : groups[k]) {
+      if (!p.allFinite()) continue;
+      const Eigen::Vector2d d(u.dot(p - mean), w.dot(p - mean));
+      q[k].push_back(d);
+      a.block<1, 2>(row, 0) = 2.0 * d.transpose();
+      a(row, static_cast<Eigen::Index>(2 + k)) = 1.0;
+      rhs[row] = d.squaredNorm();
+      ++row;
+    }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sv = svd.singularValues();
+  if (!(sv[sv.size() - 1] > 1e-9 * sv[0]))
+    return fail("axis fit: the points lie on a line (or a group has a single point): no rotation about an axis; the "
+                "trial must flex the joint");
+  const Eigen::VectorXd x = svd.solve(rhs);
+  Eigen::Vector2d c = x.head<2>();
+  std::vector<double> r(g);
+  for (std::size_t k = 0; k < g; ++k)
+    r[k] = std::sqrt(std::max(x[static_cast<Eigen::Index>(2 + k)] + c.squaredNorm(), 0.0));
+  for (int it = 0; it < 100; ++it) {
+    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
+    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(cols);
+    Eigen::VectorXd rowv(cols);
+    for (std::size_t k = 0; k < g; ++k)
+      for (const auto& p : q[k]) {
+        const Eigen::Vector2d d = p - c;
+        const double len = d.norm();
+        if (!(len > 1e-12)) continue;
+        rowv.setZero();
+        rowv.head<2>() = -d / len;
+        rowv[static_cast<Eigen::Index>(2 + k)] = -1.0;
+        jtj.noalias() += rowv * rowv.transpose();
+        jtr.noalias() += rowv * (len - r[k]);
+      }
+    const Eigen::VectorXd step = jtj.ldlt().solve(-jtr);
+    if (!step.allFinite()) break;
+    c += step.head<2>();
+    for (std::size_t k = 0; k < g; ++k) r[k] += step[static_cast<Eigen::Index>(2 + k)];
+    if (step.norm() < 1e-12) break;
+  }
+  AxisFit fit;
+  fit.points = n;
+  fit.radii = r;
+  double s2 = 0.0;
+  for (std::size_t k = 0; k < g; ++k)
+    for (const auto& p : q[k]) s2 += std::pow((p - c).norm() - r[k], 2);
+  fit.rms_m = std::sqrt(s2 / static_cast<double>(n));
+  // The rotation swept by the widest circle: its points' angles about the centre, unwrapped in
+  // frame order; the direction is turned so that the motion from the first point to the farthest
+  // one is positive about it.
+  std::size_t widest = 0;
+  for (std::size_t k = 1; k < g; ++k)
+    if (q[k].size() >= 2 && (q[widest].size() < 2 || r[k] > r[widest])) widest = k;
+  double angle = 0.0, lo = 0.0, hi = 0.0;
+  for (std::size_t i = 1; i < q[widest].size(); ++i) {
+    const Eigen::Vector2d d0 = q[widest][i - 1] - c, d1 = q[widest][i] - c;
+    angle += std::atan2(d0.x() * d1.y() - d0.y() * d1.x(), d0.dot(d1));
+    lo = std::min(lo, angle);
+    hi = std::max(hi, angle);
+  }
+  fit.swept_rad = hi - lo;
+  if (-lo > hi) {
+    dir = -dir;
+    w = -w;
+    c.y() = -c.y();
+  }
+  // A still segment's noise also fits some circle: the arc travelled must also stand well above
+  // the scatter about the circles.
+  const double arc = fit.swept_rad * r[widest];
+  char buf[240];
+  if (!(fit.swept_rad >= min_swept_rad) || !(fit.rms_m <= 0.1 * r[widest]) || !(arc >= 20.0 * fit.rms_m)) {
+    std::snprintf(buf, sizeof buf, "swept %.1f deg (need %.0f), an arc of %.1f mm at radius %.1f mm, circle RMS %.1f mm",
+                  math::rad_to_deg(fit.swept_rad), math::rad_to_deg(min_swept_rad), arc * 1e3, r[widest] * 1e3,
+                  fit.rms_m * 1e3);
+    return fail(std::string("axis fit: the markers do not circle about an axis (") + buf +
+                "): the trial does not flex the joint through a range of motion");
+  }
+  fit.direction = dir;
+  const Eigen::Vector3d on_axis = mean + c.x() * u + c.y() * w;
+  fit.point = on_axis + dir * dir.dot(near - on_axis);
+  if (!fit.point.allFinite()) return fail("axis fit: the fit did not converge");
+  return fit;
+}
+
 anatomy::DofModel default_calibration_dofs(const model::Skeleton& skel) {
   const anatomy::JointModelSet all = anatomy::thesis_shoulder(anatomy::ShoulderModel::none);
   anatomy::JointModelSet set = all;
@@ -686,6 +812,10 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
     rep.frame_joint = base.joint(frame_joint).name;
     rep.scaled_center = scaled.centers[static_cast<std::size_t>(joint->value)];
     const Eigen::Vector3d start_center = geo.centers[static_cast<std::size_t>(joint->value)];
+    const std::string& jname = base.joint(*joint).name;
+    const bool axis = ft.fit == FunctionalFit::axis ||
+                      (ft.fit == FunctionalFit::automatic && (jname.ends_with("_elbow") || jname.ends_with("_knee")));
+    rep.fit = axis ? "axis" : "sphere";
     std::optional<SphereFit> fit;
     for (int it = 0; it < std::max(1, o.functional_iterations); ++it) {
       std::vector<std::vector<Eigen::Vector3d>> groups(distal.size());
@@ -721,7 +851,17 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
       }
       rep.frames = used;
       std::string why;
-      fit = fit_sphere(groups, &why);
+      if (axis) {
+        // A hinge: the centre moves along nothing but onto the fitted axis, to its point nearest to
+        // the scaled estimate (for the elbow the mid-epicondyle point).
+        const auto afit = fit_axis(groups, rep.scaled_center, &why);
+        if (!afit) throw std::invalid_argument("calibrate: functional trial " + tr.source_path + " for " + ft.joint + ": " + why);
+        fit = SphereFit{afit->point, afit->radii, afit->rms_m, afit->points, 0};
+        rep.axis = afit->direction;
+        rep.swept_rad = afit->swept_rad;
+      } else {
+        fit = fit_sphere(groups, &why);
+      }
       if (!fit) throw std::invalid_argument("calibrate: functional trial " + tr.source_path + " for " + ft.joint + ": " + why);
       // The fitted centre is in the frame joint's rest frame, which is model space at rest.
       const Eigen::Vector3d old = geo.centers[static_cast<std::size_t>(joint->value)];

@@ -109,7 +109,9 @@ std::string ExportReport::summary() const {
                        "the root by at most {:.1f} mm\n",
                        smoothing->cutoff_hz, smoothing->rate_hz, smoothing->max_rotation_change_rad * 180.0 / std::numbers::pi,
                        smoothing->max_translation_change_m * 1000.0);
-  if (scene)
+  if (scene && scene->rotation.keys == scene->rotation.samples && scene->position.keys == scene->position.samples)
+    out += "key reduction: off, every frame is a key (--reduce-rotation DEG, --reduce-position M)\n";
+  else if (scene)
     out += fmt::format("key reduction: rotations {} of {} keys kept ({:.1f} %), positions {} of {} ({:.1f} %)\n",
                        scene->rotation.keys, scene->rotation.samples, 100.0 * scene->rotation.kept_fraction(),
                        scene->position.keys, scene->position.samples, 100.0 * scene->position.kept_fraction());

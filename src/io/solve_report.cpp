@@ -282,9 +282,13 @@ std::optional<std::string> write_solve_outputs(const std::string& outdir, const 
 std::string format_solve_summary(const SolveRecord& r) {
   const SolveStats st = solve_stats(r);
   std::string s;
-  s += fmt::format("solved {} frames: {} converged, {} failed; iterations mean {:.1f} (min {}, max {})\n", st.frames,
-                   st.converged, st.failed, st.iterations_mean, st.iterations_min, st.iterations_max);
-  s += fmt::format("marker error: RMS {:.1f} mm, median {:.1f} mm, max {:.1f} mm (frame {}); worst marker {} (RMS {:.1f} mm)\n",
+  s += fmt::format("solved {} frames: {} converged, {} failed; iterations per frame (summed over the chains) mean {:.1f} "
+                   "(min {}, max {})\n",
+                   st.frames, st.converged, st.failed, st.iterations_mean, st.iterations_min, st.iterations_max);
+  if (st.worst_marker.empty() && st.marker_max_m == 0.0)
+    s += "marker error: none measured (no frame had a placed root and a tracked marker)\n";
+  else
+    s += fmt::format("marker error: RMS {:.1f} mm, median {:.1f} mm, max {:.1f} mm (frame {}); worst marker {} (RMS {:.1f} mm)\n",
                    st.marker_rms_m * 1000, st.median_marker_error_m * 1000, st.marker_max_m * 1000, st.worst_frame,
                    st.worst_marker.empty() ? "-" : st.worst_marker, st.worst_marker_rms_m * 1000);
   s += fmt::format("solve time {:.3f} s ({:.0f} frames/s)\n", st.solve_seconds, st.frames_per_second);

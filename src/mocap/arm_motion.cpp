@@ -127,6 +127,21 @@ ArmPosture circumduction(double u) {
   return p;
 }
 
+// ELBOWFLEX: the arm hangs still at the side while the elbow flexes from 10° to 130° and back,
+// twice, the forearm pronating with the flexion (0° -> 30°) and the wrist still: a functional trial
+// for the elbow's flexion axis (ik/calibrate.hpp). The pronation makes the forearm markers leave
+// pure circles about the flexion axis, as a real forearm does.
+ArmPosture elbow_flexion(double u) {
+  const double x = std::clamp((u - kStart) / (kEnd - kStart), 0.0, 1.0);
+  // Two out-and-back cycles, each a minimum-jerk rise and fall.
+  const double c = std::fmod(2.0 * x, 1.0) + (x >= 1.0 ? 1.0 : 0.0);
+  const double s = c <= 0.5 ? min_jerk(2.0 * c) : 1.0 - min_jerk(2.0 * c - 1.0);
+  ArmPosture p;
+  p.elbow_flexion = deg_to_rad(10.0 + 120.0 * s);
+  p.pronation = deg_to_rad(30.0 * s);
+  return p;
+}
+
 }  // namespace
 
 std::optional<Motion> parse_motion(std::string_view code) {
@@ -139,6 +154,7 @@ std::optional<Motion> parse_motion(std::string_view code) {
   if (up == "SCAPTION") return Motion::scaption;
   if (up == "STATIC") return Motion::static_pose;
   if (up == "CIRCUMDUCTION") return Motion::circumduction;
+  if (up == "ELBOWFLEX") return Motion::elbow_flexion;
   return std::nullopt;
 }
 
@@ -151,6 +167,7 @@ std::string_view motion_code(Motion m) {
     case Motion::scaption: return "SCAPTION";
     case Motion::static_pose: return "STATIC";
     case Motion::circumduction: return "CIRCUMDUCTION";
+    case Motion::elbow_flexion: return "ELBOWFLEX";
   }
   return "?";
 }
@@ -161,6 +178,7 @@ ArmPosture builtin_arm_motion(Motion m, double u) {
   if (m == Motion::internal_rotation) return circuit(kInternal, u);
   if (m == Motion::static_pose) return static_pose(u);
   if (m == Motion::circumduction) return circumduction(u);
+  if (m == Motion::elbow_flexion) return elbow_flexion(u);
   const double s = out_and_back(u);
   ArmPosture p;
   // Full elevation: 165° humerothoracic in abduction and flexion, 160° in the scapular plane. Frontal

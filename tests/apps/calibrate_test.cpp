@@ -112,6 +112,84 @@ TEST(Calibrate, CircumductionTrialFindsTheGlenohumeralCentreWithin10mm) {
   }
 }
 
+// The subject with its elbow's rotation centre moved by `shift` (rest, model space) while the
+// epicondyles and everything distal stay: the mid-epicondyle estimate is then `shift` off, and
+// only a functional trial can find the centre.
+model::Skeleton with_elbow_shift(const model::Skeleton& s, const Eigen::Vector3d& shift) {
+  model::SkeletonBuilder b;
+  b.info(s.info());
+  for (const auto& j0 : s.joints()) {
+    model::Joint j = j0;
+    if (j.name == "r_elbow") j.center += shift;
+    j.children.clear();
+    if (j.parent) b.add_joint(j, std::string_view(s.joint(*j.parent).name));
+    else b.add_joint(j);
+  }
+  for (const auto& seg : s.segments()) b.add_segment(seg, s.joint(seg.joint).name);
+  for (const auto& site : s.sites()) b.add_site(site, s.joint(site.joint).name);
+  return std::move(b).build();
+}
+
+TEST(Calibrate, ElbowFlexionTrialFindsTheFlexionAxisAndTheElbowCentreWithin5mm) {
+  const model::Skeleton base = default_humanoid();
+  const mocap::MarkerSet set = bundled_set("thesis");
+  // 12 mm forward and 5 mm up of the epicondyles' midpoint (perpendicular to the epicondyle axis).
+  const Eigen::Vector3d shift(0.0, 0.005, 0.012);
+  for (const Subject subj : {Subject{1.62, 3}, Subject{1.85, 8}}) {
+    mocap::SubjectOptions so;
+    so.height_m = subj.height;
+    so.seed = subj.seed;
+    const model::Skeleton subject = with_elbow_shift(mocap::make_subject(base, so), shift);
+    const anatomy::DofModel dofs = ik::default_calibration_dofs(subject);
+    mocap::SimulationOptions o;
+    o.seed = subj.seed;
+    o.frames = 300;
+    const auto still = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::static_pose), o);
+    o.frames = 1400;
+    const auto flex = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::elbow_flexion), o);
+    ik::FunctionalTrial ft;
+    ft.trial = &flex.markers;
+    ft.joint = "r_elbow";
+    const ik::CalibrationResult res = ik::calibrate(base, set, still.markers, {ft});
+    ASSERT_EQ(res.functional.size(), 1u);
+    const ik::FunctionalReport& f = res.functional[0];
+    EXPECT_EQ(f.fit, "axis");
+    EXPECT_EQ(f.frame_method, "cluster");  // the deltoid and the epicondyle markers pose the humerus
+    const auto el = subject.joint_id("r_elbow");
+    const double err = (res.subject.joint(el).center - subject.joint(el).center).norm();
+    EXPECT_LT(err, 0.005) << "height " << subj.height << ", seed " << subj.seed;
+    // The centre really moved: the scaled estimate was about the shift off.
+    EXPECT_GT((f.center - f.scaled_center).norm(), 0.008);
+    // The simulator flexes the elbow about the subject's epicondyle axis (EM -> EL). The forearm's
+    // pronation, coupled to the flexion, moves the styloids off pure circles and tilts the fitted
+    // axis by about 3° (1.3° with the pronation removed; docs/CALIBRATION.md).
+    const Eigen::Vector3d truth = (subject.site(subject.site_id("r_humerus_lateral_epicondyle")).position -
+                                   subject.site(subject.site_id("r_humerus_medial_epicondyle")).position)
+                                      .normalized();
+    EXPECT_LT(std::acos(std::min(1.0, f.axis.dot(truth))) * 180.0 / M_PI, 5.0) << "height " << subj.height;
+    EXPECT_NEAR(f.swept_rad * 180.0 / M_PI, 120.0, 5.0);
+  }
+}
+
+TEST(Calibrate, ElbowTrialWithoutFlexionIsRefused) {
+  const model::Skeleton base = default_humanoid();
+  const mocap::MarkerSet set = bundled_set("thesis");
+  mocap::SimulationOptions o;
+  o.frames = 300;
+  const auto still = mocap::simulate(base, ik::default_calibration_dofs(base), mocap::MotionSource::of(mocap::Motion::static_pose), o);
+  ik::FunctionalTrial ft;
+  ft.trial = &still.markers;
+  ft.joint = "r_elbow";
+  try {
+    (void)ik::calibrate(base, set, still.markers, {ft});
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("for r_elbow"), std::string::npos) << w;
+    EXPECT_NE(w.find("does not flex the joint"), std::string::npos) << w;
+  }
+}
+
 TEST(Calibrate, TechnicalMarkersGetSitesWhereTheStaticTrialMeasuredThem) {
   const model::Skeleton base = default_humanoid();
   mocap::MarkerSet set = bundled_set("thesis");
@@ -211,6 +289,18 @@ TEST(CalibrateCli, WritesASubjectModelThatSolveReadsAndAReport) {
     return nlohmann::json::parse(in)["marker_error_m"]["rms"].get<double>();
   };
   EXPECT_LT(rms("c"), rms("d"));
+  // The elbow axis from a simulated flexion trial: reported with its direction and sweep.
+  const std::string flex = (dir.path / "ELBOWFLEX.tsv").string();
+  ASSERT_EQ(run("simulate ELBOWFLEX --height 1.66 --seed 4 --quiet -o " + flex), 0);
+  ASSERT_EQ(run("calibrate " + st + " --functional " + flex + ":r_elbow -o " + (dir.path / "el.x3d").string(), &out), 0) << out;
+  EXPECT_NE(out.find("functional r_elbow axis from"), std::string::npos) << out;
+  std::ifstream erep(dir.path / "el.calibration.json");
+  const nlohmann::json ej = nlohmann::json::parse(erep);
+  ASSERT_EQ(ej["functional"].size(), 1u);
+  EXPECT_EQ(ej["functional"][0]["fit"], "axis");
+  EXPECT_NEAR(ej["functional"][0]["swept_deg"].get<double>(), 120.0, 5.0);
+  // The epicondyle axis of the default humanoid is the model's -x (right arm, lateral).
+  EXPECT_LT(ej["functional"][0]["axis"][0].get<double>(), -0.99);
 }
 
 TEST(CalibrateCli, MalformedInputsGiveClearErrors) {
@@ -227,6 +317,9 @@ TEST(CalibrateCli, MalformedInputsGiveClearErrors) {
   EXPECT_EQ(run("calibrate " + st + " --markers " + set.string() + " -o " + (dir.path / "s.x3d").string(), &out), 1);
   EXPECT_NE(out.find("set.json:4"), std::string::npos) << out;
   EXPECT_NE(out.find("\"c\" is neither a marker of this set"), std::string::npos) << out;
+  // An elbow "flexion" trial without flexion: refused, naming the joint and why.
+  EXPECT_EQ(run("calibrate " + st + " --functional " + st + ":r_elbow -o " + (dir.path / "s.x3d").string(), &out), 1);
+  EXPECT_NE(out.find("r_elbow: axis fit: the markers do not circle about an axis"), std::string::npos) << out;
   // A functional trial naming a joint the model lacks.
   EXPECT_EQ(run("calibrate " + st + " --functional " + st + ":r_wing -o " + (dir.path / "s.x3d").string(), &out), 1);
   EXPECT_NE(out.find("no joint \"r_wing\""), std::string::npos) << out;

@@ -1,8 +1,10 @@
-// The least-squares sphere fit of ik/calibrate.hpp: exact points, noisy points, degenerate input.
+// The least-squares sphere and axis fits of ik/calibrate.hpp: exact points, noisy points, degenerate input.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+
+#include <Eigen/Geometry>
 
 #include "rameno/ik/calibrate.hpp"
 
@@ -91,6 +93,79 @@ TEST(SphereFit, DegenerateInputIsRefusedWithAReason) {
   ASSERT_TRUE(fit);
   EXPECT_EQ(fit->points, 29u);
   EXPECT_LT((fit->center - Eigen::Vector3d(1, 2, 3)).norm(), 1e-9);
+}
+
+// Points of markers turning about the axis (c, n) by angles in [a0, a1], in frame order, each
+// marker at its own offset from the axis (radius and position along it).
+std::vector<std::vector<Eigen::Vector3d>> hinge(const Eigen::Vector3d& c, const Eigen::Vector3d& n,
+                                                const std::vector<Eigen::Vector3d>& offsets, double a0, double a1,
+                                                int frames) {
+  std::vector<std::vector<Eigen::Vector3d>> g(offsets.size());
+  for (int i = 0; i < frames; ++i) {
+    const double a = a0 + (a1 - a0) * (0.5 - 0.5 * std::cos(2.0 * M_PI * i / (frames - 1)));  // out and back
+    for (std::size_t k = 0; k < offsets.size(); ++k) g[k].push_back(c + Eigen::AngleAxisd(a, n) * offsets[k]);
+  }
+  return g;
+}
+
+TEST(AxisFit, ExactArcsGiveTheAxisAndTheNearestPointOnIt) {
+  const Eigen::Vector3d c(-0.18, 1.15, -0.1), n = Eigen::Vector3d(1.0, 0.1, -0.2).normalized();
+  // Offsets with components along the axis: the circles lie in different, parallel planes.
+  const auto g = hinge(c, n, {Eigen::Vector3d(0.0, -0.27, 0.03), Eigen::Vector3d(0.02, -0.26, -0.04)}, 0.17, 2.27, 200);
+  const Eigen::Vector3d near = c + Eigen::Vector3d(0.0, 0.01, 0.02);
+  std::string why;
+  const auto fit = fit_axis(g, near, &why);
+  ASSERT_TRUE(fit) << why;
+  // Positive about the axis: the motion starts by turning positively about n.
+  EXPECT_LT((fit->direction - n).norm(), 1e-9);
+  // The foot of the perpendicular from `near` onto the true axis.
+  const Eigen::Vector3d foot = c + n * n.dot(near - c);
+  EXPECT_LT((fit->point - foot).norm(), 1e-9);
+  EXPECT_NEAR(fit->swept_rad, 2.1, 1e-3);
+  EXPECT_LT(fit->rms_m, 1e-9);
+  // The reverse motion gives the opposite direction, the same line.
+  auto rev = hinge(c, n, {Eigen::Vector3d(0.0, -0.27, 0.03)}, -0.17, -2.27, 200);
+  const auto back = fit_axis(rev, near);
+  ASSERT_TRUE(back);
+  EXPECT_LT((back->direction + n).norm(), 1e-9);
+  EXPECT_LT((back->point - foot).norm(), 1e-9);
+}
+
+TEST(AxisFit, NoisyArcsStayWithinTheNoise) {
+  const Eigen::Vector3d c(0.3, 1.0, 0.0), n = Eigen::Vector3d::UnitX();
+  auto g = hinge(c, n, {Eigen::Vector3d(0.01, -0.25, 0.0), Eigen::Vector3d(-0.01, -0.25, 0.05)}, 0.17, 2.27, 400);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  for (auto& grp : g)
+    for (auto& p : grp) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  const auto fit = fit_axis(g, c);
+  ASSERT_TRUE(fit);
+  EXPECT_LT(std::acos(std::min(1.0, fit->direction.dot(n))), 0.01);  // < 0.6°
+  EXPECT_LT((fit->point - c).norm(), 0.002);
+  EXPECT_NEAR(fit->rms_m, 0.001, 0.0005);  // of the order of the noise's in-plane part
+}
+
+TEST(AxisFit, NoRotationIsRefused) {
+  // Markers that only jitter by 1 mm about fixed positions: no flexion.
+  std::mt19937 rng(8);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  std::vector<std::vector<Eigen::Vector3d>> still(2);
+  for (int i = 0; i < 300; ++i) {
+    still[0].push_back(Eigen::Vector3d(0.0, -0.27, 0.03) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+    still[1].push_back(Eigen::Vector3d(0.02, -0.26, -0.04) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  std::string why;
+  EXPECT_FALSE(fit_axis(still, Eigen::Vector3d::Zero(), &why));
+  EXPECT_NE(why.find("do not circle about an axis"), std::string::npos) << why;
+  // A small flexion (10°) is refused too: the default needs 20° of sweep.
+  const auto small = hinge(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), {Eigen::Vector3d(0.0, -0.27, 0.0)}, 0.0, 0.17, 100);
+  why.clear();
+  EXPECT_FALSE(fit_axis(small, Eigen::Vector3d::Zero(), &why));
+  EXPECT_NE(why.find("swept 9.7 deg"), std::string::npos) << why;
+  // Too few points.
+  why.clear();
+  EXPECT_FALSE(fit_axis({{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()}}, Eigen::Vector3d::Zero(), &why));
+  EXPECT_NE(why.find("cannot determine an axis"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The simulator's calibration motions (mocap/arm_motion.hpp): STATIC stays near the anatomical
-// position, CIRCUMDUCTION circles the humerus over a range of planes with the elbow still.
+// position, CIRCUMDUCTION circles the humerus over a range of planes with the elbow still, ELBOWFLEX
+// flexes the elbow with the arm still.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,7 +15,8 @@ namespace {
 using math::rad_to_deg;
 
 TEST(CalibrationMotions, CodesRoundTrip) {
-  for (Motion m : {Motion::static_pose, Motion::circumduction}) EXPECT_EQ(parse_motion(motion_code(m)), m);
+  for (Motion m : {Motion::static_pose, Motion::circumduction, Motion::elbow_flexion}) EXPECT_EQ(parse_motion(motion_code(m)), m);
+  EXPECT_EQ(parse_motion("elbowflex"), Motion::elbow_flexion);
   EXPECT_EQ(parse_motion("static"), Motion::static_pose);
   EXPECT_EQ(parse_motion("Circumduction"), Motion::circumduction);
 }
@@ -67,6 +69,32 @@ TEST(CalibrationMotions, CircumductionCirclesInSeveralPlanesWithTheElbowStill) {
   EXPECT_GT(rad_to_deg(max_plane), 90.0);
   EXPECT_LE(rad_to_deg(max_elev), 70.0 + 1e-9);
   EXPECT_GT(rad_to_deg(max_elev), 60.0);
+  EXPECT_LT(rad_to_deg(max_step), 1.5);  // smooth at 200 Hz
+}
+
+TEST(CalibrationMotions, ElbowFlexionFlexesTheElbowTwiceWithTheArmStill) {
+  const int n = 1400;
+  double lo = 1e9, hi = -1e9, max_pro = 0.0, max_step = 0.0;
+  ArmPosture prev = builtin_arm_motion(Motion::elbow_flexion, 0.0);
+  EXPECT_NEAR(rad_to_deg(prev.elbow_flexion), 10.0, 1e-9);
+  EXPECT_NEAR(rad_to_deg(builtin_arm_motion(Motion::elbow_flexion, 1.0).elbow_flexion), 10.0, 1e-9);
+  int peaks = 0;
+  for (int i = 1; i <= n; ++i) {
+    const ArmPosture a = builtin_arm_motion(Motion::elbow_flexion, static_cast<double>(i) / n);
+    EXPECT_EQ(a.elevation, 0.0);
+    EXPECT_EQ(a.twist, 0.0);
+    EXPECT_EQ(a.wrist_flexion, 0.0);
+    lo = std::min(lo, a.elbow_flexion);
+    hi = std::max(hi, a.elbow_flexion);
+    max_pro = std::max(max_pro, a.pronation);
+    max_step = std::max(max_step, std::abs(a.elbow_flexion - prev.elbow_flexion));
+    if (rad_to_deg(a.elbow_flexion) > 129.99 && rad_to_deg(prev.elbow_flexion) <= 129.99) ++peaks;
+    prev = a;
+  }
+  EXPECT_NEAR(rad_to_deg(lo), 10.0, 1e-9);
+  EXPECT_NEAR(rad_to_deg(hi), 130.0, 1e-6);
+  EXPECT_NEAR(rad_to_deg(max_pro), 30.0, 1e-6);
+  EXPECT_EQ(peaks, 2);
   EXPECT_LT(rad_to_deg(max_step), 1.5);  // smooth at 200 Hz
 }
 

@@ -12,13 +12,14 @@
 ///    (a joint-centre end point depends on the posture the scaled model takes).
 /// 3. Sites of technical markers (and any marker whose set entry asks for it) move to the mean of
 ///    where the static trial measured them, expressed in their segment.
-/// 4. Functional trials: the markers carried by a joint, expressed in the frame of a proximal
+/// 4. Functional trials (for a hinge such as the elbow, fit_axis instead of the sphere): the markers carried by a joint, expressed in the frame of a proximal
 ///    segment — posed by its own markers as a rigid cluster when it has three, else by IK from the
 ///    markers outside the joint's subtree — lie on spheres about the joint centre (one radius per
 ///    marker); the centre of the least-squares fit replaces the joint's centre.
 /// Library code prints nothing; warnings are collected in the result.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <span>
@@ -53,13 +54,43 @@ struct SphereFit {
 /// One group.
 [[nodiscard]] std::optional<SphereFit> fit_sphere(std::span<const Eigen::Vector3d> points, std::string* why = nullptr);
 
+/// A least-squares fit of a fixed rotation axis to groups of points (each group: one marker's
+/// positions, in frame order, in the proximal segment's frame): a point and a unit direction.
+struct AxisFit {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();      ///< the axis point nearest to `near` (fit_axis)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX(); ///< unit; the motion turns positively about it
+  std::vector<double> radii;   ///< one per group: the radius of its circle
+  double rms_m = 0.0;          ///< RMS of the points' distances from their circles
+  double swept_rad = 0.0;      ///< the angle the widest-circling group swept about the axis
+  std::size_t points = 0;
+};
+
+/// Fits circles about one axis to groups of points: the axis direction is the direction in which
+/// the trajectories vary least (the smallest eigenvector of the sum of the groups' scatter
+/// matrices about their own means, i.e. the common normal of the circles' planes); the axis point
+/// is the common centre of the circles (one radius per group) fitted in the plane perpendicular to
+/// it, algebraically then by Gauss-Newton on Σ (|q − c| − r_k)². The returned point is the axis
+/// point nearest to `near`. Non-finite points are skipped. nullopt (and *why) when the points do
+/// not determine an axis: too few points, or no rotation (the widest circle swept less than
+/// `min_swept_rad`, its arc is shorter than 20 times the RMS scatter about the circles, or that
+/// scatter exceeds a tenth of its radius).
+[[nodiscard]] std::optional<AxisFit> fit_axis(const std::vector<std::vector<Eigen::Vector3d>>& groups,
+                                              const Eigen::Vector3d& near, std::string* why = nullptr,
+                                              double min_swept_rad = 0.35);
+
 /// The DOF model calibration solves with by default: the thesis's anatomical shoulder frames
 /// (anatomy::thesis_shoulder, no stiffness model) where the skeleton has their points, the defaults
 /// elsewhere — what `rameno solve` uses with --stiffness none.
 [[nodiscard]] anatomy::DofModel default_calibration_dofs(const model::Skeleton& skeleton);
 
+/// What a functional trial fits: a ball joint's centre (sphere fit) or a hinge's axis (axis fit;
+/// the joint centre moves to the axis point nearest to the scaled estimate). `automatic`: the axis
+/// for joints named *_elbow or *_knee, the sphere otherwise.
+enum class FunctionalFit : std::uint8_t { automatic, sphere, axis };
+
 /// A functional trial for one joint.
 struct FunctionalTrial {
+  FunctionalFit fit = FunctionalFit::automatic;
   const mocap::MarkerTrial* trial = nullptr;
   std::string joint = "r_shoulder";   ///< the joint whose centre is fitted
   /// The segment frame the markers are expressed in: a joint proximal to `joint`; empty = its parent.
@@ -124,6 +155,9 @@ struct FunctionalReport {
   /// How the frame segment was posed: "cluster" (rigid registration of its own three or more
   /// markers each frame) or "ik" (the IK solution, from the markers outside the joint's subtree).
   std::string frame_method;
+  std::string fit = "sphere";       ///< "sphere" or "axis"
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  ///< axis fits: the unit direction, model space at rest
+  double swept_rad = 0.0;           ///< axis fits: the rotation the trial swept about the axis
   std::size_t frames = 0, points = 0;
   double fit_rms_m = 0.0;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();    ///< model space, rest

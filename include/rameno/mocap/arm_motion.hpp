@@ -48,9 +48,11 @@ enum class Motion : std::uint8_t {
                       ///< small sway of the arm and trunk, for subject calibration (ik/calibrate.hpp)
   circumduction,      ///< CIRCUMDUCTION: a functional glenohumeral trial: four arm circles whose
                       ///< centre moves from the frontal to the sagittal plane, the elbow still
+  elbow_flexion,      ///< ELBOWFLEX: a functional elbow trial: the arm still at the side, the elbow
+                      ///< flexing 10° -> 130° and back twice, the forearm pronating up to 30° with it
 };
 
-/// "ABD", "FLX", "EX", "IN", "SCAPTION", "STATIC", "CIRCUMDUCTION" (case-insensitive); nullopt otherwise.
+/// "ABD", "FLX", "EX", "IN", "SCAPTION", "STATIC", "CIRCUMDUCTION", "ELBOWFLEX" (case-insensitive); nullopt otherwise.
 [[nodiscard]] std::optional<Motion> parse_motion(std::string_view code);
 [[nodiscard]] std::string_view motion_code(Motion m);
 
