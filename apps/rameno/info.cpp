@@ -100,7 +100,7 @@ void trial_info(const std::string& path, bool json, const io::MarkerFileOptions&
     return;
   }
   std::cout << fmt::format("trial     {}\nformat    {}\n", path, t.format);
-  std::cout << fmt::format("frames    {} ({} to {}) at {} Hz, {:.3f} s\n", t.frame_count(),
+  std::cout << fmt::format("frames    {} ({} to {}) at {:.6g} Hz, {:.3f} s\n", t.frame_count(),
                            t.frame_count() ? t.frame_numbers.front() : 0, t.frame_count() ? t.frame_numbers.back() : 0,
                            t.rate_hz, t.duration_s());
   std::cout << fmt::format("units     {} in the file (metres inside); lab axes {} -> model (x, y, z), +Y up\n",
