@@ -1,5 +1,5 @@
 // Builds the viewer into one page template: three.js, uPlot and src/ bundled by esbuild into a
-// single inline script and style, with the placeholder <!--RAMENO-MOTION--> where `rameno view`
+// single inline script and style, with the slot <!--RAMENO-MOTION--> where `rameno view`
 // puts the motion. Offline: everything comes from node_modules.
 //   node build.mjs --modules <node_modules folder> --out <folder>
 import { createRequire } from 'node:module';

@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kTemplate = "view.template.html";
-constexpr const char* kPlaceholder = "<!--RAMENO-MOTION-->";
+constexpr const char* kMotionSlot = "<!--RAMENO-MOTION-->";
 
 struct ViewArgs {
   std::string outdir;
@@ -67,8 +67,8 @@ std::string make_page(const std::string& outdir, const std::string& motion_path)
   const std::string tpl_path = find_template();
   auto tpl = io::read_file_bytes(tpl_path);
   if (!tpl.ok()) throw Failure(tpl.error().to_string());
-  const std::size_t at = tpl->find(kPlaceholder);
-  if (at == std::string::npos) throw Failure(tpl_path + " is not a rameno viewer template (no motion placeholder)");
+  const std::size_t at = tpl->find(kMotionSlot);
+  if (at == std::string::npos) throw Failure(tpl_path + " is not a rameno viewer template (no <!--RAMENO-MOTION--> slot for the motion)");
   // Inside <script>, "</" could end the element: in JSON it can only occur inside a string, where
   // "<\/" means the same.
   std::string safe;
@@ -81,7 +81,7 @@ std::string make_page(const std::string& outdir, const std::string& motion_path)
   page += "<script type=\"application/json\" id=\"rameno-motion\">";
   page += safe;
   page += "</script>";
-  page += tpl->substr(at + std::strlen(kPlaceholder));
+  page += tpl->substr(at + std::strlen(kMotionSlot));
   return page;
 }
 

@@ -100,7 +100,7 @@ TEST(FuzzyExpression, ErrorsNameThePlace) {
   fails_at("A B", 2, "expected AND, OR or \"*\" before \"B\"");
   fails_at("(A OR B", 7, "\")\"");
   fails_at("A)", 1, "after a complete expression");
-  fails_at("ACx AND/OR B", 7, "\"/\"");  // the placeholder of §8.4's printed example
+  fails_at("ACx AND/OR B", 7, "\"/\"");  // §8.4 prints "AND/OR" as an either-or, not as an operator
   fails_at("A OR 1.5", 5, "[0, 1]");
   fails_at("", 0, "ends");
   fails_at(std::string(100, '(') + "A" + std::string(100, ')'), 64, "nested too deeply");
