@@ -19,7 +19,7 @@ namespace {
 
 struct CalibrateArgs {
   std::string trial, model = "default", markers = "thesis", output, frames, axes;
-  std::vector<std::string> functional;
+  std::vector<std::string> functional, probing;
   bool no_scale = false, no_place = false, quiet = false;
 };
 
@@ -43,14 +43,108 @@ ik::FunctionalTrial parse_functional(const std::string& spec, std::string& path)
   return f;
 }
 
+// One landmark reconstructed from a probing trial and added to the static trial.
+struct Probed {
+  std::string landmark, trial, probe;
+  std::vector<std::string> cluster;
+  mocap::ProbedLandmark fit;
+  std::size_t static_frames = 0;  // static-trial frames in which the virtual marker was reconstructed
+  std::size_t static_total = 0;
+};
+
+// TRIAL:LANDMARK[:PROBE] (split from the right, as --functional).
+void parse_probing(const std::string& spec, std::string& path, std::string& landmark, std::string& probe) {
+  std::vector<std::string> names;
+  path = spec;
+  for (int k = 0; k < 2; ++k) {
+    const std::size_t c = path.rfind(':');
+    if (c == std::string::npos) break;
+    const std::string tail = path.substr(c + 1);
+    if (tail.empty() || tail.find('/') != std::string::npos || tail.find('.') != std::string::npos) break;
+    names.insert(names.begin(), tail);
+    path.resize(c);
+  }
+  if (path.empty() || names.empty())
+    throw UsageError("--probing \"" + spec + "\": expected TRIAL:LANDMARK[:PROBE], e.g. probing_acromion.c3d:AcromionR");
+  landmark = names[0];
+  probe = names.size() > 1 ? names[1] : "";
+}
+
+// Reconstructs each probed landmark in its cluster's frame and adds it to `stat` as a virtual
+// marker (mocap/probe.hpp); the calibration then treats it as any measured landmark.
+std::vector<Probed> add_probed_landmarks(const std::vector<std::string>& specs, const mocap::MarkerSet& set,
+                                         mocap::MarkerTrial& stat, const io::MarkerFileOptions& fopt, bool quiet,
+                                         std::vector<std::string>& inputs) {
+  std::vector<Probed> out;
+  std::vector<std::size_t> all(stat.frame_count());
+  for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
+  for (const auto& spec : specs) {
+    Probed p;
+    std::string probe_name;
+    parse_probing(spec, p.trial, p.landmark, probe_name);
+    const auto entry = set.find(p.landmark);
+    if (!entry) throw UsageError("--probing " + spec + ": \"" + p.landmark + "\" is not a marker of " + set.source_path);
+    const mocap::MarkerSpec& ms = set.markers[*entry];
+    p.landmark = ms.name;
+    if (ms.cluster.empty())
+      throw UsageError("--probing " + spec + ": marker \"" + ms.name + "\" of " + set.source_path +
+                       " has no \"cluster\" to express the probed point in (docs/MARKERSETS.md)");
+    const mocap::ProbeDefinition* probe = nullptr;
+    std::string known;
+    for (const auto& d : set.probes) {
+      known += (known.empty() ? "" : ", ") + d.name;
+      if (d.name == probe_name || (probe_name.empty() && set.probes.size() == 1)) probe = &d;
+    }
+    if (!probe)
+      throw UsageError("--probing " + spec + ": " +
+                       (set.probes.empty() ? set.source_path + " defines no probe (\"probes\", docs/MARKERSETS.md)"
+                        : probe_name.empty() ? "name the probe, TRIAL:LANDMARK:PROBE (" + set.source_path + " defines " + known + ")"
+                                             : "no probe \"" + probe_name + "\" in " + set.source_path + " (it defines " + known + ")"));
+    p.probe = probe->name;
+    p.cluster = ms.cluster;
+    if (stat.find_marker(ms.name))
+      throw UsageError("--probing " + spec + ": the static trial already has a marker \"" + ms.name + "\"");
+    const mocap::MarkerTrial probing = load_trial(p.trial, fopt, quiet);
+    inputs.push_back(p.trial);
+    auto columns = [&](const mocap::MarkerTrial& t, const std::vector<std::string>& names, const char* what) {
+      std::vector<std::size_t> cols;
+      for (const auto& n : names) {
+        std::optional<std::size_t> c;
+        if (const auto e = set.find_by_marker(n)) c = set.column_in(*e, t.marker_names);
+        else c = t.find_marker(n);
+        if (!c) throw Failure(t.source_path + ": no marker \"" + n + "\" (" + what + ")");
+        cols.push_back(*c);
+      }
+      return cols;
+    };
+    const auto static_cols = columns(stat, ms.cluster, "cluster of the probed landmark");
+    std::string why;
+    const auto shape = mocap::cluster_shape(stat, static_cols, all, &why);
+    if (!shape) throw Failure(stat.source_path + ": " + why);
+    const auto fit = mocap::probe_landmark(*probe, probing, columns(probing, probe->markers, "probe marker"),
+                                           columns(probing, ms.cluster, "cluster of the probed landmark"), *shape, &why);
+    if (!fit) throw Failure(why);
+    p.fit = *fit;
+    p.static_frames = mocap::add_virtual_marker(stat, ms.name, *shape, fit->in_cluster);
+    p.static_total = stat.frame_count();
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 std::string vec_mm(const Eigen::Vector3d& v) { return fmt::format("({:.1f}, {:.1f}, {:.1f})", v.x() * 1e3, v.y() * 1e3, v.z() * 1e3); }
 nlohmann::json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-nlohmann::json report_json(const ik::CalibrationResult& r, const nlohmann::json& settings) {
+nlohmann::json report_json(const ik::CalibrationResult& r, const std::vector<Probed>& probed, const nlohmann::json& settings) {
   nlohmann::json j;
   j["format"] = "rameno-calibration";
   j["version"] = 1;
   j["settings"] = settings;
+  j["probed"] = nlohmann::json::array();
+  for (const auto& p : probed)
+    j["probed"].push_back({{"landmark", p.landmark}, {"trial", p.trial}, {"probe", p.probe}, {"cluster", p.cluster},
+                           {"frames", p.fit.frames}, {"spread_m", p.fit.spread_m}, {"probe_fit_rms_m", p.fit.probe_rms_m},
+                           {"cluster_fit_rms_m", p.fit.cluster_rms_m}, {"static_frames", p.static_frames}});
   j["static_frames"] = r.static_frames;
   j["scaling_iterations"] = r.scaling_iterations;
   j["marker_error_m"] = {{"before", {{"rms", r.before_rms_m}, {"max", r.before_max_m}}},
@@ -94,6 +188,8 @@ nlohmann::json report_json(const ik::CalibrationResult& r, const nlohmann::json&
                                {"moved_m", (f.center - f.scaled_center).norm()}, {"radii_m", radii}, {"fit", f.fit}});
     if (f.fit == "axis") {
       j["functional"].back()["axis"] = vec_json(f.axis);
+      j["functional"].back()["dof_axis"] = std::string(1, f.dof_axis);
+      j["functional"].back()["dof_axis_turned_deg"] = f.axis_turned_rad * 180.0 / std::numbers::pi;
       j["functional"].back()["swept_deg"] = f.swept_rad * 180.0 / std::numbers::pi;
     }
   }
@@ -101,9 +197,18 @@ nlohmann::json report_json(const ik::CalibrationResult& r, const nlohmann::json&
   return j;
 }
 
-std::string report_text(const ik::CalibrationResult& r, const std::string& subject_path) {
+std::string report_text(const ik::CalibrationResult& r, const std::vector<Probed>& probed, const std::string& subject_path) {
   std::string t = fmt::format("rameno calibrate: {} static frames, {} scaling iteration(s); subject model {}\n\n",
                               r.static_frames, r.scaling_iterations, subject_path);
+  if (!probed.empty()) {
+    t += "probed landmarks (virtual markers of the static trial, in their cluster's frame):\n";
+    for (const auto& p : probed)
+      t += fmt::format("  {:<20} from {} ({} frames): tip spread {:.1f} mm, probe fit RMS {:.1f} mm, cluster fit RMS "
+                       "{:.1f} mm; reconstructed in {} of {} static-trial frames\n",
+                       p.landmark, p.trial, p.fit.frames, p.fit.spread_m * 1e3, p.fit.probe_rms_m * 1e3,
+                       p.fit.cluster_rms_m * 1e3, p.static_frames, p.static_total);
+    t += "\n";
+  }
   t += "scale factors:\n";
   for (const auto& s : r.scales) {
     t += fmt::format("  {:<18} {:.4f}  ({} joint(s))\n", s.rule, s.factor, s.covers);
@@ -131,10 +236,11 @@ std::string report_text(const ik::CalibrationResult& r, const std::string& subje
     if (f.fit == "axis")
       t += fmt::format("\nfunctional {} axis from {} ({} frames, in the {} frame posed by {}): direction ({:.3f}, {:.3f}, "
                        "{:.3f}), swept {:.0f} deg; centre moved onto it {} mm, {:.1f} mm from the scaled estimate, circle fit "
-                       "RMS {:.2f} mm\n",
+                       "RMS {:.2f} mm; the joint's DOF axis {} turned {:.1f} deg onto it (the joint's limitOrientation)\n",
                        f.joint, f.trial, f.frames, f.frame_joint, f.frame_method == "cluster" ? "its markers" : "IK",
                        f.axis.x(), f.axis.y(), f.axis.z(), f.swept_rad * 180.0 / std::numbers::pi, vec_mm(f.center),
-                       (f.center - f.scaled_center).norm() * 1e3, f.fit_rms_m * 1e3);
+                       (f.center - f.scaled_center).norm() * 1e3, f.fit_rms_m * 1e3, f.dof_axis,
+                       f.axis_turned_rad * 180.0 / std::numbers::pi);
     else
       t += fmt::format("\nfunctional {} from {} ({} frames, in the {} frame posed by {}): centre {} mm, {:.1f} mm from the "
                        "scaled estimate, fit RMS {:.2f} mm\n",
@@ -180,8 +286,9 @@ void run(const CalibrateArgs& a) {
   auto set = io::load_marker_set(set_path, &warnings);
   if (!set.ok()) throw Failure(set.error().to_string());
   if (!a.quiet) print_warnings(warnings);
-  const mocap::MarkerTrial trial = load_trial(a.trial, fopt, a.quiet);
+  mocap::MarkerTrial trial = load_trial(a.trial, fopt, a.quiet);
   std::vector<std::string> inputs{a.trial, model_path, set_path};
+  const std::vector<Probed> probed = add_probed_landmarks(a.probing, *set, trial, fopt, a.quiet, inputs);
 
   std::vector<mocap::MarkerTrial> ftrials;
   std::vector<ik::FunctionalTrial> functional;
@@ -207,10 +314,10 @@ void run(const CalibrateArgs& a) {
   if (const fs::path dir = fs::path(a.output).parent_path(); !dir.empty()) fs::create_directories(dir, ec);
   if (auto e = io::write_hanim_x3d(a.output, res.subject, {}, inputs)) throw Failure(*e);
   const nlohmann::json settings = {{"static_trial", a.trial}, {"model", model_path}, {"markers", set_path},
-                                   {"functional", a.functional}, {"frames", a.frames.empty() ? ":" : a.frames},
+                                   {"functional", a.functional}, {"probing", a.probing}, {"frames", a.frames.empty() ? ":" : a.frames},
                                    {"scale", opt.scale}, {"place_markers", opt.place_markers}};
-  if (auto e = io::write_file_atomic(json_path, report_json(res, settings).dump(2) + "\n", inputs)) throw Failure(*e);
-  const std::string text = report_text(res, a.output);
+  if (auto e = io::write_file_atomic(json_path, report_json(res, probed, settings).dump(2) + "\n", inputs)) throw Failure(*e);
+  const std::string text = report_text(res, probed, a.output);
   if (auto e = io::write_file_atomic(text_path, text, inputs)) throw Failure(*e);
   if (!a.quiet) std::cout << text << fmt::format("wrote {}, {}, {}\n", a.output, json_path, text_path);
 }
@@ -230,6 +337,10 @@ const bool registered = register_command(Command{
                      "Functional trial TRIAL[:JOINT[:FRAME_JOINT]] (default joint r_shoulder, frame its parent): the "
                      "joint centre by a sphere fit, or for an elbow (TRIAL:r_elbow, a flexion trial) the flexion axis "
                      "by an axis fit and the centre moved onto it; may be repeated");
+      sub.add_option("--probing", a->probing,
+                     "Probing trial TRIAL:LANDMARK[:PROBE]: a pointer (the set's \"probes\") touches LANDMARK, a marker "
+                     "of the set with a \"cluster\"; the tip, expressed in the cluster, becomes a virtual marker of the "
+                     "static trial (scaling, posture); may be repeated");
       sub.add_option("--frames", a->frames, "Static frames start:stop[:step], inclusive (default: all; at most 60 of them, evenly spaced, are used)");
       sub.add_option("--axes", a->axes, "Lab axes as model x,y,z, e.g. x,z,-y (default: the format's)");
       sub.add_flag("--no-scale", a->no_scale, "Keep the model's size; only place markers (and fit joint centres)");

@@ -39,6 +39,10 @@ JointDofSpec default_joint_spec(const model::Skeleton& s, model::JointId joint, 
   spec.joint = j.name;
   spec.sequence = std::string(sequence);
   spec.frame = isb_rest_frame(side_of(j.name));
+  // A model that turns a joint's limitOrientation states its axes (a calibrated hinge axis,
+  // docs/CALIBRATION.md); one that leaves it at the identity gets the ISB frame of its side.
+  if (!j.limit_orientation.isApprox(Eigen::Quaterniond::Identity(), 1e-12))
+    spec.frame = j.limit_orientation.normalized().toRotationMatrix();
   if (j.llimit.size() == 3 && j.ulimit.size() == 3) {
     // H-Anim: llimit/ulimit are rotations about the axes of the frame limitOrientation gives.
     // An axis whose two limits are equal is read as unlimited, as DofModel::uniform reads it.

@@ -62,8 +62,11 @@ DofModel DofModel::build(const model::Skeleton& skeleton, const std::vector<Join
       if (!others_move) continue;
       fallback.joint = joint.name;
       fallback.sequence = std::string(default_sequence);
-      // H-Anim llimit/ulimit (radians about the joint's local axes) when the model gives them.
-      if (joint.llimit.size() == 3 && joint.ulimit.size() == 3 && joint.limit_orientation.isApprox(Eigen::Quaterniond::Identity())) {
+      // The axes are those of the joint's H-Anim limitOrientation (the model axes unless the model
+      // turns them, e.g. a calibrated hinge axis, docs/CALIBRATION.md), and its llimit/ulimit
+      // (radians about those axes) apply when the model gives them.
+      fallback.frame = joint.limit_orientation.normalized().toRotationMatrix();
+      if (joint.llimit.size() == 3 && joint.ulimit.size() == 3) {
         for (int a = 0; a < 3; ++a) {
           const double lo = joint.llimit[static_cast<std::size_t>(a)], hi = joint.ulimit[static_cast<std::size_t>(a)];
           if (lo < hi) fallback.limits[static_cast<std::size_t>(a)] = Range{lo, hi};

@@ -1,8 +1,10 @@
 #include "rameno/ik/calibrate.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -60,11 +62,15 @@ struct NewSite {
 
 struct Geometry {
   std::vector<Eigen::Vector3d> centers, sites, coms;
+  std::vector<Eigen::Quaterniond> axes;  // each joint's limitOrientation: the frame of its DOF axes
   std::vector<double> masses;
   std::vector<NewSite> extra;  // Sites the base lacks, appended after its own
 
   explicit Geometry(const model::Skeleton& s) {
-    for (const auto& j : s.joints()) centers.push_back(j.center);
+    for (const auto& j : s.joints()) {
+      centers.push_back(j.center);
+      axes.push_back(j.limit_orientation);
+    }
     for (const auto& x : s.sites()) sites.push_back(x.position);
     for (const auto& g : s.segments()) {
       coms.push_back(g.center_of_mass);
@@ -104,6 +110,7 @@ model::Skeleton build_skeleton(const model::Skeleton& base, const Geometry& g, c
   for (std::size_t i = 0; i < base.joint_count(); ++i) {
     model::Joint j = base.joints()[i];
     j.center = g.centers[i];
+    j.limit_orientation = g.axes[i];
     j.children.clear();
     if (j.parent) b.add_joint(j, std::string_view(base.joint(*j.parent).name));
     else b.add_joint(j);
@@ -138,29 +145,7 @@ struct Bound {
 };
 
 std::optional<std::size_t> trial_column(const mocap::MarkerSet& set, std::size_t e, const mocap::MarkerTrial& t) {
-  const auto& spec = set.markers[e];
-  auto matches = [&](std::string_view n) {
-    if (n == spec.name) return 0;
-    for (const auto& a : spec.aliases)
-      if (n == a) return 1;
-    if (const std::size_t c = n.rfind(':'); c != std::string_view::npos) {
-      const std::string_view tail = n.substr(c + 1);
-      if (tail == spec.name) return 2;
-      for (const auto& a : spec.aliases)
-        if (tail == a) return 2;
-    }
-    return 3;
-  };
-  std::optional<std::size_t> best;
-  int quality = 3;
-  for (std::size_t i = 0; i < t.marker_count(); ++i) {
-    const int q = matches(t.marker_names[i]);
-    if (q < quality) {
-      quality = q;
-      best = i;
-    }
-  }
-  return best;
+  return set.column_in(e, t.marker_names);
 }
 
 std::optional<model::JointId> segment_joint(const model::Skeleton& s, const std::string& name) {
@@ -859,6 +844,20 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
         fit = SphereFit{afit->point, afit->radii, afit->rms_m, afit->points, 0};
         rep.axis = afit->direction;
         rep.swept_rad = afit->swept_rad;
+        // The hinge's DOF axis nearest to the fitted one is turned onto it (the smallest rotation
+        // of the joint's axes, written as its H-Anim limitOrientation, which rameno's DOF models
+        // take as the joint's axes), so that solve flexes the joint about the subject's axis.
+        const auto ji = static_cast<std::size_t>(joint->value);
+        // The axes the DOF model gives the joint in the base model (for the elbow the ISB frame).
+        const Eigen::Matrix3d frame = build_dofs(base).joint(*joint).frame;
+        const Eigen::Quaterniond base_axes(frame);
+        Eigen::Index k = 0;
+        (frame.transpose() * afit->direction).cwiseAbs().maxCoeff(&k);
+        const Eigen::Vector3d from = frame.col(k);
+        const Eigen::Vector3d to = from.dot(afit->direction) >= 0.0 ? afit->direction : Eigen::Vector3d(-afit->direction);
+        geo.axes[ji] = (Eigen::Quaterniond::FromTwoVectors(from, to) * base_axes).normalized();
+        rep.dof_axis = static_cast<char>('x' + k);
+        rep.axis_turned_rad = std::acos(std::clamp(from.dot(to), -1.0, 1.0));
       } else {
         fit = fit_sphere(groups, &why);
       }
@@ -872,6 +871,16 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
       if ((fit->center - old).norm() < 1e-5 || rep.frame_method == "cluster") break;
     }
     rep.center = fit->center;
+    // Joint centres vary between subjects by a centimetre or two about anatomical estimates (the
+    // simulator's 3 mm SD per axis is the same order); a fit five centimetres away is the sign of a
+    // trial that moved the joint too little, or of markers sliding on the skin.
+    if (const double moved = (fit->center - rep.scaled_center).norm(); moved > 0.05) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%.0f mm from the scaled estimate (fit RMS %.1f mm)", moved * 1e3, fit->rms_m * 1e3);
+      res.warnings.push_back("functional trial " + tr.source_path + ": the fitted " + ft.joint + " centre lies " + buf +
+                             ", beyond anatomical variation; check that the trial moves the joint through a wide range "
+                             "and that its markers are rigid with their segments");
+    }
     rep.points = fit->points;
     rep.fit_rms_m = fit->rms_m;
     for (std::size_t k = 0; k < distal.size(); ++k) rep.radii.emplace_back(fbound[distal[k]].name, fit->radii[k]);

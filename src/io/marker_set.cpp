@@ -239,6 +239,7 @@ class SetReader {
                                           bool required);
   std::optional<ParseError> marker(const json& obj, const std::string& path, MarkerSpec& m);
   std::optional<ParseError> scaling(const json& arr, MarkerSet& set);
+  std::optional<ParseError> probes(const json& arr, MarkerSet& set);
 
   std::string_view text_;
   const std::string& file_;
@@ -276,12 +277,12 @@ std::optional<ParseError> SetReader::marker(const json& obj, const std::string& 
   if (!obj.is_object())
     return error(path, std::string("each entry of \"markers\" must be an object, found ") + type_name(obj));
   for (const auto& [key, value] : obj.items()) {
-    static constexpr std::string_view known[] = {"name",    "site",    "weight",      "short",   "role",
-                                                 "landmark", "aliases", "description", "segment", "place"};
+    static constexpr std::string_view known[] = {"name",        "site",    "weight", "short", "role",   "landmark",
+                                                 "aliases",     "description", "segment", "place", "cluster"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       warn(path + "/" + pointer_escape(key),
            "unknown key \"" + key + "\" in a marker entry is ignored (known: name, site, weight, short, role, "
-           "landmark, aliases, description, segment, place)");
+           "landmark, aliases, description, segment, place, cluster)");
     (void)value;
   }
   if (auto e = string_member(obj, path, "name", m.name, true)) return e;
@@ -336,6 +337,75 @@ std::optional<ParseError> SetReader::marker(const json& obj, const std::string& 
     if (!it->is_boolean())
       return error(path + "/place", std::string("\"place\" must be true or false, found ") + type_name(*it));
     m.place = it->get<bool>();
+  }
+  if (const auto it = obj.find("cluster"); it != obj.end()) {
+    if (!it->is_array() || it->size() < 3)
+      return error(path + "/cluster", std::string("\"cluster\" must be an array of three or more marker names, found ") +
+                                          (it->is_array() ? fmt::format("{} names", it->size()) : type_name(*it)));
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const json& c = (*it)[i];
+      if (!c.is_string() || c.get<std::string>().empty())
+        return error(path + "/cluster/" + std::to_string(i),
+                     std::string("a cluster marker must be a non-empty string, found ") +
+                         (c.is_string() ? "an empty string" : type_name(c)));
+      m.cluster.push_back(c.get<std::string>());
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<ParseError> SetReader::probes(const json& arr, MarkerSet& set) {
+  if (!arr.is_array())
+    return error("/probes", std::string("\"probes\" must be an array of probe definitions, found ") + type_name(arr));
+  auto vec3 = [&](const json& v, const std::string& path, const std::string& what,
+                  Eigen::Vector3d& out) -> std::optional<ParseError> {
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+      return error(path, what + " must be an array of three numbers [x, y, z] in metres, found " + type_name(v));
+    out = Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    if (!out.allFinite()) return error(path, what + " must be finite");
+    return std::nullopt;
+  };
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string path = "/probes/" + std::to_string(i);
+    const json& obj = arr[i];
+    if (!obj.is_object()) return error(path, std::string("each probe must be an object, found ") + type_name(obj));
+    for (const auto& [key, value] : obj.items()) {
+      static constexpr std::string_view known[] = {"name", "description", "tip", "markers"};
+      if (std::find(std::begin(known), std::end(known), key) == std::end(known))
+        warn(path + "/" + pointer_escape(key),
+             "unknown key \"" + key + "\" in a probe is ignored (known: name, description, tip, markers)");
+      (void)value;
+    }
+    mocap::ProbeDefinition p;
+    p.source_path = file_;
+    if (auto e = string_member(obj, path, "name", p.name, true)) return e;
+    if (p.name.empty()) return error(path + "/name", "\"name\" must not be empty");
+    for (const auto& q : set.probes)
+      if (q.name == p.name) return error(path + "/name", "probe \"" + p.name + "\" is defined twice");
+    const auto tip = obj.find("tip");
+    if (tip == obj.end()) return error(path, "missing \"tip\": expected the tip's [x, y, z] in the probe's frame, metres");
+    if (auto e = vec3(*tip, path + "/tip", "\"tip\"", p.tip)) return e;
+    const auto markers = obj.find("markers");
+    if (markers == obj.end() || !markers->is_array() || markers->size() < 3)
+      return error(markers == obj.end() ? path : path + "/markers",
+                   "\"markers\" must be an array of three or more {\"name\": ..., \"position\": [x, y, z]} entries");
+    for (std::size_t k = 0; k < markers->size(); ++k) {
+      const std::string mp = path + "/markers/" + std::to_string(k);
+      const json& m = (*markers)[k];
+      if (!m.is_object()) return error(mp, std::string("each probe marker must be an object, found ") + type_name(m));
+      std::string name;
+      if (auto e = string_member(m, mp, "name", name, true)) return e;
+      if (name.empty()) return error(mp + "/name", "\"name\" must not be empty");
+      for (const auto& n : p.markers)
+        if (n == name) return error(mp + "/name", "probe marker \"" + name + "\" is named twice");
+      const auto pos = m.find("position");
+      if (pos == m.end()) return error(mp, "missing \"position\": expected [x, y, z] in the probe's frame, metres");
+      Eigen::Vector3d v;
+      if (auto e = vec3(*pos, mp + "/position", "\"position\"", v)) return e;
+      p.markers.push_back(name);
+      p.local.push_back(v);
+    }
+    set.probes.push_back(std::move(p));
   }
   return std::nullopt;
 }
@@ -429,10 +499,11 @@ Result<MarkerSet> SetReader::run() {
   MarkerSet set;
   set.source_path = file_;
   for (const auto& [key, value] : root.items()) {
-    static constexpr std::string_view known[] = {"format", "version", "name", "description", "markers", "scaling"};
+    static constexpr std::string_view known[] = {"format",  "version", "name",  "description",
+                                                 "markers", "scaling", "probes"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       warn("/" + pointer_escape(key), "unknown key \"" + key + "\" is ignored (known: format, version, name, "
-                                      "description, markers, scaling)");
+                                      "description, markers, scaling, probes)");
     (void)value;
   }
   std::string format;
@@ -489,6 +560,13 @@ Result<MarkerSet> SetReader::run() {
   }
   if (const auto it = root.find("scaling"); it != root.end())
     if (auto e = scaling(*it, set)) return *e;
+  if (const auto it = root.find("probes"); it != root.end())
+    if (auto e = probes(*it, set)) return *e;
+  for (std::size_t i = 0; i < set.markers.size(); ++i)
+    for (std::size_t k = 0; k < set.markers[i].cluster.size(); ++k)
+      if (!set.find_by_marker(set.markers[i].cluster[k]))
+        return error("/markers/" + std::to_string(i) + "/cluster/" + std::to_string(k),
+                     "\"" + set.markers[i].cluster[k] + "\" is not a marker of this set");
   if (auto why = set.validate()) return error("/markers", *why);
   return set;
 }
@@ -527,6 +605,7 @@ std::string format_marker_set(const MarkerSet& set) {
     if (!m.description.empty()) e["description"] = m.description;
     if (m.segment) e["segment"] = *m.segment;
     if (m.place) e["place"] = *m.place;
+    if (!m.cluster.empty()) e["cluster"] = m.cluster;
     root["markers"].push_back(std::move(e));
   }
   if (!set.scaling.empty()) {
@@ -538,6 +617,18 @@ std::string format_marker_set(const MarkerSet& set) {
       e["pairs"] = nlohmann::ordered_json::array();
       for (const auto& p : r.pairs) e["pairs"].push_back({p.a, p.b});
       root["scaling"].push_back(std::move(e));
+    }
+  }
+  if (!set.probes.empty()) {
+    root["probes"] = nlohmann::ordered_json::array();
+    for (const mocap::ProbeDefinition& p : set.probes) {
+      nlohmann::ordered_json e;
+      e["name"] = p.name;
+      e["tip"] = {p.tip.x(), p.tip.y(), p.tip.z()};
+      e["markers"] = nlohmann::ordered_json::array();
+      for (std::size_t k = 0; k < p.markers.size(); ++k)
+        e["markers"].push_back({{"name", p.markers[k]}, {"position", {p.local[k].x(), p.local[k].y(), p.local[k].z()}}});
+      root["probes"].push_back(std::move(e));
     }
   }
   return root.dump(2) + "\n";

@@ -52,6 +52,30 @@ std::vector<std::size_t> MarkerSet::with_role(MarkerRole role) const {
   return out;
 }
 
+std::optional<std::size_t> MarkerSet::column_in(std::size_t entry, const std::vector<std::string>& names) const {
+  const MarkerSpec& spec = markers.at(entry);
+  auto quality = [&](std::string_view n) {
+    if (n == spec.name) return 0;
+    for (const auto& a : spec.aliases)
+      if (n == a) return 1;
+    if (const std::size_t c = n.rfind(':'); c != std::string_view::npos) {
+      const std::string_view tail = n.substr(c + 1);
+      if (tail == spec.name) return 2;
+      for (const auto& a : spec.aliases)
+        if (tail == a) return 2;
+    }
+    return 3;
+  };
+  std::optional<std::size_t> best;
+  int q = 3;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (const int qi = quality(names[i]); qi < q) {
+      q = qi;
+      best = i;
+    }
+  return best;
+}
+
 std::optional<std::string> MarkerSet::validate() const {
   // Every name a user may type (marker name, alias, short name) must denote one entry only.
   std::unordered_map<std::string, std::size_t> keys;
@@ -81,6 +105,33 @@ std::optional<std::string> MarkerSet::validate() const {
       if (auto e = claim(*m.short_name, i, "short name")) return e;
     }
     if (m.segment && m.segment->empty()) return "marker \"" + m.name + "\" has an empty segment name";
+    if (!m.cluster.empty()) {
+      if (m.cluster.size() < 3)
+        return "marker \"" + m.name + "\": a cluster needs three or more markers, found " + std::to_string(m.cluster.size());
+      for (std::size_t k = 0; k < m.cluster.size(); ++k) {
+        const auto e = find_by_marker(m.cluster[k]);
+        if (!e) return "marker \"" + m.name + "\": cluster marker \"" + m.cluster[k] + "\" is not a marker of the set";
+        if (*e == i) return "marker \"" + m.name + "\" names itself in its cluster";
+        for (std::size_t l = 0; l < k; ++l)
+          if (m.cluster[l] == m.cluster[k])
+            return "marker \"" + m.name + "\": cluster marker \"" + m.cluster[k] + "\" is named twice";
+      }
+    }
+  }
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    const ProbeDefinition& p = probes[i];
+    if (p.name.empty()) return "probe " + std::to_string(i + 1) + " has an empty name";
+    for (std::size_t k = 0; k < i; ++k)
+      if (probes[k].name == p.name) return "probe \"" + p.name + "\" is defined twice";
+    if (p.markers.size() < 3 || p.markers.size() != p.local.size())
+      return "probe \"" + p.name + "\" needs three or more markers with a position each";
+    for (std::size_t k = 0; k < p.markers.size(); ++k) {
+      if (p.markers[k].empty()) return "probe \"" + p.name + "\" has a marker with an empty name";
+      if (!p.local[k].allFinite()) return "probe \"" + p.name + "\": marker \"" + p.markers[k] + "\" has a non-finite position";
+      for (std::size_t l = 0; l < k; ++l)
+        if (p.markers[l] == p.markers[k]) return "probe \"" + p.name + "\" names marker \"" + p.markers[k] + "\" twice";
+    }
+    if (!p.tip.allFinite()) return "probe \"" + p.name + "\" has a non-finite tip";
   }
   for (const ScalingRule& r : scaling) {
     const std::string label = r.name.empty() ? std::string("a scaling rule") : "scaling rule \"" + r.name + "\"";

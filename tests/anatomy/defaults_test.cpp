@@ -102,5 +102,26 @@ TEST(DefaultJoints, HanimLimitsApplyInTheirLimitOrientation) {
   EXPECT_EQ(dx.upper, 0.3);
 }
 
+// A joint no spec names takes the axes of its limitOrientation (identity: the model axes), as a
+// calibrated hinge axis is written (docs/CALIBRATION.md); its llimit/ulimit apply about them.
+TEST(DefaultJoints, UnspecifiedJointsTurnWithTheirLimitOrientation) {
+  model::SkeletonBuilder b;
+  b.add_joint(model::Joint{.name = "HumanoidRoot", .center = {0, 0, 0}});
+  model::Joint j{.name = "r_elbow", .center = {0, 1, 0}};
+  j.limit_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.06, Eigen::Vector3d::UnitY()));
+  j.llimit = {0.0, -0.5, -0.1};
+  j.ulimit = {2.5, 0.5, 0.1};
+  b.add_joint(j, std::string_view("HumanoidRoot"));
+  b.add_joint(model::Joint{.name = "r_wrist", .center = {0, 0.7, 0}}, std::string_view("r_elbow"));
+  const auto s = std::move(b).build();
+  const DofModel dm = DofModel::build(s, {});
+  const Dof& dx = dm.dof(*dm.find(s, "r_elbow", "x"));
+  EXPECT_TRUE(dx.axis.isApprox(Eigen::Vector3d(std::cos(0.06), 0.0, -std::sin(0.06)), 1e-12));
+  EXPECT_EQ(dx.lower, 0.0);
+  EXPECT_EQ(dx.upper, 2.5);
+  const Dof& wx = dm.dof(*dm.find(s, "r_wrist", "x"));  // identity: the model's x axis
+  EXPECT_TRUE(wx.axis.isApprox(Eigen::Vector3d::UnitX(), 1e-15));
+}
+
 }  // namespace
 }  // namespace rameno::anatomy

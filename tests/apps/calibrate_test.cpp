@@ -8,9 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rameno/anatomy/defaults.hpp"
 #include "rameno/ik/calibrate.hpp"
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/marker_set.hpp"
@@ -40,6 +42,10 @@ mocap::MarkerSet bundled_set(const std::string& name) {
 
 double length(const model::Skeleton& s, const char* a, const char* b) {
   return (s.joint(s.joint_id(a)).center - s.joint(s.joint_id(b)).center).norm();
+}
+
+double site_distance(const model::Skeleton& s, const std::string& a, const std::string& b) {
+  return (s.site(s.site_id(a)).position - s.site(s.site_id(b)).position).norm();
 }
 
 struct Subject {
@@ -73,6 +79,13 @@ TEST(Calibrate, StaticTrialRecoversTheSubjectsSegmentLengthsWithin5mm) {
     for (const auto& [a, b] : kStaticLengths)
       EXPECT_NEAR(length(res.subject, a, b), length(subject, a, b), 0.005)
           << a << "-" << b << ", height " << subj.height << ", seed " << subj.seed;
+    // The clavicle as a bone, from its sternal to its acromial end (the ISB SC and AC landmarks):
+    // what the simulator stretches; its rotation centres' extra shifts are no static trial's to see.
+    for (const char* side : {"r_", "l_"}) {
+      const std::string sc = std::string(side) + "sternoclavicular_site", ac = std::string(side) + "acromioclavicular_site";
+      EXPECT_NEAR(site_distance(res.subject, sc, ac), site_distance(subject, sc, ac), 0.005)
+          << side << "clavicle, height " << subj.height << ", seed " << subj.seed;
+    }
     // The default humanoid is 1.72 m: the segments really had to change.
     EXPECT_GT(std::abs(length(base, "r_elbow", "r_wrist") - length(subject, "r_elbow", "r_wrist")), 0.005);
     EXPECT_LT(res.after_rms_m, res.before_rms_m);
@@ -168,6 +181,18 @@ TEST(Calibrate, ElbowFlexionTrialFindsTheFlexionAxisAndTheElbowCentreWithin5mm) 
                                       .normalized();
     EXPECT_LT(std::acos(std::min(1.0, f.axis.dot(truth))) * 180.0 / M_PI, 5.0) << "height " << subj.height;
     EXPECT_NEAR(f.swept_rad * 180.0 / M_PI, 120.0, 5.0);
+    // The subject model carries the fitted axis: the elbow's flexion DOF (ISB z, lateral: the
+    // model's -x for the right arm) turns about it, by the angle between the two.
+    EXPECT_EQ(f.dof_axis, 'z');
+    const anatomy::DofModel cal = ik::default_calibration_dofs(res.subject);
+    const anatomy::Dof& fz = cal.dof(*cal.find(res.subject, "r_elbow", "z"));
+    EXPECT_NEAR(std::abs(fz.axis.dot(f.axis)), 1.0, 1e-9);
+    EXPECT_NEAR(f.axis_turned_rad, std::acos(std::abs(f.axis.x())), 1e-9);
+    EXPECT_LT(fz.axis.x(), 0.0) << "the flexion sign is kept";
+    // The other two axes turned with it: still a right-handed orthonormal frame.
+    const Eigen::Matrix3d& fr = cal.joint(res.subject.joint_id("r_elbow")).frame;
+    EXPECT_TRUE((fr.transpose() * fr).isIdentity(1e-9));
+    EXPECT_NEAR(fr.determinant(), 1.0, 1e-9);
   }
 }
 
@@ -301,6 +326,91 @@ TEST(CalibrateCli, WritesASubjectModelThatSolveReadsAndAReport) {
   EXPECT_NEAR(ej["functional"][0]["swept_deg"].get<double>(), 120.0, 5.0);
   // The epicondyle axis of the default humanoid is the model's -x (right arm, lateral).
   EXPECT_LT(ej["functional"][0]["axis"][0].get<double>(), -0.99);
+  // The subject file carries the turned axes (limitOrientation), and reads back with them.
+  auto el = io::read_hanim((dir.path / "el.x3d").string());
+  ASSERT_TRUE(el.ok()) << el.error().to_string();
+  const Eigen::Matrix3d fr = anatomy::default_joint_spec(*el, el->joint_id("r_elbow")).frame;
+  const Eigen::Vector3d fitted(ej["functional"][0]["axis"][0].get<double>(), ej["functional"][0]["axis"][1].get<double>(),
+                               ej["functional"][0]["axis"][2].get<double>());
+  EXPECT_NEAR(std::abs(fr.col(2).dot(fitted)), 1.0, 1e-6);  // the X3D file's 7 significant digits
+  EXPECT_GT(ej["functional"][0]["dof_axis_turned_deg"].get<double>(), 0.5);
+}
+
+// Real data (Kinetics Toolkit wheelchair racing, Apache-2.0, copied into tests/data): the bundled
+// set has no landmark but the sternum and lateral epicondyles, so the default humanoid cannot
+// place the propulsion at all; calibrated from the static trial and the five probing trials it
+// solves every frame with a median marker error under the 3 cm at which solve warns.
+TEST(CalibrateCli, RealWheelchairDataWithProbedLandmarks) {
+  const fs::path k = fs::path(RAMENO_TEST_DATA_DIR) / "c3d" / "ktk-wheelchair-racing";
+  TempDir dir("calibrate-ktk");
+  std::string probing;
+  for (const auto& [file, landmark] : {std::pair{"acromion_R", "AcromionR"}, {"medial_epicondyle_R", "MedialEpicondyleR"},
+                                       {"olecrane_R", "OlecraneR"}, {"radial_styloid_R", "RadialStyloidR"},
+                                       {"ulnar_styloid_R", "UlnarStyloidR"}})
+    probing += " --probing " + (k / (std::string("kinematics_racing_probing_") + file + ".c3d")).string() + ":" + landmark;
+  const std::string subj = (dir.path / "subject.x3d").string();
+  std::string out;
+  ASSERT_EQ(run("calibrate " + (k / "kinematics_racing_static.c3d").string() + " --markers ktk-wheelchair" + probing +
+                    " -o " + subj,
+                &out),
+            0)
+      << out;
+  std::ifstream rep(dir.path / "subject.calibration.json");
+  const nlohmann::json j = nlohmann::json::parse(rep);
+  ASSERT_EQ(j["probed"].size(), 5u);
+  std::map<std::string, nlohmann::json> probed;
+  for (const auto& p : j["probed"]) {
+    probed[p["landmark"]] = p;
+    // The pointer is rigid (its definition fits to a fraction of a millimetre) and was held still.
+    EXPECT_LT(p["probe_fit_rms_m"].get<double>(), 0.001) << p.dump();
+    EXPECT_LT(p["spread_m"].get<double>(), 0.005) << p.dump();
+    EXPECT_GT(p["frames"].get<int>(), 100) << p.dump();
+  }
+  // Anatomy the probes must reproduce (independent of rameno's model): the forearm, epicondyles
+  // to styloids, is 22-30 cm in adults.
+  bool medial = false;
+  for (const auto& m : j["markers"]) medial = medial || m["marker"] == "MedialEpicondyleR";
+  EXPECT_TRUE(medial) << "the probed landmark takes part in the calibration";
+  double forearm = 0.0;
+  for (const auto& sf : j["scale_factors"])
+    if (sf["rule"] == "r_forearm")
+      for (const auto& pr : sf["pairs"]) forearm = std::max(forearm, pr["measured_m"].get<double>());
+  EXPECT_GT(forearm, 0.22);
+  EXPECT_LT(forearm, 0.30);
+  // The propulsion: the default humanoid places no frame; the calibrated one solves all of them.
+  const std::string prop = (k / "kinematics_racing_propulsion.c3d").string();
+  EXPECT_EQ(run("solve " + prop + " --markers ktk-wheelchair --quiet -o " + (dir.path / "d").string(), &out), 1) << out;
+  ASSERT_EQ(run("solve " + prop + " --model " + subj + " --markers ktk-wheelchair --solver dls -o " +
+                    (dir.path / "c").string(),
+                &out),
+            0)
+      << out;
+  std::ifstream in(dir.path / "c" / "summary.json");
+  const nlohmann::json sj = nlohmann::json::parse(in);
+  EXPECT_EQ(sj["frames"].get<int>(), 700);
+  EXPECT_LT(sj["marker_error_m"]["median"].get<double>(), 0.030);
+  EXPECT_EQ(out.find("rameno calibrate"), std::string::npos) << "solve still suggests calibrating: " << out;
+}
+
+TEST(CalibrateCli, ProbingMistakesAreNamed) {
+  const fs::path k = fs::path(RAMENO_TEST_DATA_DIR) / "c3d" / "ktk-wheelchair-racing";
+  TempDir dir("calibrate-probing");
+  const std::string base = "calibrate " + (k / "kinematics_racing_static.c3d").string() + " --markers ktk-wheelchair -o " +
+                           (dir.path / "s.x3d").string() + " --probing ";
+  const std::string acromion = (k / "kinematics_racing_probing_acromion_R.c3d").string();
+  std::string out;
+  EXPECT_EQ(run(base + acromion, &out), 2) << out;  // no landmark named
+  EXPECT_NE(out.find("expected TRIAL:LANDMARK[:PROBE]"), std::string::npos) << out;
+  EXPECT_EQ(run(base + acromion + ":Sternum", &out), 2) << out;  // a measured marker, not a probed one
+  EXPECT_NE(out.find("marker \"Sternum\""), std::string::npos) << out;
+  EXPECT_NE(out.find("has no \"cluster\""), std::string::npos) << out;
+  EXPECT_EQ(run(base + acromion + ":AcromionR:pen", &out), 2) << out;
+  EXPECT_NE(out.find("no probe \"pen\""), std::string::npos) << out;
+  EXPECT_NE(out.find("it defines ktk-pointer"), std::string::npos) << out;
+  // A trial without the pointer in it.
+  EXPECT_EQ(run(base + (k / "kinematics_racing_propulsion.c3d").string() + ":AcromionR", &out), 1) << out;
+  EXPECT_NE(out.find("shows three markers of the probe ktk-pointer"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir.path / "s.x3d"));
 }
 
 TEST(CalibrateCli, MalformedInputsGiveClearErrors) {

@@ -87,7 +87,7 @@ TEST(BundledMarkerSets, IsbSetMapsLandmarksToTheHumanoidSites) {
 }
 
 TEST(BundledMarkerSets, FormatReadsBackEqual) {
-  for (const char* name : {"thesis.json", "isb.json"}) {
+  for (const char* name : {"thesis.json", "isb.json", "ktk-wheelchair.json"}) {
     auto r = load_marker_set(kSets + name);
     ASSERT_TRUE(r.ok()) << r.error().to_string();
     std::vector<Warning> warnings;
@@ -204,6 +204,21 @@ const BadSet kBadSets[] = {
      "expected \"rameno-markerset\""},
     {"newer_version", "{\n  \"version\": 2,\n  \"markers\": [{\"name\": \"a\"}]\n}\n", 2, 3,
      "version 2 is newer than this rameno reads (1)"},
+    {"cluster_short", "{\"markers\": [\n  {\"name\": \"a\", \"cluster\": [\"b\", \"c\"]}\n]}\n", 2, 17,
+     "three or more marker names, found 2 names"},
+    {"cluster_unknown",
+     "{\"markers\": [\n  {\"name\": \"b\"}, {\"name\": \"c\"},\n  {\"name\": \"a\", \"cluster\": [\"b\", \"c\", \"x\"]}\n]}\n", 3, 39,
+     "\"x\" is not a marker of this set"},
+    {"probe_no_tip", "{\"markers\": [{\"name\": \"a\"}],\n \"probes\": [\n  {\"name\": \"p\", \"markers\": []}\n]}\n", 3, 3,
+     "missing \"tip\""},
+    {"probe_bad_position",
+     "{\"markers\": [{\"name\": \"a\"}],\n \"probes\": [{\"name\": \"p\", \"tip\": [0, 0, 0],\n  \"markers\": [{\"name\": \"P1\", "
+     "\"position\": [0, \"y\", 0]},\n   {\"name\": \"P2\", \"position\": [1, 0, 0]}, {\"name\": \"P3\", \"position\": [0, 1, 0]}]}]}\n",
+     3, 30, "must be an array of three numbers"},
+    {"probe_duplicate_marker",
+     "{\"markers\": [{\"name\": \"a\"}],\n \"probes\": [{\"name\": \"p\", \"tip\": [0, 0, 0],\n  \"markers\": [{\"name\": \"P1\", "
+     "\"position\": [0, 0, 0]},\n   {\"name\": \"P1\", \"position\": [1, 0, 0]}, {\"name\": \"P3\", \"position\": [0, 1, 0]}]}]}\n",
+     4, 5, "probe marker \"P1\" is named twice"},
 };
 
 class BadMarkerSet : public ::testing::TestWithParam<BadSet> {};

@@ -50,9 +50,10 @@ Eigen::Matrix3d isb_rest_frame(Side side);
 /// The ISB joint coordinate system order Z–X–Y in DofModel order (innermost first).
 inline constexpr std::string_view kIsbSequence = "yxz";
 
-/// Spec of one joint: three DOFs in `sequence`; when the model gives H-Anim llimit/ulimit, the
-/// frame is the joint's limitOrientation (the frame H-Anim interprets them in) and the limits are
-/// its box limits per axis, else the ISB frame of its side; the vertebral static stiffness.
+/// Spec of one joint: three DOFs in `sequence`; when the model gives H-Anim llimit/ulimit, or a
+/// limitOrientation other than the identity, the frame is the joint's limitOrientation (the frame
+/// H-Anim interprets limits in; a calibrated hinge axis is written there) and the limits are its
+/// box limits per axis, else the ISB frame of its side; the vertebral static stiffness.
 JointDofSpec default_joint_spec(const model::Skeleton& s, model::JointId joint, std::string_view sequence = kIsbSequence);
 
 /// default_joint_spec for every joint of the skeleton.

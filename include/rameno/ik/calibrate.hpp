@@ -12,7 +12,8 @@
 ///    (a joint-centre end point depends on the posture the scaled model takes).
 /// 3. Sites of technical markers (and any marker whose set entry asks for it) move to the mean of
 ///    where the static trial measured them, expressed in their segment.
-/// 4. Functional trials (for a hinge such as the elbow, fit_axis instead of the sphere): the markers carried by a joint, expressed in the frame of a proximal
+/// 4. Functional trials (for a hinge such as the elbow, fit_axis instead of the sphere, and the
+///    joint's DOF axis nearest to the fitted one turned onto it): the markers carried by a joint, expressed in the frame of a proximal
 ///    segment — posed by its own markers as a rigid cluster when it has three, else by IK from the
 ///    markers outside the joint's subtree — lie on spheres about the joint centre (one radius per
 ///    marker); the centre of the least-squares fit replaces the joint's centre.
@@ -158,6 +159,10 @@ struct FunctionalReport {
   std::string fit = "sphere";       ///< "sphere" or "axis"
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();  ///< axis fits: the unit direction, model space at rest
   double swept_rad = 0.0;           ///< axis fits: the rotation the trial swept about the axis
+  /// Axis fits: the joint's DOF axis turned onto the fitted one (its limitOrientation in the
+  /// subject model; the DOF models take it as the joint's axes), and by how much.
+  char dof_axis = 0;
+  double axis_turned_rad = 0.0;
   std::size_t frames = 0, points = 0;
   double fit_rms_m = 0.0;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();    ///< model space, rest

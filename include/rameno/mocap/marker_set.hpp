@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "rameno/mocap/probe.hpp"
+
 namespace rameno::mocap {
 
 /// What a marker is used for beyond tracking its own Site.
@@ -48,6 +50,10 @@ struct MarkerSpec {
   std::optional<bool> place;
   /// Other names labs use for the same marker ("RAC", "R.AC"); matched when `name` is absent.
   std::vector<std::string> aliases;
+  /// For a probed landmark (a virtual marker, `rameno calibrate --probing`): the three or more
+  /// markers of the set, on the landmark's segment, whose rigid cluster it is expressed in
+  /// (mocap/probe.hpp). Empty: a measured marker.
+  std::vector<std::string> cluster;
   /// Free text: the anatomical landmark.
   std::string description;
 
@@ -81,6 +87,8 @@ struct MarkerSet {
   std::vector<MarkerSpec> markers;
   /// Scaling measurements for subject calibration; empty = the set gives none.
   std::vector<ScalingRule> scaling;
+  /// Pointers used to probe the landmarks that have a `cluster` (docs/MARKERSETS.md, "probes").
+  std::vector<ProbeDefinition> probes;
   /// File the set was read from (for messages); not part of equality.
   std::string source_path;
 
@@ -90,14 +98,24 @@ struct MarkerSet {
   [[nodiscard]] std::optional<std::size_t> find_by_short_name(std::string_view short_name) const;
   /// Entry found by marker name, alias or short name (validate() guarantees these never clash).
   [[nodiscard]] std::optional<std::size_t> find(std::string_view key) const;
+  /// The trial column of entry `entry` among a trial's marker names: its name, else an alias, else
+  /// the part after a "Subject:" prefix matching either; nullopt when none matches.
+  [[nodiscard]] std::optional<std::size_t> column_in(std::size_t entry, const std::vector<std::string>& names) const;
   /// Indices of the entries with `role`.
   [[nodiscard]] std::vector<std::size_t> with_role(MarkerRole role) const;
 
   /// Why the set is inconsistent, or nullopt: every name, site non-empty; weights finite and >= 0;
-  /// marker names, aliases and short names all distinct from each other across the whole set.
+  /// marker names, aliases and short names all distinct from each other across the whole set; a
+  /// cluster names three or more other markers of the set; probes have distinct names, three or
+  /// more distinct markers and finite coordinates.
   [[nodiscard]] std::optional<std::string> validate() const;
 
   bool operator==(const MarkerSet& o) const {
+    if (probes.size() != o.probes.size()) return false;
+    for (std::size_t i = 0; i < probes.size(); ++i)
+      if (probes[i].name != o.probes[i].name || probes[i].markers != o.probes[i].markers ||
+          probes[i].local != o.probes[i].local || probes[i].tip != o.probes[i].tip)
+        return false;
     return name == o.name && description == o.description && markers == o.markers && scaling == o.scaling;
   }
 };
