@@ -102,8 +102,11 @@ std::vector<Probed> add_probed_landmarks(const std::vector<std::string>& specs, 
                                              : "no probe \"" + probe_name + "\" in " + set.source_path + " (it defines " + known + ")"));
     p.probe = probe->name;
     p.cluster = ms.cluster;
+    for (const auto& q : out)
+      if (q.landmark == ms.name) throw UsageError("--probing " + spec + ": " + ms.name + " is probed twice");
     if (stat.find_marker(ms.name))
-      throw UsageError("--probing " + spec + ": the static trial already has a marker \"" + ms.name + "\"");
+      throw UsageError("--probing " + spec + ": the static trial already has a marker \"" + ms.name +
+                       "\"; a probed landmark is reconstructed, not measured");
     const mocap::MarkerTrial probing = load_trial(p.trial, fopt, quiet);
     inputs.push_back(p.trial);
     auto columns = [&](const mocap::MarkerTrial& t, const std::vector<std::string>& names, const char* what) {
@@ -112,7 +115,7 @@ std::vector<Probed> add_probed_landmarks(const std::vector<std::string>& specs, 
         std::optional<std::size_t> c;
         if (const auto e = set.find_by_marker(n)) c = set.column_in(*e, t.marker_names);
         else c = t.find_marker(n);
-        if (!c) throw Failure(t.source_path + ": no marker \"" + n + "\" (" + what + ")");
+        if (!c) throw Failure("--probing " + spec + ": " + t.source_path + " has no marker \"" + n + "\" (" + what + ")");
         cols.push_back(*c);
       }
       return cols;
@@ -123,7 +126,7 @@ std::vector<Probed> add_probed_landmarks(const std::vector<std::string>& specs, 
     if (!shape) throw Failure(stat.source_path + ": " + why);
     const auto fit = mocap::probe_landmark(*probe, probing, columns(probing, probe->markers, "probe marker"),
                                            columns(probing, ms.cluster, "cluster of the probed landmark"), *shape, &why);
-    if (!fit) throw Failure(why);
+    if (!fit) throw Failure("--probing " + spec + ": " + why);
     p.fit = *fit;
     p.static_frames = mocap::add_virtual_marker(stat, ms.name, *shape, fit->in_cluster);
     p.static_total = stat.frame_count();
@@ -143,6 +146,7 @@ nlohmann::json report_json(const ik::CalibrationResult& r, const std::vector<Pro
   j["probed"] = nlohmann::json::array();
   for (const auto& p : probed)
     j["probed"].push_back({{"landmark", p.landmark}, {"trial", p.trial}, {"probe", p.probe}, {"cluster", p.cluster},
+                           {"position_m", vec_json(p.fit.in_cluster)},
                            {"frames", p.fit.frames}, {"spread_m", p.fit.spread_m}, {"probe_fit_rms_m", p.fit.probe_rms_m},
                            {"cluster_fit_rms_m", p.fit.cluster_rms_m}, {"static_frames", p.static_frames}});
   j["static_frames"] = r.static_frames;
@@ -152,7 +156,8 @@ nlohmann::json report_json(const ik::CalibrationResult& r, const std::vector<Pro
                          {"after_all_markers", {{"rms", r.after_all_rms_m}, {"max", r.after_all_max_m}}}};
   j["scale_factors"] = nlohmann::json::array();
   for (const auto& s : r.scales) {
-    nlohmann::json e{{"rule", s.rule}, {"joints", s.joints}, {"joints_scaled", s.covers}, {"factor", s.factor}};
+    nlohmann::json e{{"rule", s.rule}, {"joints", s.joints}, {"joints_scaled", s.covers}, {"measured", !s.pairs.empty()},
+                     {"factor", s.pairs.empty() ? nlohmann::json() : nlohmann::json(s.factor)}};
     e["pairs"] = nlohmann::json::array();
     for (const auto& p : s.pairs)
       e["pairs"].push_back({{"a", p.a}, {"b", p.b}, {"frames", p.frames}, {"model_m", p.model_m},
@@ -197,34 +202,45 @@ nlohmann::json report_json(const ik::CalibrationResult& r, const std::vector<Pro
   return j;
 }
 
-std::string report_text(const ik::CalibrationResult& r, const std::vector<Probed>& probed, const std::string& subject_path) {
+std::string report_text(const ik::CalibrationResult& r, const std::vector<Probed>& probed, const std::string& subject_path,
+                        bool scaled) {
   std::string t = fmt::format("rameno calibrate: {} static frames, {} scaling iteration(s); subject model {}\n\n",
                               r.static_frames, r.scaling_iterations, subject_path);
   if (!probed.empty()) {
-    t += "probed landmarks (virtual markers of the static trial, in their cluster's frame):\n";
-    for (const auto& p : probed)
-      t += fmt::format("  {:<20} from {} ({} frames): tip spread {:.1f} mm, probe fit RMS {:.1f} mm, cluster fit RMS "
-                       "{:.1f} mm; reconstructed in {} of {} static-trial frames\n",
-                       p.landmark, p.trial, p.fit.frames, p.fit.spread_m * 1e3, p.fit.probe_rms_m * 1e3,
-                       p.fit.cluster_rms_m * 1e3, p.static_frames, p.static_total);
+    t += "probed landmarks (virtual markers of the static trial; position: where its cluster's mean static pose puts "
+         "the tip, static-trial coordinates, mm):\n";
+    for (const auto& p : probed) {
+      std::string cluster;
+      for (const auto& c : p.cluster) cluster += (cluster.empty() ? "" : ", ") + c;
+      t += fmt::format("  {:<20} {} in the cluster {}; from {} ({} frames): tip spread {:.1f} mm, probe fit RMS {:.1f} mm, "
+                       "cluster fit RMS {:.1f} mm; reconstructed in {} of {} static-trial frames\n",
+                       p.landmark, vec_mm(p.fit.in_cluster), cluster, p.trial, p.fit.frames, p.fit.spread_m * 1e3,
+                       p.fit.probe_rms_m * 1e3, p.fit.cluster_rms_m * 1e3, p.static_frames, p.static_total);
+    }
     t += "\n";
   }
   t += "scale factors:\n";
+  if (!scaled) t += "  none: --no-scale keeps the model's size\n";
   for (const auto& s : r.scales) {
+    if (!scaled) break;
+    if (s.pairs.empty()) {
+      t += fmt::format("  {:<18} not measured (the static trial lacks its markers; see the warnings)\n", s.rule);
+      continue;
+    }
     t += fmt::format("  {:<18} {:.4f}  ({} joint(s))\n", s.rule, s.factor, s.covers);
     for (const auto& p : s.pairs)
       t += fmt::format("      {} - {}: model {:.1f} mm, measured {:.1f} mm\n", p.a, p.b, p.model_m * 1e3, p.measured_m * 1e3);
   }
-  if (r.scales.empty()) t += "  (none: the marker set has no scaling rules)\n";
+  if (scaled && r.scales.empty()) t += "  (none: the marker set has no scaling rules)\n";
   t += fmt::format("\nmarker error on the static frames (markers the model had Sites for): before RMS {:.1f} mm, max {:.1f} mm; "
                    "after RMS {:.1f} mm, max {:.1f} mm\nevery marker after calibration: RMS {:.1f} mm, max {:.1f} mm\n",
                    r.before_rms_m * 1e3, r.before_max_m * 1e3, r.after_rms_m * 1e3, r.after_max_m * 1e3,
                    r.after_all_rms_m * 1e3, r.after_all_max_m * 1e3);
   t += "  marker                 before rms/max (mm)   after rms/max (mm)\n";
   for (const auto& m : r.residuals)
-    t += fmt::format("  {:<22} {:>19}   {:>8.1f} / {:<6.1f}\n", m.marker,
+    t += fmt::format("  {:<22} {:>19}   {}\n", m.marker,
                      m.before_known ? fmt::format("{:.1f} / {:.1f}", m.before_rms_m * 1e3, m.before_max_m * 1e3) : "(no Site)",
-                     m.after_rms_m * 1e3, m.after_max_m * 1e3);
+                     m.frames == 0 ? std::string("(not seen)") : fmt::format("{:>8.1f} / {:<6.1f}", m.after_rms_m * 1e3, m.after_max_m * 1e3));
   if (!r.sites.empty()) {
     t += "\nSites placed from the static trial (model space at rest, mm):\n";
     for (const auto& s : r.sites)
@@ -262,6 +278,7 @@ std::string report_text(const ik::CalibrationResult& r, const std::vector<Probed
     t += fmt::format("  {:<22} {:>6.1f}  {} -> {}  {}\n", m.joint, m.distance_m() * 1e3, vec_mm(m.before), vec_mm(m.after), m.how);
   }
   if (others > 0) t += fmt::format("  and {} other joint(s) moved by the scaling (listed in the JSON report)\n", others);
+  if (r.joints.empty()) t += "  none\n";
   for (const auto& w : r.warnings) t += "warning: " + w + "\n";
   return t;
 }
@@ -317,7 +334,7 @@ void run(const CalibrateArgs& a) {
                                    {"functional", a.functional}, {"probing", a.probing}, {"frames", a.frames.empty() ? ":" : a.frames},
                                    {"scale", opt.scale}, {"place_markers", opt.place_markers}};
   if (auto e = io::write_file_atomic(json_path, report_json(res, probed, settings).dump(2) + "\n", inputs)) throw Failure(*e);
-  const std::string text = report_text(res, probed, a.output);
+  const std::string text = report_text(res, probed, a.output, opt.scale);
   if (auto e = io::write_file_atomic(text_path, text, inputs)) throw Failure(*e);
   if (!a.quiet) std::cout << text << fmt::format("wrote {}, {}, {}\n", a.output, json_path, text_path);
 }
@@ -341,7 +358,7 @@ const bool registered = register_command(Command{
                      "Probing trial TRIAL:LANDMARK[:PROBE]: a pointer (the set's \"probes\") touches LANDMARK, a marker "
                      "of the set with a \"cluster\"; the tip, expressed in the cluster, becomes a virtual marker of the "
                      "static trial (scaling, posture); may be repeated");
-      sub.add_option("--frames", a->frames, "Static frames start:stop[:step], inclusive (default: all; at most 60 of them, evenly spaced, are used)");
+      sub.add_option("--frames", a->frames, "Static frames start:stop[:step], inclusive, numbered as the file numbers them (TSV/TRC frame column; C3D from its first frame, usually 1); default all; at most 60 of them, evenly spaced, are used");
       sub.add_option("--axes", a->axes, "Lab axes as model x,y,z, e.g. x,z,-y (default: the format's)");
       sub.add_flag("--no-scale", a->no_scale, "Keep the model's size; only place markers (and fit joint centres)");
       sub.add_flag("--no-place", a->no_place, "Keep every Site where the (scaled) model has it");

@@ -46,11 +46,15 @@ int main(int argc, char** argv) {
     return "rameno: " + std::string(e.what()) + "\nRun '" + path + " --help' for the options.\n";
   });
   std::function<void()> action;
+  std::string chosen;  // the subcommand, for the --help hint of a usage error found after parsing
   std::sort(commands().begin(), commands().end(), [](const Command& a, const Command& b) { return a.name < b.name; });
   for (auto& c : commands()) {
     CLI::App* sub = app.add_subcommand(c.name, c.description);
     auto run = c.setup(*sub);
-    sub->callback([&action, run] { action = run; });
+    sub->callback([&action, &chosen, run, name = c.name] {
+      action = run;
+      chosen = name;
+    });
   }
   try {
     app.parse(argc, argv);
@@ -61,7 +65,7 @@ int main(int argc, char** argv) {
   try {
     if (action) action();
   } catch (const UsageError& e) {
-    std::cerr << "rameno: " << e.what() << "\n";
+    std::cerr << "rameno: " << e.what() << "\nRun 'rameno " << chosen << " --help' for the options.\n";
     return 2;
   } catch (const Failure& e) {
     std::cerr << "rameno: " << e.what() << "\n";

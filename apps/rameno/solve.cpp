@@ -109,9 +109,22 @@ void run(const SolveArgs& a) {
   if (specs.empty()) specs = ik::plan_chains(skel, dofs, tracked_bindings, bases);
   if (specs.empty()) throw Failure("no kinematic chain can be formed: no tracked marker is carried by a moving joint");
   if (placement != ik::PlacementMethod::none &&
-      std::none_of(bindings.begin(), bindings.end(), [](const auto& b) { return b.root; }))
+      std::none_of(bindings.begin(), bindings.end(), [](const auto& b) { return b.root; })) {
+    // Root markers the set names but the model has no Site for (technical markers, e.g. on a chair
+    // or a pelvis cluster) are what calibration creates.
+    std::string unsited;
+    for (std::size_t e = 0; e < set->markers.size(); ++e) {
+      const auto& m = set->markers[e];
+      if (m.role == mocap::MarkerRole::root && !skel.find_site(m.site) && set->column_in(e, trial.marker_names))
+        unsited += (unsited.empty() ? "" : ", ") + m.name;
+    }
+    if (!unsited.empty())
+      throw Failure("the root markers " + unsited + " of " + set_path + " have no Site in " + model_path +
+                    " (they are technical markers): place them with rameno calibrate STATIC_TRIAL --model " + model_path +
+                    " --markers " + set_path + " -o SUBJECT.x3d, then solve with --model SUBJECT.x3d");
     throw Failure("the marker set marks no marker of this trial as a root marker; use --placement none, or a set whose "
                   "pelvis or thorax markers have \"role\": \"root\"");
+  }
   // --order: each chain lists its effectors in that order, and is solved sequentially (§7.3.4).
   const auto keys = split_list(a.order);
   order_effectors(specs, keys);

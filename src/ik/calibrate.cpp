@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -199,6 +200,16 @@ std::vector<Bound> bind(const model::Skeleton& base, const mocap::MarkerSet& set
     out.push_back(std::move(b));
   }
   if (!absent.empty()) warnings.push_back("markers of the set not in " + trial.source_path + ": " + absent);
+  // Trial markers no entry names (a pointer's markers excepted): said once, so a misspelt name shows.
+  std::string unknown;
+  for (std::size_t i = 0; i < trial.marker_count(); ++i) {
+    bool used = std::any_of(out.begin(), out.end(), [&](const Bound& b) { return b.column == i; });
+    for (std::size_t e = 0; e < set.markers.size() && !used; ++e) used = set.column_in(e, trial.marker_names) == i;
+    for (const auto& p : set.probes)
+      used = used || std::find(p.markers.begin(), p.markers.end(), trial.marker_names[i]) != p.markers.end();
+    if (!used) unknown += (unknown.empty() ? "" : ", ") + trial.marker_names[i];
+  }
+  if (!unknown.empty()) warnings.push_back("markers of " + trial.source_path + " that the set does not name (not used): " + unknown);
   return out;
 }
 
@@ -482,8 +493,13 @@ std::optional<AxisFit> fit_axis(const std::vector<std::vector<Eigen::Vector3d>>&
     std::snprintf(buf, sizeof buf, "swept %.1f deg (need %.0f), an arc of %.1f mm at radius %.1f mm, circle RMS %.1f mm",
                   math::rad_to_deg(fit.swept_rad), math::rad_to_deg(min_swept_rad), arc * 1e3, r[widest] * 1e3,
                   fit.rms_m * 1e3);
-    return fail(std::string("axis fit: the markers do not circle about an axis (") + buf +
-                "): the trial does not flex the joint through a range of motion");
+    // Say which test failed: too little rotation, or motion that is not about one fixed axis.
+    const bool swept_enough = fit.swept_rad >= min_swept_rad;
+    return fail(std::string("axis fit: the markers do not circle about an axis (") + buf + "): " +
+                (swept_enough ? "the segment turns, but not about one fixed axis relative to the frame segment (the "
+                                "markers leave their circles: a second rotation such as forearm pronation, or markers "
+                                "sliding on the skin)"
+                              : "the trial does not flex the joint through a range of motion"));
   }
   fit.direction = dir;
   const Eigen::Vector3d on_axis = mean + c.x() * u + c.y() * w;
@@ -909,6 +925,21 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.4f", std::stod(base.info().info.at("height")) * factor[static_cast<std::size_t>(rule_of[0])]);
     info.info["height"] = buf;
+  }
+  if (const auto w = base.info().info.find("weight"); w != base.info().info.end()) {
+    // The body's mass follows the segments' (each scaled with the cube of its factor).
+    double before = 0.0, after = 0.0;
+    for (std::size_t i = 0; i < base.segments().size(); ++i) {
+      before += base.segments()[i].mass;
+      after += geo.masses[i];
+    }
+    char* end = nullptr;
+    const double kg = std::strtod(w->second.c_str(), &end);
+    if (end && *end == '\0' && kg > 0.0 && before > 0.0 && std::abs(after - before) > 1e-9 * before) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.1f", kg * after / before);
+      info.info["weight"] = buf;
+    }
   }
   res.subject = build_skeleton(base, geo, info);
 

@@ -711,7 +711,12 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
     if (!match[i] && options.strip_subject_prefix)
       if (const std::size_t colon = name.rfind(':'); colon != std::string::npos && colon + 1 < name.size())
         if (const auto e = set.find_by_marker(std::string_view(name).substr(colon + 1))) match[i] = Match{*e, 2};
-    if (!match[i]) warn(trial.source_path, "trial marker \"" + name + "\" is not in " + set_label + "; it is not tracked");
+    if (!match[i]) {
+      // A pointer's markers (the set's "probes") are known to the set and never tracked.
+      bool probe = false;
+      for (const auto& p : set.probes) probe = probe || std::find(p.markers.begin(), p.markers.end(), name) != p.markers.end();
+      if (!probe) warn(trial.source_path, "trial marker \"" + name + "\" is not in " + set_label + "; it is not tracked");
+    }
   }
   // Each entry takes its best match (first in trial order among equals).
   std::vector<std::optional<std::size_t>> chosen(set.markers.size());
@@ -743,7 +748,7 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
   // Entries the trial lacks (a one-sided trial against a two-sided set is common): one warning.
   std::vector<std::size_t> absent;
   for (std::size_t e = 0; e < set.markers.size(); ++e)
-    if (!chosen[e]) absent.push_back(e);
+    if (!chosen[e] && set.markers[e].cluster.empty()) absent.push_back(e);  // probed landmarks live in static trials
   if (absent.size() == 1) {
     const MarkerSpec& m = set.markers[absent.front()];
     warn(trial.source_path, "entry \"" + m.name + "\" (site \"" + m.site + "\") of " + set_label + " has no marker in the trial");

@@ -73,9 +73,12 @@ std::optional<ProbedLandmark> probe_landmark(const ProbeDefinition& probe, const
                 std::to_string(shape.reference.size()) + " markers");
   std::vector<Eigen::Vector3d> ref, measured, tips;
   double probe2 = 0.0, cluster2 = 0.0;
-  std::size_t probe_n = 0, cluster_n = 0;
+  std::size_t probe_n = 0, cluster_n = 0, probe_frames = 0, cluster_frames = 0;
+  for (std::size_t f = 0; f < probing.frame_count(); ++f)
+    cluster_frames += gather(probing, f, cluster_columns, shape.reference, ref, measured) >= 3 ? 1 : 0;
   for (std::size_t f = 0; f < probing.frame_count(); ++f) {
     if (gather(probing, f, probe_columns, probe.local, ref, measured) < 3) continue;
+    ++probe_frames;
     const auto p = register_rigid(ref, measured);
     if (!p) continue;
     const std::size_t pn = ref.size();
@@ -91,7 +94,9 @@ std::optional<ProbedLandmark> probe_landmark(const ProbeDefinition& probe, const
   }
   if (tips.empty())
     return fail("no frame of " + probing.source_path + " shows three markers of the probe " + probe.name +
-                " and three of the cluster at once");
+                " and three of the cluster at once (" + std::to_string(probe_frames) + " of " +
+                std::to_string(probing.frame_count()) + " frames show the probe, " + std::to_string(cluster_frames) +
+                " the cluster)" + (probe_frames == 0 ? ": the pointer is not in this trial" : ""));
   ProbedLandmark out;
   for (const auto& t : tips) out.in_cluster += t;
   out.in_cluster /= static_cast<double>(tips.size());

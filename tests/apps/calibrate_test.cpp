@@ -380,6 +380,9 @@ TEST(CalibrateCli, RealWheelchairDataWithProbedLandmarks) {
   // The propulsion: the default humanoid places no frame; the calibrated one solves all of them.
   const std::string prop = (k / "kinematics_racing_propulsion.c3d").string();
   EXPECT_EQ(run("solve " + prop + " --markers ktk-wheelchair --quiet -o " + (dir.path / "d").string(), &out), 1) << out;
+  EXPECT_NE(out.find("the root markers WheelchairRearR, WheelchairRearL, WheelchairFront"), std::string::npos) << out;
+  EXPECT_NE(out.find("have no Site"), std::string::npos) << out;
+  EXPECT_NE(out.find("rameno calibrate"), std::string::npos) << out;
   ASSERT_EQ(run("solve " + prop + " --model " + subj + " --markers ktk-wheelchair --solver dls -o " +
                     (dir.path / "c").string(),
                 &out),
@@ -390,6 +393,13 @@ TEST(CalibrateCli, RealWheelchairDataWithProbedLandmarks) {
   EXPECT_EQ(sj["frames"].get<int>(), 700);
   EXPECT_LT(sj["marker_error_m"]["median"].get<double>(), 0.030);
   EXPECT_EQ(out.find("rameno calibrate"), std::string::npos) << "solve still suggests calibrating: " << out;
+  // The elbow does not move as a hinge between these clusters: the axis fit is refused, and says so.
+  EXPECT_EQ(run("calibrate " + (k / "kinematics_racing_static.c3d").string() + " --markers ktk-wheelchair --functional " +
+                    prop + ":r_elbow -o " + (dir.path / "elbow.x3d").string(),
+                &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("not about one fixed axis"), std::string::npos) << out;
 }
 
 TEST(CalibrateCli, ProbingMistakesAreNamed) {
@@ -404,12 +414,16 @@ TEST(CalibrateCli, ProbingMistakesAreNamed) {
   EXPECT_EQ(run(base + acromion + ":Sternum", &out), 2) << out;  // a measured marker, not a probed one
   EXPECT_NE(out.find("marker \"Sternum\""), std::string::npos) << out;
   EXPECT_NE(out.find("has no \"cluster\""), std::string::npos) << out;
+  EXPECT_EQ(run(base + acromion + ":AcromionR --probing " + acromion + ":AcromionR", &out), 2) << out;
+  EXPECT_NE(out.find("AcromionR is probed twice"), std::string::npos) << out;
+  EXPECT_NE(out.find("Run 'rameno calibrate --help'"), std::string::npos) << out;
   EXPECT_EQ(run(base + acromion + ":AcromionR:pen", &out), 2) << out;
   EXPECT_NE(out.find("no probe \"pen\""), std::string::npos) << out;
   EXPECT_NE(out.find("it defines ktk-pointer"), std::string::npos) << out;
   // A trial without the pointer in it.
   EXPECT_EQ(run(base + (k / "kinematics_racing_propulsion.c3d").string() + ":AcromionR", &out), 1) << out;
   EXPECT_NE(out.find("shows three markers of the probe ktk-pointer"), std::string::npos) << out;
+  EXPECT_NE(out.find("the pointer is not in this trial"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir.path / "s.x3d"));
 }
 

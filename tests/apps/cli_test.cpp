@@ -21,28 +21,12 @@ using rameno::clitest::slurp;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using CliRun = rameno::clitest::CliResult;
 
 CliRun run(const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / ("rameno-cli-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string o = (dir / "stdout").string(), e = (dir / "stderr").string();
-  const std::string cmd = std::string(RAMENO_CLI) + " " + args + " >" + o + " 2>" + e;
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
+  return rameno::clitest::cli(dir, args);
 }
 
 const std::string kModel = std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d";
@@ -53,27 +37,14 @@ fs::path synthetic_trial(const fs::path& dir, std::size_t frames = 40) {
   using namespace rameno;
   const model::Skeleton s = io::read_hanim(kModel).value();
   const anatomy::DofModel dm = anatomy::default_dof_model(s);
-  const std::vector<std::string> names = {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1", "r_acromion", "r_deltoid",
-                                          "r_elbow_lat", "r_elbow_med", "r_wrist_rad", "r_wrist_uln", "r_hand"};
-  mocap::MarkerTrial t;
-  t.rate_hz = 200;
-  t.marker_names = names;
-  t.resize(frames, names.size());
-  t.lab_axes = mocap::LabAxes::z_up();
-  model::Pose pose(s);
-  model::KinematicsWorkspace fk(s);
-  for (std::size_t f = 0; f < frames; ++f) {
-    const double u = static_cast<double>(f) / static_cast<double>(frames - 1);
-    std::vector<double> q(dm.size(), 0.0);
-    q[static_cast<std::size_t>(dm.find(s, "r_shoulder", "z")->value)] = -1.5 * std::sin(std::numbers::pi * u);
-    q[static_cast<std::size_t>(dm.find(s, "r_elbow", "x")->value)] = 0.4 * u;
-    q[static_cast<std::size_t>(dm.find(s, "vt6", "x")->value)] = 0.05 * u;
-    dm.to_pose(q, pose);
-    pose.root_translation = Eigen::Vector3d(0.3 * u, 0.0, 0.5 - u);
-    pose.root_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.6 * u, Eigen::Vector3d::UnitY()));
-    model::forward_kinematics(s, pose, fk);
-    for (std::size_t m = 0; m < names.size(); ++m) t.at(f, m) = fk.site_position[static_cast<std::size_t>(s.site_id(names[m]).value)];
-  }
+  const auto t = clitest::fk_trial(s, dm, clitest::kThesisRightArm, frames, 200,
+                                   [&](double u, std::vector<double>& q, Eigen::Vector3d& root, Eigen::Quaterniond& turn) {
+                                     clitest::dof_angle(s, dm, q, "r_shoulder", "z") = -1.5 * std::sin(std::numbers::pi * u);
+                                     clitest::dof_angle(s, dm, q, "r_elbow", "x") = 0.4 * u;
+                                     clitest::dof_angle(s, dm, q, "vt6", "x") = 0.05 * u;
+                                     root = Eigen::Vector3d(0.3 * u, 0.0, 0.5 - u);
+                                     turn = Eigen::AngleAxisd(0.6 * u, Eigen::Vector3d::UnitY());
+                                   });
   const fs::path p = dir / "walk.tsv";
   EXPECT_FALSE(io::write_qualisys_tsv(p.string(), t).has_value());
   return p;

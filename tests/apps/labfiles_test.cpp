@@ -497,25 +497,13 @@ RigidTrial rigid_trial(const fs::path& dir) {
   const anatomy::DofModel dm = anatomy::default_dof_model(s);
   const std::vector<std::string> names = {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1", "r_acromion",
                                           "r_deltoid", "r_elbow_lat", "r_elbow_med", "r_glenohumeral_site"};
-  const std::size_t frames = 80;
-  mocap::MarkerTrial t;
-  t.rate_hz = 100;
-  t.marker_names = names;
-  t.resize(frames, names.size());
-  t.lab_axes = mocap::LabAxes::z_up();
-  model::Pose pose(s);
-  model::KinematicsWorkspace fk(s);
-  for (std::size_t f = 0; f < frames; ++f) {
-    const double u = static_cast<double>(f) / static_cast<double>(frames - 1);
-    std::vector<double> q(dm.size(), 0.0);
-    q[static_cast<std::size_t>(dm.find(s, "r_shoulder", "z")->value)] = -1.4 * std::sin(std::numbers::pi * u);
-    q[static_cast<std::size_t>(dm.find(s, "r_shoulder", "y")->value)] = 0.5 * u;
-    dm.to_pose(q, pose);
-    pose.root_translation = Eigen::Vector3d(0.2 * u, 0.0, 0.4 - u);
-    pose.root_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * u, Eigen::Vector3d::UnitY()));
-    model::forward_kinematics(s, pose, fk);
-    for (std::size_t m = 0; m < names.size(); ++m) t.at(f, m) = fk.site_position[static_cast<std::size_t>(s.site_id(names[m]).value)];
-  }
+  const auto t = clitest::fk_trial(s, dm, names, 80, 100,
+                                   [&](double u, std::vector<double>& q, Eigen::Vector3d& root, Eigen::Quaterniond& turn) {
+                                     clitest::dof_angle(s, dm, q, "r_shoulder", "z") = -1.4 * std::sin(std::numbers::pi * u);
+                                     clitest::dof_angle(s, dm, q, "r_shoulder", "y") = 0.5 * u;
+                                     root = Eigen::Vector3d(0.2 * u, 0.0, 0.4 - u);
+                                     turn = Eigen::AngleAxisd(0.5 * u, Eigen::Vector3d::UnitY());
+                                   });
   RigidTrial r{t, t};
   auto cut = [&](std::size_t m, std::size_t b, std::size_t e) {
     for (std::size_t f = b; f < e; ++f) r.gappy.at(f, m) = mocap::MarkerTrial::gap();

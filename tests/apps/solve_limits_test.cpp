@@ -46,20 +46,10 @@ const model::Skeleton& humanoid() {
 fs::path synthetic_trial(const fs::path& dir, std::size_t frames) {
   const model::Skeleton& s = humanoid();
   const anatomy::DofModel dm = anatomy::build_joint_model(s, anatomy::thesis_shoulder(anatomy::ShoulderModel::none)).dofs;
-  const std::vector<std::string> names = {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1", "r_acromion", "r_deltoid",
-                                          "r_elbow_lat", "r_elbow_med", "r_wrist_rad", "r_wrist_uln", "r_hand"};
-  mocap::MarkerTrial t;
-  t.rate_hz = 100;
-  t.marker_names = names;
-  t.resize(frames, names.size());
-  t.lab_axes = mocap::LabAxes::z_up();
-  model::Pose pose(s);
-  model::KinematicsWorkspace fk(s);
-  for (std::size_t f = 0; f < frames; ++f) {
-    const double u = static_cast<double>(f) / static_cast<double>(frames - 1);
+  const auto t = clitest::fk_trial(s, dm, clitest::kThesisRightArm, frames, 100,
+                                   [&](double u, std::vector<double>& q, Eigen::Vector3d& root, Eigen::Quaterniond&) {
     const double up = std::sin(std::numbers::pi * u), wave = std::sin(2 * std::numbers::pi * u);
-    std::vector<double> q(dm.size(), 0.0);
-    const auto set = [&](const char* j, const char* a, double deg) { q[static_cast<std::size_t>(dm.find(s, j, a)->value)] = rad(deg); };
+    const auto set = [&](const char* j, const char* a, double deg) { clitest::dof_angle(s, dm, q, j, a) = rad(deg); };
     set("r_shoulder", "z", 115 * up);
     set("r_shoulder", "x", 20 + 55 * wave);
     set("r_shoulder", "y", 40 * wave);
@@ -70,11 +60,8 @@ fs::path synthetic_trial(const fs::path& dir, std::size_t frames) {
     set("r_acromioclavicular", "y", 22 * up);
     set("r_acromioclavicular", "x", 8 * wave);
     set("r_elbow", "z", 50 * u);
-    dm.to_pose(q, pose);
-    pose.root_translation = Eigen::Vector3d(0.1 * u, 0.0, 0.2 * u);
-    model::forward_kinematics(s, pose, fk);
-    for (std::size_t m = 0; m < names.size(); ++m) t.at(f, m) = fk.site_position[static_cast<std::size_t>(s.site_id(names[m]).value)];
-  }
+    root = Eigen::Vector3d(0.1 * u, 0.0, 0.2 * u);
+  });
   const fs::path p = dir / "elevation.tsv";
   EXPECT_FALSE(io::write_qualisys_tsv(p.string(), t).has_value());
   return p;

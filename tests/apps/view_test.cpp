@@ -66,26 +66,13 @@ fs::path synthetic_trial(const fs::path& dir, std::size_t frames = 60) {
   using namespace rameno;
   const model::Skeleton s = io::read_hanim(kModel).value();
   const anatomy::DofModel dm = anatomy::default_dof_model(s);
-  const std::vector<std::string> names = {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1", "r_acromion", "r_deltoid",
-                                          "r_elbow_lat", "r_elbow_med", "r_wrist_rad", "r_wrist_uln", "r_hand"};
-  mocap::MarkerTrial t;
-  t.rate_hz = 50;
-  t.marker_names = names;
-  t.resize(frames, names.size());
-  t.lab_axes = mocap::LabAxes::z_up();
-  model::Pose pose(s);
-  model::KinematicsWorkspace fk(s);
-  for (std::size_t f = 0; f < frames; ++f) {
-    const double u = static_cast<double>(f) / static_cast<double>(frames - 1);
-    std::vector<double> q(dm.size(), 0.0);
-    q[static_cast<std::size_t>(dm.find(s, "r_shoulder", "z")->value)] = -1.5 * std::sin(std::numbers::pi * u);
-    q[static_cast<std::size_t>(dm.find(s, "r_elbow", "x")->value)] = 0.4 * u;
-    dm.to_pose(q, pose);
-    pose.root_translation = Eigen::Vector3d(0.3 * u, 0.0, 0.5 - u);
-    pose.root_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.6 * u, Eigen::Vector3d::UnitY()));
-    model::forward_kinematics(s, pose, fk);
-    for (std::size_t m = 0; m < names.size(); ++m) t.at(f, m) = fk.site_position[static_cast<std::size_t>(s.site_id(names[m]).value)];
-  }
+  const auto t = clitest::fk_trial(s, dm, clitest::kThesisRightArm, frames, 50,
+                                   [&](double u, std::vector<double>& q, Eigen::Vector3d& root, Eigen::Quaterniond& turn) {
+                                     clitest::dof_angle(s, dm, q, "r_shoulder", "z") = -1.5 * std::sin(std::numbers::pi * u);
+                                     clitest::dof_angle(s, dm, q, "r_elbow", "x") = 0.4 * u;
+                                     root = Eigen::Vector3d(0.3 * u, 0.0, 0.5 - u);
+                                     turn = Eigen::AngleAxisd(0.6 * u, Eigen::Vector3d::UnitY());
+                                   });
   const fs::path p = dir / "abd.tsv";
   EXPECT_FALSE(io::write_qualisys_tsv(p.string(), t).has_value());
   return p;

@@ -359,6 +359,31 @@ TEST(ResolveMarkerSet, BindsTrialMarkersToSitesAndWarnsAboutTheRest) {
   EXPECT_EQ(b.with_role(MarkerRole::root), std::vector<std::size_t>{3});
 }
 
+// A pointer's markers and probed landmarks (which exist in static trials only) are the set's own:
+// a task trial with the pointer in view and without the landmarks is not warned about them.
+TEST(ResolveMarkerSet, ProbesAndProbedLandmarksAreNotWarnedAbout) {
+  const model::Skeleton sk = arm();
+  MarkerSet set = small_set();
+  mocap::MarkerSpec lm{.name = "r_epicondyle_probed", .site = "r_elbow_lat"};
+  lm.cluster = {"r_deltoid", "r_elbow_med", "r_hand"};
+  set.markers.push_back(lm);
+  mocap::ProbeDefinition probe;
+  probe.name = "pen";
+  probe.markers = {"Pen1", "Pen2", "Pen3"};
+  probe.local = {{0, 0, 0.1}, {0, 0.02, 0.12}, {0.02, 0, 0.14}};
+  set.probes.push_back(probe);
+  ASSERT_FALSE(set.validate().has_value()) << *set.validate();
+  const MarkerTrial trial = trial_with({"r_elbow_med", "Pen1", "r_deltoid", "Pen2", "r_elbow_lat", "Pen3", "r_pelvis", "l_pelvis", "foo"});
+  std::vector<Warning> w;
+  (void)resolve_marker_set(set, sk, trial, &w);
+  for (const auto& x : w) {
+    EXPECT_EQ(x.message.find("Pen"), std::string::npos) << x.to_string();
+    EXPECT_EQ(x.message.find("r_epicondyle_probed"), std::string::npos) << x.to_string();
+  }
+  EXPECT_TRUE(any_warning(w, "trial marker \"foo\" is not in marker set \"small\"", "trial.tsv"));
+  EXPECT_TRUE(any_warning(w, "entry \"r_hand\" (site \"r_hand\") of marker set \"small\" has no marker", "trial.tsv"));
+}
+
 TEST(ResolveMarkerSet, LookupAndOrderByShortOrMarkerName) {
   const MarkerBinding b =
       resolve_marker_set(small_set(), arm(), trial_with({"r_deltoid", "r_elbow_med", "R_LE"}));
