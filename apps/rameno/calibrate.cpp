@@ -23,13 +23,12 @@ struct CalibrateArgs {
   bool no_scale = false, no_place = false, quiet = false;
 };
 
-// TRIAL[:JOINT[:FRAME_JOINT]]: the suffixes are split off from the right only where they look like
-// joint names (no '/', no '.'), so a path may itself contain ':'.
-ik::FunctionalTrial parse_functional(const std::string& spec, std::string& path) {
-  ik::FunctionalTrial f;
+// SPEC = PATH[:NAME[:NAME]]: up to `max` names split off from the right, only where they look like
+// names (no '/', no '.'), so that a path may itself contain ':'.
+std::vector<std::string> split_names(const std::string& spec, int max, std::string& path) {
   std::vector<std::string> names;
   path = spec;
-  for (int k = 0; k < 2; ++k) {
+  for (int k = 0; k < max; ++k) {
     const std::size_t c = path.rfind(':');
     if (c == std::string::npos) break;
     const std::string tail = path.substr(c + 1);
@@ -37,6 +36,13 @@ ik::FunctionalTrial parse_functional(const std::string& spec, std::string& path)
     names.insert(names.begin(), tail);
     path.resize(c);
   }
+  return names;
+}
+
+// TRIAL[:JOINT[:FRAME_JOINT]].
+ik::FunctionalTrial parse_functional(const std::string& spec, std::string& path) {
+  ik::FunctionalTrial f;
+  const std::vector<std::string> names = split_names(spec, 2, path);
   if (path.empty()) throw UsageError("--functional \"" + spec + "\": expected TRIAL[:JOINT[:FRAME_JOINT]]");
   if (!names.empty()) f.joint = names[0];
   if (names.size() > 1) f.frame_joint = names[1];
@@ -52,18 +58,9 @@ struct Probed {
   std::size_t static_total = 0;
 };
 
-// TRIAL:LANDMARK[:PROBE] (split from the right, as --functional).
+// TRIAL:LANDMARK[:PROBE].
 void parse_probing(const std::string& spec, std::string& path, std::string& landmark, std::string& probe) {
-  std::vector<std::string> names;
-  path = spec;
-  for (int k = 0; k < 2; ++k) {
-    const std::size_t c = path.rfind(':');
-    if (c == std::string::npos) break;
-    const std::string tail = path.substr(c + 1);
-    if (tail.empty() || tail.find('/') != std::string::npos || tail.find('.') != std::string::npos) break;
-    names.insert(names.begin(), tail);
-    path.resize(c);
-  }
+  const std::vector<std::string> names = split_names(spec, 2, path);
   if (path.empty() || names.empty())
     throw UsageError("--probing \"" + spec + "\": expected TRIAL:LANDMARK[:PROBE], e.g. probing_acromion.c3d:AcromionR");
   landmark = names[0];
