@@ -12,6 +12,15 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(RAMENO_BUILD_TESTS "Build the GoogleTest suite" ON)
+# Build time (a full build plus the tests must stay well under 15 minutes on two cores): in
+# RelWithDebInfo builds every object gets -g1 — line tables and function names, so backtraces,
+# gdb's `bt` and profilers still show function and file:line — instead of full -g, whose variable
+# locations cost about a quarter of the compile time of the Eigen-heavy files.
+# -DRAMENO_FULL_DEBUG_INFO=ON keeps the full -g (or use a Debug build to step through the code).
+option(RAMENO_FULL_DEBUG_INFO "Full -g in RelWithDebInfo builds (default: -g1, line tables and function names)" OFF)
+if(NOT RAMENO_FULL_DEBUG_INFO)
+  add_compile_options($<$<AND:$<CONFIG:RelWithDebInfo>,$<COMPILE_LANGUAGE:CXX>>:-g1>)
+endif()
 option(RAMENO_BUILD_BENCH "Build the Google Benchmark target" ON)
 option(RAMENO_BUILD_APPS "Build the rameno command-line tool" ON)
 

@@ -4,13 +4,6 @@ include(GoogleTest)
 # One test executable per module: tests/<module>/*_test.cpp -> rameno_<module>_tests.
 set(RAMENO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# Build time (the full build plus tests must stay well under 15 minutes on two cores): in
-# RelWithDebInfo builds the test objects get -g1 (line tables and function names, so backtraces
-# and gdb's `bt` still show function and file:line) instead of full -g; tracking the locations
-# of the locals of the Eigen-heavy test bodies is about a quarter of their compile time. The
-# libraries and the rameno executable keep the build type's full -g;
-# -DRAMENO_TESTS_FULL_DEBUG_INFO=ON gives the tests full -g as well.
-option(RAMENO_TESTS_FULL_DEBUG_INFO "Full -g for the test objects in RelWithDebInfo builds" OFF)
 get_filename_component(RAMENO_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 foreach(module math model anatomy mocap ik eval io apps)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
@@ -30,9 +23,6 @@ foreach(module math model anatomy mocap ik eval io apps)
       RAMENO_CLI="$<$<TARGET_EXISTS:rameno_cli>:$<TARGET_FILE:rameno_cli>>")
     if(TARGET rameno_cli AND module STREQUAL "apps")
       add_dependencies(rameno_${module}_tests rameno_cli)
-    endif()
-    if(NOT RAMENO_TESTS_FULL_DEBUG_INFO)
-      target_compile_options(rameno_${module}_tests PRIVATE $<$<CONFIG:RelWithDebInfo>:-g1>)
     endif()
     gtest_discover_tests(rameno_${module}_tests DISCOVERY_MODE PRE_TEST
                          WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
