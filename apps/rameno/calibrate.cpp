@@ -200,7 +200,7 @@ nlohmann::json report_json(const ik::CalibrationResult& r, const std::vector<Pro
 }
 
 std::string report_text(const ik::CalibrationResult& r, const std::vector<Probed>& probed, const std::string& subject_path,
-                        bool scaled) {
+                        bool scaled, bool with_warnings = true) {
   std::string t = fmt::format("rameno calibrate: {} static frames, {} scaling iteration(s); subject model {}\n\n",
                               r.static_frames, r.scaling_iterations, subject_path);
   if (!probed.empty()) {
@@ -276,7 +276,8 @@ std::string report_text(const ik::CalibrationResult& r, const std::vector<Probed
   }
   if (others > 0) t += fmt::format("  and {} other joint(s) moved by the scaling (listed in the JSON report)\n", others);
   if (r.joints.empty()) t += "  none\n";
-  for (const auto& w : r.warnings) t += "warning: " + w + "\n";
+  if (with_warnings)
+    for (const auto& w : r.warnings) t += "warning: " + w + "\n";
   return t;
 }
 
@@ -322,6 +323,17 @@ void run(const CalibrateArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw Failure(e.what());
   }
+  // A probed landmark far from its Site even after calibration was most likely probed in another
+  // trial than the one named (the pointer touched a different landmark).
+  for (const auto& p : probed)
+    for (const auto& m : res.residuals)
+      if (m.marker == p.landmark && m.frames > 0 && m.after_rms_m > 0.05)
+        res.warnings.push_back(fmt::format("probed landmark {} is {:.0f} mm from its Site {} after calibration: check that {} "
+                                           "probes {}",
+                                           p.landmark, m.after_rms_m * 1e3, m.site, p.trial, p.landmark));
+  if (a.no_scale && a.no_place && functional.empty())
+    res.warnings.push_back("--no-scale --no-place and no functional trial: the subject model is the input model; the "
+                           "report evaluates how it fits the static trial");
   const std::string stem = (fs::path(a.output).parent_path() / fs::path(a.output).stem()).string();
   const std::string json_path = stem + ".calibration.json", text_path = stem + ".calibration.txt";
   std::error_code ec;
@@ -333,7 +345,11 @@ void run(const CalibrateArgs& a) {
   if (auto e = io::write_file_atomic(json_path, report_json(res, probed, settings).dump(2) + "\n", inputs)) throw Failure(*e);
   const std::string text = report_text(res, probed, a.output, opt.scale);
   if (auto e = io::write_file_atomic(text_path, text, inputs)) throw Failure(*e);
-  if (!a.quiet) std::cout << text << fmt::format("wrote {}, {}, {}\n", a.output, json_path, text_path);
+  if (!a.quiet) {
+    std::cout << report_text(res, probed, a.output, opt.scale, /*with_warnings=*/false)
+              << fmt::format("wrote {}, {}, {}\n", a.output, json_path, text_path);
+    for (const auto& w : res.warnings) std::cerr << "rameno: warning: " << w << "\n";
+  }
 }
 
 const bool registered = register_command(Command{

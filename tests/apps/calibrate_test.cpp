@@ -355,6 +355,7 @@ TEST(CalibrateCli, RealWheelchairDataWithProbedLandmarks) {
                 &out),
             0)
       << out;
+  EXPECT_EQ(out.find("mm from its Site"), std::string::npos) << "each trial probes its own landmark: " << out;
   std::ifstream rep(dir.path / "subject.calibration.json");
   const nlohmann::json j = nlohmann::json::parse(rep);
   ASSERT_EQ(j["probed"].size(), 5u);
@@ -425,6 +426,11 @@ TEST(CalibrateCli, ProbingMistakesAreNamed) {
   EXPECT_NE(out.find("shows three markers of the probe ktk-pointer"), std::string::npos) << out;
   EXPECT_NE(out.find("the pointer is not in this trial"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir.path / "s.x3d"));
+  // The acromion's probing trial given for the medial epicondyle: accepted (the pointer and the
+  // cluster are there), but the landmark cannot come near its Site, and the user is told.
+  EXPECT_EQ(run(base + acromion + ":MedialEpicondyleR", &out), 0) << out;
+  EXPECT_NE(out.find("probed landmark MedialEpicondyleR is"), std::string::npos) << out;
+  EXPECT_NE(out.find("probes MedialEpicondyleR"), std::string::npos) << out;
 }
 
 TEST(CalibrateCli, MalformedInputsGiveClearErrors) {
