@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
   app.failure_message([](const CLI::App* failed, const CLI::Error& e) {
     std::string path;
     for (const CLI::App* a = failed; a; a = a->get_parent()) path = a->get_name() + (path.empty() ? "" : " " + path);
+    // A subcommand's missing positional is reported by the top-level app: point at the subcommand's help.
+    if (!failed->get_parent() && !failed->get_subcommands().empty()) path += " " + failed->get_subcommands().front()->get_name();
     return "rameno: " + std::string(e.what()) + "\nRun '" + path + " --help' for the options.\n";
   });
   std::function<void()> action;

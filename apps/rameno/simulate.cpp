@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "rameno/ik/calibrate.hpp"
 #include "common.hpp"
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/shoulder.hpp"
@@ -33,21 +34,8 @@ struct SimulateArgs {
 // the subject has the points they need, the defaults elsewhere. Frames and sequences are the same
 // for every --stiffness model, so the columns read the same whichever the solve uses.
 anatomy::DofModel solve_dof_model(const model::Skeleton& skel) {
-  const anatomy::JointModelSet all = anatomy::thesis_shoulder(anatomy::ShoulderModel::none);
-  anatomy::JointModelSet set = all;
-  set.mirror = false;
-  set.joints.clear();
-  for (const auto& j : all.expanded()) {
-    if (!skel.find_joint(j.joint)) continue;
-    try {
-      (void)anatomy::evaluate_frame(j.frame, skel, j.joint);
-      set.joints.push_back(j);
-    } catch (const std::invalid_argument&) {
-      // As in solve: a joint whose frame points are missing keeps its default frame.
-    }
-  }
   try {
-    return anatomy::build_joint_model(skel, set).dofs;
+    return ik::default_calibration_dofs(skel);
   } catch (const std::invalid_argument& e) {
     throw Failure(e.what());
   }
