@@ -39,12 +39,12 @@ target_compile_options(rameno_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 # rameno_add_module(<name> [DEPS <targets>...]) builds src/<name>/*.cpp into rameno_<name>.
 set(RAMENO_MODULE_TARGETS "")
 function(rameno_add_module name)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
   set(tgt rameno_${name})
   if(srcs)
     add_library(${tgt} STATIC ${srcs})
-    target_link_libraries(${tgt} PUBLIC ${ARG_DEPS} PRIVATE $<BUILD_INTERFACE:rameno_warnings>)
+    target_link_libraries(${tgt} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:rameno_warnings>)
     set_target_properties(${tgt} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_include_directories(${tgt} PUBLIC
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -60,14 +60,21 @@ function(rameno_add_module name)
   set(RAMENO_MODULE_TARGETS ${RAMENO_MODULE_TARGETS} ${tgt} PARENT_SCOPE)
 endfunction()
 
-rameno_add_module(math    DEPS Eigen3::Eigen)
+# The order is the layering (docs/ARCHITECTURE.md): each module sees only those above it.
+rameno_add_module(core)
+rameno_add_module(math    DEPS rameno_core Eigen3::Eigen)
 rameno_add_module(model   DEPS rameno_math)
 rameno_add_module(anatomy DEPS rameno_model)
 # mocap synthesises ground-truth trials from a skeleton and the shoulder rhythm (mocap/simulate.hpp).
-rameno_add_module(mocap   DEPS rameno_math rameno_model rameno_anatomy)
+rameno_add_module(mocap   DEPS rameno_math rameno_model rameno_anatomy PRIVATE_DEPS fmt::fmt)
 rameno_add_module(ik      DEPS rameno_model rameno_anatomy rameno_mocap TBB::tbb)
 rameno_add_module(eval    DEPS rameno_ik)
-rameno_add_module(io      DEPS rameno_model rameno_mocap rameno_anatomy rameno_ik rameno_eval pugixml::pugixml nlohmann_json::nlohmann_json fmt::fmt)
+# io: file formats only. It reads JSON files (marker sets, chain files) privately; no public header sees JSON.
+rameno_add_module(io      DEPS rameno_model rameno_mocap rameno_anatomy PRIVATE_DEPS pugixml::pugixml nlohmann_json::nlohmann_json fmt::fmt)
+# report: summaries, exports, experiment tables and plots; the only module that writes JSON reports.
+rameno_add_module(report  DEPS rameno_io rameno_eval rameno_ik PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
+# pipeline: the jobs from files to files (solve, experiment) that the CLI and other front ends run.
+rameno_add_module(pipeline DEPS rameno_report rameno_io rameno_ik PRIVATE_DEPS fmt::fmt)
 
 add_library(rameno INTERFACE)
 target_link_libraries(rameno INTERFACE ${RAMENO_MODULE_TARGETS})

@@ -189,8 +189,8 @@ void BM_TrialThroughput(benchmark::State& state) {
   trial.resize(s.targets.size(), 3);
   for (std::size_t f = 0; f < s.targets.size(); ++f)
     for (std::size_t m = 0; m < 3; ++m) trial.at(f, m) = s.targets[f][m].position;
-  std::vector<ik::MarkerBinding> b;
-  for (std::size_t m = 0; m < 3; ++m) b.push_back(ik::MarkerBinding{m, s.skel.site_id(trial.marker_names[m]), 1.0, trial.marker_names[m], false});
+  std::vector<mocap::BoundMarker> b;
+  for (std::size_t m = 0; m < 3; ++m) b.push_back(mocap::BoundMarker{m, s.skel.site_id(trial.marker_names[m]), 1.0, trial.marker_names[m], false});
   const ik::Plan plan = ik::make_plan(s.skel, s.dofs, b,
                                       {ik::ChainSpec{"shoulder", {"r_sternoclavicular", "r_acromioclavicular", "r_shoulder"},
                                                      {"r_deltoid", "r_elbow_lat", "r_elbow_med"}}},

@@ -297,7 +297,7 @@ void run(const CalibrateArgs& a) {
   const std::string model_path = resolve_model_path(a.model);
   const std::string set_path = resolve_markerset_path(a.markers);
   const model::Skeleton base = load_model(model_path, a.quiet);
-  std::vector<io::Warning> warnings;
+  std::vector<Warning> warnings;
   auto set = io::load_marker_set(set_path, &warnings);
   if (!set.ok()) throw Failure(set.error().to_string());
   if (!a.quiet) print_warnings(warnings);
@@ -338,13 +338,13 @@ void run(const CalibrateArgs& a) {
   const std::string json_path = stem + ".calibration.json", text_path = stem + ".calibration.txt";
   std::error_code ec;
   if (const fs::path dir = fs::path(a.output).parent_path(); !dir.empty()) fs::create_directories(dir, ec);
-  if (auto e = io::write_hanim_x3d(a.output, res.subject, {}, inputs)) throw Failure(*e);
+  if (auto e = io::write_hanim_x3d(a.output, res.subject, {}, inputs); !e) throw_error(e.error());
   const nlohmann::json settings = {{"static_trial", a.trial}, {"model", model_path}, {"markers", set_path},
                                    {"functional", a.functional}, {"probing", a.probing}, {"frames", a.frames.empty() ? ":" : a.frames},
                                    {"scale", opt.scale}, {"place_markers", opt.place_markers}};
-  if (auto e = io::write_file_atomic(json_path, report_json(res, probed, settings).dump(2) + "\n", inputs)) throw Failure(*e);
+  if (auto e = io::write_file_atomic(json_path, report_json(res, probed, settings).dump(2) + "\n", inputs); !e) throw_error(e.error());
   const std::string text = report_text(res, probed, a.output, opt.scale);
-  if (auto e = io::write_file_atomic(text_path, text, inputs)) throw Failure(*e);
+  if (auto e = io::write_file_atomic(text_path, text, inputs); !e) throw_error(e.error());
   if (!a.quiet) {
     std::cout << report_text(res, probed, a.output, opt.scale, /*with_warnings=*/false)
               << fmt::format("wrote {}, {}, {}\n", a.output, json_path, text_path);

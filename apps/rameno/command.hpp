@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "rameno/core/result.hpp"
+
 namespace rameno::cli {
 
 /// Thrown by a subcommand for an error in a file or in the data: exit code 1, message on stderr.
@@ -19,6 +21,13 @@ struct Failure : std::runtime_error {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// A library error as the CLI reports it: UsageError for an argument the user gave
+/// (ParseError::argument), Failure for a file or the data.
+[[noreturn]] inline void throw_error(const ParseError& e) {
+  if (e.argument) throw UsageError(e.to_string());
+  throw Failure(e.to_string());
+}
 
 struct Command {
   std::string name;

@@ -22,13 +22,13 @@ bool is_model_file(const std::string& path) {
   return head.ok() && io::detect_hanim_syntax(std::string_view(*head).substr(0, 4096)).has_value();
 }
 
-void print_warnings(const std::vector<io::Warning>& warnings, std::size_t limit) {
+void print_warnings(const std::vector<Warning>& warnings, std::size_t limit) {
   for (std::size_t i = 0; i < warnings.size() && i < limit; ++i) std::cerr << warnings[i].to_string() << "\n";
   if (warnings.size() > limit) std::cerr << "(" << warnings.size() - limit << " more warnings)\n";
 }
 
 model::Skeleton load_model(const std::string& path, bool quiet) {
-  std::vector<io::Warning> w;
+  std::vector<Warning> w;
   auto res = io::read_hanim(path, {}, &w);
   if (!res.ok()) throw Failure(res.error().to_string());
   if (!quiet) print_warnings(w);
@@ -36,7 +36,7 @@ model::Skeleton load_model(const std::string& path, bool quiet) {
 }
 
 mocap::MarkerTrial load_trial(const std::string& path, const io::MarkerFileOptions& options, bool quiet) {
-  std::vector<io::Warning> w;
+  std::vector<Warning> w;
   auto res = io::read_marker_file(path, options, &w);
   if (!res.ok()) throw Failure(res.error().to_string());
   if (!quiet) print_warnings(w);

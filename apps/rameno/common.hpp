@@ -34,7 +34,7 @@ std::string resolve_markerset_path(const std::string& name_or_path);
 std::string resolve_model_path(const std::string& name_or_path);
 
 /// Prints warnings to stderr, at most `limit` of them and a count of the rest.
-void print_warnings(const std::vector<io::Warning>& warnings, std::size_t limit = 10);
+void print_warnings(const std::vector<Warning>& warnings, std::size_t limit = 10);
 
 /// A progress bar on stderr when it is a terminal; silent otherwise.
 class ProgressBar {

@@ -111,7 +111,7 @@ void convert_joints(const ConvertArgs& a) {
     if (!m) throw UsageError("unknown built-in model \"" + a.in + "\" (builtin:none, builtin:model1 or builtin:model2)");
     set = anatomy::thesis_shoulder(*m);
   } else {
-    std::vector<io::Warning> w;
+    std::vector<Warning> w;
     auto res = io::read_joint_description(a.in, &w);
     if (!res.ok()) throw Failure(res.error().to_string());
     if (!a.quiet) print_warnings(w);
@@ -134,7 +134,7 @@ void convert_joints(const ConvertArgs& a) {
     }
     inputs.push_back(model_path);
   }
-  if (auto e = io::write_joint_description(a.out, set, syntax, inputs)) throw Failure(*e);
+  if (auto e = io::write_joint_description(a.out, set, syntax, inputs); !e) throw_error(e.error());
   std::cout << fmt::format("wrote {} ({}, {} joint{}{})\n", a.out, syntax == io::JointFileSyntax::xml ? "rameno XML" : "legacy syntax",
                            set.joints.size(), set.joints.size() == 1 ? "" : "s", set.mirror ? ", mirrored to the other side" : "");
 }
@@ -190,12 +190,12 @@ void convert_markers(const ConvertArgs& a) {
     throw UsageError("--tsv-layout must be frame-time or 2005, not \"" + a.tsv_layout + "\"");
 
   mocap::MarkerTrial trial = load_trial(a.in, fopt, a.quiet);
-  const CleaningReport clean = clean_trial(trial, a.clean, {}, a.quiet);
+  const mocap::CleaningReport clean = clean_with_rigid_groups(trial, a.clean, a.quiet);
   if (out_axes) trial.lab_axes = *out_axes;  // the writers map model space back with trial.lab_axes
   const std::string units = target_units(a, trial, *to);
   const std::vector<std::string> inputs{a.in};
 
-  std::optional<std::string> err;
+  Result<void> err;
   std::string detail;
   switch (*to) {
     case io::MarkerFileFormat::qualisys_tsv: {
@@ -233,12 +233,15 @@ void convert_markers(const ConvertArgs& a) {
       break;
     }
   }
-  if (err) throw Failure(err->find(a.out) != std::string::npos ? *err
-                                                                : fmt::format("{}: cannot write {} as {}: {}", a.out, a.in,
-                                                                              format_name(*to), *err));
+  if (!err) {
+    const std::string why = err.error().to_string();
+    throw Failure(why.find(a.out) != std::string::npos
+                      ? why
+                      : fmt::format("{}: cannot write {} as {}: {}", a.out, a.in, format_name(*to), why));
+  }
   std::size_t gap_samples = 0;
   for (std::size_t m = 0; m < trial.marker_count(); ++m) gap_samples += mocap::gap_stats(trial, m).gap_frames;
-  if (!a.quiet) std::cout << format_cleaning_summary(clean);
+  if (!a.quiet) std::cout << mocap::format_cleaning_summary(clean);
   std::cout << fmt::format("wrote {} ({}, {}; {} markers, {} frames from {} at {} Hz, {} gap samples; lab axes {})\n", a.out,
                            format_name(*to), detail, trial.marker_count(), trial.frame_count(),
                            trial.frame_numbers.empty() ? 0 : trial.frame_numbers.front(), trial.rate_hz, gap_samples,

@@ -1,7 +1,6 @@
 #include "export_options.hpp"
 
 #include <algorithm>
-#include <iostream>
 #include <numbers>
 
 #include "command.hpp"
@@ -30,17 +29,17 @@ void add_export_options(CLI::App& sub, ExportArgs& a) {
       ->capture_default_str();
 }
 
-io::ExportOptions export_options(const ExportArgs& a, const std::string& title) {
-  io::ExportOptions o;
+report::ExportOptions export_options(const ExportArgs& a, const std::string& title) {
+  report::ExportOptions o;
   std::string why;
-  auto formats = io::parse_export_formats(a.formats, &why);
+  auto formats = report::parse_export_formats(a.formats, &why);
   if (!formats) throw UsageError("--format: " + why);
   o.formats = *formats;
   if (a.reduce_position_m >= 0.0) o.reduction.position_m = a.reduce_position_m;
   if (a.reduce_rotation_deg >= 0.0) o.reduction.rotation_rad = a.reduce_rotation_deg * std::numbers::pi / 180.0;
   if (a.smooth_hz < 0.0) throw UsageError("--smooth: the cut-off must be a positive frequency in Hz");
   if (a.smooth_hz > 0.0) o.smooth_hz = a.smooth_hz;
-  const auto spheres = io::parse_site_spheres(a.show_sites);
+  const auto spheres = report::parse_site_spheres(a.show_sites);
   if (!spheres) throw UsageError("--show-sites must be none, scapula, markers or all, not \"" + a.show_sites + "\"");
   o.site_spheres = *spheres;
   if (a.x3d_motion == "hanim")
@@ -56,17 +55,6 @@ io::ExportOptions export_options(const ExportArgs& a, const std::string& title) 
   }
   o.title = title;
   return o;
-}
-
-bool wants_csv(const io::ExportOptions& o) {
-  return std::find(o.formats.begin(), o.formats.end(), io::ExportFormat::csv) != o.formats.end();
-}
-
-void write_animation_outputs(const std::string& outdir, const io::SolveRecord& record, const io::ExportOptions& o,
-                   const std::vector<std::string>& inputs) {
-  io::ExportReport report;
-  if (auto e = io::write_exports(outdir, record, o, inputs, &report)) throw Failure(*e);
-  std::cout << report.summary();
 }
 
 }  // namespace rameno::cli

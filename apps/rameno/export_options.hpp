@@ -6,8 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "rameno/io/export.hpp"
-#include "rameno/io/solve_report.hpp"
+#include "rameno/report/export.hpp"
 
 namespace rameno::cli {
 
@@ -24,13 +23,6 @@ struct ExportArgs {
 void add_export_options(CLI::App& sub, ExportArgs& a);
 
 /// The parsed options; throws UsageError for a bad value.
-io::ExportOptions export_options(const ExportArgs& a, const std::string& title);
-
-/// True when the formats include csv (angles.csv, residuals.csv, summary.json).
-bool wants_csv(const io::ExportOptions& o);
-
-/// Writes the chosen formats after the solve and prints what was written; throws Failure.
-void write_animation_outputs(const std::string& outdir, const io::SolveRecord& record, const io::ExportOptions& o,
-                   const std::vector<std::string>& inputs);
+report::ExportOptions export_options(const ExportArgs& a, const std::string& title);
 
 }  // namespace rameno::cli

@@ -30,7 +30,7 @@ struct SimulateArgs {
 };
 
 // The DOF model the truth's angle columns are written in: the one `rameno solve` builds by default
-// (solve.cpp, build_joints with --stiffness none): the thesis's anatomical shoulder frames where
+// (anatomy::default_joint_model_set, --stiffness none): the thesis's anatomical shoulder frames where
 // the subject has the points they need, the defaults elsewhere. Frames and sequences are the same
 // for every --stiffness model, so the columns read the same whichever the solve uses.
 anatomy::DofModel solve_dof_model(const model::Skeleton& skel) {
@@ -111,11 +111,11 @@ void run(const SimulateArgs& a) {
 
   std::error_code ec;
   if (const fs::path dir = fs::path(a.output).parent_path(); !dir.empty()) fs::create_directories(dir, ec);
-  if (auto e = io::write_hanim_x3d(subject_path, subject, {}, inputs)) throw Failure(*e);
-  if (auto e = io::write_truth_csv(truth_path, sim.truth, inputs)) throw Failure(*e);
+  if (auto e = io::write_hanim_x3d(subject_path, subject, {}, inputs); !e) throw_error(e.error());
+  if (auto e = io::write_truth_csv(truth_path, sim.truth, inputs); !e) throw_error(e.error());
   io::TsvWriteOptions topt;
   topt.layout = io::TsvLayout::qtm_2005;
-  if (auto e = io::write_qualisys_tsv(a.output, sim.markers, topt, inputs)) throw Failure(*e);
+  if (auto e = io::write_qualisys_tsv(a.output, sim.markers, topt, inputs); !e) throw_error(e.error());
   if (!a.quiet)
     std::cout << fmt::format("simulated {}: {} frames at {} Hz, {} markers; subject {:.2f} m, seed {}; noise {} mm, "
                              "soft-tissue artefact x{}, {} gap(s), {} rhythm\nwrote {}, {}, {}\n",

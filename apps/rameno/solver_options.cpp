@@ -1,7 +1,6 @@
 #include "solver_options.hpp"
 
 #include "command.hpp"
-#include "rameno/anatomy/isb_frames.hpp"
 #include "rameno/anatomy/rhythm.hpp"
 #include "rameno/math/angle.hpp"
 
@@ -23,8 +22,7 @@ void add_solver_options(CLI::App& sub, SolverArgs& a) {
   sub.add_option("--damping", a.damping, "dls: largest damping near a singularity, metres")->capture_default_str();
 }
 
-void apply_solver_options(const SolverArgs& a, const model::Skeleton& skel, const std::string& model_path,
-                          ik::TrialSolveOptions& opt) {
+void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt) {
   const auto kind = ik::parse_solver_kind(a.solver);
   if (!kind) throw UsageError("--solver must be ccd, dls or jt, not \"" + a.solver + "\"");
   if (!(a.rhythm >= 0.0)) throw UsageError("--rhythm must be a weight >= 0");
@@ -34,32 +32,11 @@ void apply_solver_options(const SolverArgs& a, const model::Skeleton& skel, cons
   if (!model) throw UsageError("--rhythm-model must be combined, de-groot-brand or ludewig, not \"" + a.rhythm_model + "\"");
   if (!(a.max_step_deg > 0.0)) throw UsageError("--max-step must be a positive angle in degrees");
   if (!(a.damping >= 0.0)) throw UsageError("--damping must be >= 0 (metres)");
-  if (a.rhythm > 0.0) {
-    std::string why;
-    if (!anatomy::isb_shoulder_frames(skel, &why))
-      throw Failure(model_path + ": --rhythm needs the ISB shoulder landmarks of the model: " + why);
-  }
   opt.solver = *kind;
   opt.dls.rhythm_weight = a.rhythm;
   opt.dls.max_step_rad = math::deg_to_rad(a.max_step_deg);
   opt.dls.damping_max = a.damping;
   opt.rhythm_model = *model;
-}
-
-void add_solver_settings(const SolverArgs& a, const ik::TrialSolveOptions& opt, nlohmann::json& settings) {
-  settings["solver"] = std::string(ik::solver_kind_name(opt.solver));
-  settings["rhythm_weight"] = a.rhythm;
-  settings["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));
-  if (opt.solver != ik::SolverKind::ccd) {
-    const ik::DlsOptions d = ik::effective_dls_options(opt);
-    settings["dls"] = {{"method", d.transpose ? "transpose" : "damped-least-squares"},
-                       {"max_step_deg", math::rad_to_deg(d.max_step_rad)},
-                       {"max_error_m", d.max_error_m},
-                       {"damping_max_m", d.damping_max},
-                       {"damping_threshold_m", d.damping_threshold},
-                       {"min_error_change_m", d.min_error_change_m},
-                       {"secondary_iterations", d.secondary_iterations}};
-  }
 }
 
 }  // namespace rameno::cli

@@ -3,11 +3,9 @@
 // ccd|dls|jt, --rhythm W, --rhythm-model, and the DLS step settings (docs/SOLVERS.md). Kept apart
 // from solve.cpp so that every solving subcommand parses and records them the same way.
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "rameno/ik/trial_solver.hpp"
-#include "rameno/model/skeleton.hpp"
 
 namespace rameno::cli {
 
@@ -21,12 +19,8 @@ struct SolverArgs {
 
 void add_solver_options(CLI::App& sub, SolverArgs& a);
 
-/// Sets opt.solver, opt.dls and opt.rhythm_model. Throws UsageError for a bad value, Failure when
-/// --rhythm is asked of a model without the ISB shoulder landmarks (`model_path` names it).
-void apply_solver_options(const SolverArgs& a, const model::Skeleton& skel, const std::string& model_path,
-                          ik::TrialSolveOptions& opt);
-
-/// The settings block entries: solver, rhythm weight and model, and the DLS settings used.
-void add_solver_settings(const SolverArgs& a, const ik::TrialSolveOptions& opt, nlohmann::json& settings);
+/// Sets opt.solver, opt.dls and opt.rhythm_model. Throws UsageError for a bad value. (Whether the
+/// model has the ISB landmarks --rhythm needs is the solve pipeline's check.)
+void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt);
 
 }  // namespace rameno::cli

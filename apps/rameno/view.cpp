@@ -155,7 +155,7 @@ void run(const ViewArgs& a) {
   const std::string motion = (fs::path(a.outdir) / "motion.json").string();
   const std::string page = make_page(a.outdir, motion);
   const std::string out = (fs::path(a.outdir) / "view.html").string();
-  if (auto e = io::write_file_atomic(out, page, {motion})) throw Failure(*e);
+  if (auto e = io::write_file_atomic(out, page, {motion}); !e) throw_error(e.error());
   std::cout << fmt::format("wrote {} ({:.0f} KiB): open it in a web browser; it works offline\n", out,
                            static_cast<double>(page.size()) / 1024.0);
   std::cout.flush();

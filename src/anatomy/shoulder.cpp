@@ -1,6 +1,7 @@
 #include "rameno/anatomy/shoulder.hpp"
 
 #include <numbers>
+#include <stdexcept>
 
 namespace rameno::anatomy {
 
@@ -182,6 +183,23 @@ JointModelSet thesis_shoulder(ShoulderModel m) {
       break;
   }
   set.joints = {std::move(sc), std::move(ac), std::move(gh)};
+  return set;
+}
+
+JointModelSet default_joint_model_set(const model::Skeleton& skeleton, std::vector<Warning>* warnings) {
+  const JointModelSet all = thesis_shoulder(ShoulderModel::none);
+  JointModelSet set = all;
+  set.mirror = false;
+  set.joints.clear();
+  for (const auto& j : all.expanded()) {
+    if (!skeleton.find_joint(j.joint)) continue;
+    try {
+      (void)evaluate_frame(j.frame, skeleton, j.joint);
+      set.joints.push_back(j);
+    } catch (const std::invalid_argument& e) {
+      if (warnings) warnings->push_back(warning(std::string(e.what()) + "; " + j.joint + " keeps its default frame"));
+    }
+  }
   return set;
 }
 

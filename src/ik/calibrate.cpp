@@ -224,14 +224,14 @@ struct Solver {
   Solver(const model::Skeleton& sk, anatomy::DofModel dm, const std::vector<Bound>& bound, const mocap::MarkerTrial& trial,
          bool all_markers, std::vector<std::string>* warnings, const std::vector<bool>* exclude = nullptr)
       : s(sk), dofs(std::move(dm)) {
-    std::vector<MarkerBinding> bindings;
+    std::vector<BoundMarker> bindings;
     std::size_t roots = 0;
     for (std::size_t i = 0; i < bound.size(); ++i) {
       const auto site = s.find_site(bound[i].site);
       if (!site || bound[i].weight <= 0.0) continue;
       if (!all_markers && !bound[i].in_base) continue;
       if (exclude && (*exclude)[i]) continue;
-      MarkerBinding b;
+      BoundMarker b;
       b.marker = bound[i].column;
       b.site = *site;
       b.weight = bound[i].weight;
@@ -509,20 +509,7 @@ std::optional<AxisFit> fit_axis(const std::vector<std::vector<Eigen::Vector3d>>&
 }
 
 anatomy::DofModel default_calibration_dofs(const model::Skeleton& skel) {
-  const anatomy::JointModelSet all = anatomy::thesis_shoulder(anatomy::ShoulderModel::none);
-  anatomy::JointModelSet set = all;
-  set.mirror = false;
-  set.joints.clear();
-  for (const auto& j : all.expanded()) {
-    if (!skel.find_joint(j.joint)) continue;
-    try {
-      (void)anatomy::evaluate_frame(j.frame, skel, j.joint);
-      set.joints.push_back(j);
-    } catch (const std::invalid_argument&) {
-      // a joint whose frame points the model lacks keeps its default frame (as rameno solve)
-    }
-  }
-  return anatomy::build_joint_model(skel, set).dofs;
+  return anatomy::build_joint_model(skel, anatomy::default_joint_model_set(skel)).dofs;
 }
 
 CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,

@@ -6,7 +6,7 @@
 namespace rameno::ik {
 
 std::vector<ChainSpec> plan_chains(const model::Skeleton& s, const anatomy::DofModel& dm,
-                                   const std::vector<MarkerBinding>& markers,
+                                   const std::vector<BoundMarker>& markers,
                                    const std::vector<model::JointId>& primary_bases) {
   // "In DATA" (§7.3.5): the joint carries a Site that a measured marker drives.
   std::vector<std::vector<std::size_t>> carried(s.joint_count());
@@ -49,7 +49,7 @@ std::vector<ChainSpec> plan_chains(const model::Skeleton& s, const anatomy::DofM
   return out;
 }
 
-Plan make_plan(const model::Skeleton& s, const anatomy::DofModel& dm, std::vector<MarkerBinding> markers,
+Plan make_plan(const model::Skeleton& s, const anatomy::DofModel& dm, std::vector<BoundMarker> markers,
                const std::vector<ChainSpec>& chains, PlacementMethod placement,
                const std::vector<std::string>& marker_names) {
   Plan p;

@@ -122,7 +122,7 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
     r.placed = true;
   } else if (plan.placement.method == PlacementMethod::rigid) {
     for (std::size_t i = 0; i < pb.size(); ++i) {
-      const MarkerBinding& m = plan.markers[pb[i]];
+      const BoundMarker& m = plan.markers[pb[i]];
       ws.model_points[i] = s.site(m.site).position;
       ws.measured_points[i] = trial.at(f, m.marker);
       ws.weights[i] = m.weight;
@@ -138,7 +138,7 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
     const Eigen::Vector3d* pts[3] = {nullptr, nullptr, nullptr};
     const Eigen::Vector3d* mdl[3] = {nullptr, nullptr, nullptr};
     for (auto b : pb) {
-      const MarkerBinding& m = plan.markers[b];
+      const BoundMarker& m = plan.markers[b];
       const std::string& n = s.site(m.site).name;
       const int k = n == "r_pelvis" ? 0 : n == "l_pelvis" ? 1 : n == "sacrum_cra" ? 2 : -1;
       if (k >= 0) {
@@ -266,5 +266,39 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
   sol.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sol;
 }
+
+TrialSolution solve_trial(const SolveProblem& p, const TrialSolveOptions& options, const Progress& progress) {
+  return solve_trial(p.skeleton, p.dofs(), p.plan, p.trial, options, progress);
+}
+
+namespace {
+constexpr std::pair<MultiEffector, std::string_view> kEffectorNames[] = {{MultiEffector::averaging, "averaging"},
+                                                                         {MultiEffector::sequential, "sequential"},
+                                                                         {MultiEffector::state_averaging, "state"},
+                                                                         {MultiEffector::least_squares, "least-squares"}};
+constexpr std::pair<StartPose, std::string_view> kStartNames[] = {{StartPose::rest, "rest"}, {StartPose::previous, "previous"}};
+constexpr std::pair<PlacementMethod, std::string_view> kPlacementNames[] = {
+    {PlacementMethod::rigid, "rigid"}, {PlacementMethod::thesis_pelvis, "thesis"}, {PlacementMethod::none, "none"}};
+
+template <class E, std::size_t N>
+std::string_view name_of(const std::pair<E, std::string_view> (&table)[N], E e) {
+  for (const auto& [v, n] : table)
+    if (v == e) return n;
+  return "?";
+}
+template <class E, std::size_t N>
+std::optional<E> parse_name(const std::pair<E, std::string_view> (&table)[N], std::string_view name) {
+  for (const auto& [v, n] : table)
+    if (n == name) return v;
+  return std::nullopt;
+}
+}  // namespace
+
+std::string_view multi_effector_name(MultiEffector m) { return name_of(kEffectorNames, m); }
+std::optional<MultiEffector> parse_multi_effector(std::string_view name) { return parse_name(kEffectorNames, name); }
+std::string_view start_pose_name(StartPose s) { return name_of(kStartNames, s); }
+std::optional<StartPose> parse_start_pose(std::string_view name) { return parse_name(kStartNames, name); }
+std::string_view placement_method_name(PlacementMethod p) { return name_of(kPlacementNames, p); }
+std::optional<PlacementMethod> parse_placement_method(std::string_view name) { return parse_name(kPlacementNames, name); }
 
 }  // namespace rameno::ik

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "rameno/io/animation.hpp"
+#include "rameno/model/animation.hpp"
 #include "rameno/math/rotation.hpp"
 #include "text_scan.hpp"
 
@@ -407,7 +407,7 @@ Bvh bvh_from_motion(const model::Skeleton& s, const model::Motion& m, const BvhW
     b.joints.push_back(std::move(bj));
   }
   std::vector<std::vector<Eigen::Vector3d>> euler(nj);
-  for (std::size_t j = 0; j < nj; ++j) euler[j] = continuous_euler(curves[j], order[j]);
+  for (std::size_t j = 0; j < nj; ++j) euler[j] = model::continuous_euler(curves[j], order[j]);
   const std::size_t nc = b.channel_count();
   b.values.resize(nf * nc);
   const Eigen::Vector3d c0 = s.joint(s.root()).center;

@@ -881,10 +881,9 @@ std::optional<std::string> encode_c3d(const mocap::MarkerTrial& trial, const C3d
   return std::nullopt;
 }
 
-std::optional<std::string> write_c3d(const std::string& path, const mocap::MarkerTrial& trial,
-                                     const C3dWriteOptions& options, const std::vector<std::string>& inputs) {
+Result<void> write_c3d(const std::string& path, const mocap::MarkerTrial& trial, const C3dWriteOptions& options, const std::vector<std::string>& inputs) {
   std::string bytes;
-  if (auto err = encode_c3d(trial, options, bytes)) return err;
+  if (auto err = encode_c3d(trial, options, bytes)) return ParseError{{}, 0, 0, {}, *err};
   std::vector<std::string> protect = inputs;
   if (!trial.source_path.empty()) protect.push_back(trial.source_path);
   return write_file_atomic(path, bytes, protect);

@@ -46,7 +46,7 @@ Result<ChainFile> parse_chain_file(std::string_view text, const std::string& fil
         const auto& c = value[i];
         const std::string where = "chain " + std::to_string(i + 1);
         if (!c.is_object()) return err(file, where + ": expected an object with \"joints\" and \"effectors\"");
-        ik::ChainSpec spec;
+        model::ChainSpec spec;
         spec.name = c.value("name", std::string("chain") + std::to_string(i + 1));
         if (!c.contains("joints") || !string_list(c["joints"], spec.joints) || spec.joints.empty())
           return err(file, where + ": \"joints\" must be a non-empty list of joint names");

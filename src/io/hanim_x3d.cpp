@@ -468,9 +468,10 @@ std::string format_hanim_x3d(const model::Skeleton& s, const HanimWriteOptions& 
   return out;
 }
 
-std::optional<std::string> write_hanim_x3d(const std::string& path, const model::Skeleton& skeleton,
+Result<void> write_hanim_x3d(const std::string& path, const model::Skeleton& skeleton,
                                            const HanimWriteOptions& options, const std::vector<std::string>& inputs) {
-  if (const auto reason = hanim_unwritable_reason(skeleton)) return "cannot write " + path + " as X3D: " + *reason;
+  if (const auto reason = hanim_unwritable_reason(skeleton))
+    return ParseError{{}, 0, 0, {}, "cannot write " + path + " as X3D: " + *reason};
   return write_file_atomic(path, format_hanim_x3d(skeleton, options), inputs);
 }
 

@@ -1083,13 +1083,13 @@ std::string format_joint_description_legacy(const JointModelSet& set) {
   return o;
 }
 
-std::optional<std::string> write_joint_description(const std::string& path, const JointModelSet& set, JointFileSyntax syntax,
+Result<void> write_joint_description(const std::string& path, const JointModelSet& set, JointFileSyntax syntax,
                                                    const std::vector<std::string>& inputs) {
   std::string text;
   if (syntax == JointFileSyntax::xml) {
     text = format_joint_description_xml(set);
   } else {
-    if (auto why = legacy_unwritable_reason(set)) return *why;
+    if (auto why = legacy_unwritable_reason(set)) return ParseError{path, 0, 0, {}, "cannot write: " + *why};
     text = format_joint_description_legacy(set);
   }
   return write_file_atomic(path, text, inputs);

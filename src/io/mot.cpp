@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "rameno/io/animation.hpp"
+#include "rameno/model/animation.hpp"
 
 namespace rameno::io {
 
@@ -23,7 +23,7 @@ std::string format_mot(const model::Skeleton& s, const anatomy::DofModel& dofs, 
   const Eigen::Vector3d c = s.joint(root).center;
   std::vector<Eigen::Quaterniond> orientation(nf);
   for (std::size_t f = 0; f < nf; ++f) orientation[f] = (m.root_rotation[f] * m.rotation(f, root)).normalized();
-  const auto euler = continuous_euler(orientation, math::kZXY);
+  const auto euler = model::continuous_euler(orientation, math::kZXY);
 
   std::string out;
   out.reserve(256 + nf * (columns.size() + 7) * 16);

@@ -16,6 +16,11 @@
 
 namespace rameno::io {
 
+using model::continuous_euler;
+using model::KeyReduction;
+using model::Keyframes;
+using model::make_keyframes;
+
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;

@@ -561,9 +561,9 @@ std::string format_qualisys_tsv(const MarkerTrial& t, const TsvWriteOptions& o) 
   return fmt::to_string(out);
 }
 
-std::optional<std::string> write_qualisys_tsv(const std::string& path, const MarkerTrial& trial,
+Result<void> write_qualisys_tsv(const std::string& path, const MarkerTrial& trial,
                                               const TsvWriteOptions& options, const std::vector<std::string>& inputs) {
-  if (auto why = tsv_unwritable_reason(trial, options)) return "cannot write " + path + ": " + *why;
+  if (auto why = tsv_unwritable_reason(trial, options)) return ParseError{{}, 0, 0, {}, "cannot write " + path + ": " + *why};
   return write_file_atomic(path, format_qualisys_tsv(trial, options), inputs);
 }
 

@@ -8,24 +8,6 @@
 
 namespace rameno::io {
 
-std::string ParseError::to_string() const {
-  std::string s = file.empty() ? std::string("<input>") : file;
-  if (byte_offset) {
-    s += ": byte " + std::to_string(*byte_offset);
-  } else if (line > 0) {
-    s += ":" + std::to_string(line);
-    if (column > 0) s += ":" + std::to_string(column);
-  }
-  s += ": " + message;
-  return s;
-}
-
-std::string Warning::to_string() const {
-  std::string s = file.empty() ? std::string("<input>") : file;
-  if (line > 0) s += ":" + std::to_string(line);
-  return s + ": warning: " + message;
-}
-
 Result<std::string> read_file_bytes(const std::string& path, std::uint64_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -47,13 +29,13 @@ Result<std::string> read_file_bytes(const std::string& path, std::uint64_t max_b
   return data;
 }
 
-std::optional<std::string> write_file_atomic(const std::string& path, const std::string& contents,
+Result<void> write_file_atomic(const std::string& path, const std::string& contents,
                                              const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
   std::error_code ec;
   for (const auto& in : inputs) {
     if (fs::exists(in, ec) && fs::exists(path, ec) && fs::equivalent(in, path, ec))
-      return "refusing to overwrite the input file " + in;
+      return ParseError{{}, 0, 0, {}, "refusing to overwrite the input file " + in};
   }
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -61,21 +43,21 @@ std::optional<std::string> write_file_atomic(const std::string& path, const std:
   const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return "cannot create " + tmp.string() + " (does the folder exist and is it writable?)";
+    if (!out) return ParseError{{}, 0, 0, {}, "cannot create " + tmp.string() + " (does the folder exist and is it writable?)"};
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
     if (!out) {
       fs::remove(tmp, ec);
-      return "cannot write " + tmp.string() + " (disk full?)";
+      return ParseError{{}, 0, 0, {}, "cannot write " + tmp.string() + " (disk full?)"};
     }
   }
   fs::rename(tmp, target, ec);
   if (ec) {
     std::error_code ec2;
     fs::remove(tmp, ec2);
-    return "cannot rename " + tmp.string() + " to " + path + ": " + ec.message();
+    return ParseError{{}, 0, 0, {}, "cannot rename " + tmp.string() + " to " + path + ": " + ec.message()};
   }
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace rameno::io

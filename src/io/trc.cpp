@@ -394,11 +394,11 @@ std::string format_trc(const MarkerTrial& t, const TrcWriteOptions& o) {
   return fmt::to_string(out);
 }
 
-std::optional<std::string> write_trc(const std::string& path, const MarkerTrial& trial, const TrcWriteOptions& options,
+Result<void> write_trc(const std::string& path, const MarkerTrial& trial, const TrcWriteOptions& options,
                                      const std::vector<std::string>& inputs) {
   TrcWriteOptions o = options;
   if (o.file_name.empty()) o.file_name = std::filesystem::path(path).filename().string();
-  if (auto why = trc_unwritable_reason(trial, o)) return "cannot write " + path + ": " + *why;
+  if (auto why = trc_unwritable_reason(trial, o)) return ParseError{{}, 0, 0, {}, "cannot write " + path + ": " + *why};
   return write_file_atomic(path, format_trc(trial, o), inputs);
 }
 

@@ -141,13 +141,13 @@ std::string format_truth_csv(const mocap::GroundTruth& t) {
   return fmt::to_string(out);
 }
 
-std::optional<std::string> write_truth_csv(const std::string& path, const mocap::GroundTruth& truth,
+Result<void> write_truth_csv(const std::string& path, const mocap::GroundTruth& truth,
                                            const std::vector<std::string>& inputs) {
   std::string text;
   try {
     text = format_truth_csv(truth);
   } catch (const std::invalid_argument& e) {
-    return std::string(e.what()) + " (" + path + ")";
+    return ParseError{{}, 0, 0, {}, std::string(e.what()) + " (" + path + ")"};
   }
   return write_file_atomic(path, text, inputs);
 }
@@ -264,40 +264,6 @@ Result<mocap::GroundTruth> read_truth_csv(const std::string& path) {
   auto bytes = read_file_bytes(path);
   if (!bytes.ok()) return bytes.error();
   return parse_truth_csv(*bytes, path);
-}
-
-nlohmann::json truth_errors_json(const eval::TruthErrors& e, const std::string& truth_file) {
-  nlohmann::json j;
-  auto deg = [](const std::optional<eval::ErrorStats>& s, bool max) -> nlohmann::json {
-    if (!s) return nullptr;
-    return rad_to_deg(max ? s->max : s->rms);
-  };
-  auto mm = [](const std::optional<eval::ErrorStats>& s, bool max) -> nlohmann::json {
-    if (!s) return nullptr;
-    return 1000.0 * (max ? s->max : s->rms);
-  };
-  j["file"] = truth_file;
-  j["frames"] = e.frames;
-  j["humerothoracic_rms_deg"] = deg(e.humerothoracic, false);
-  j["humerothoracic_max_deg"] = deg(e.humerothoracic, true);
-  const char* names[] = {"sc", "ac", "gh"};
-  for (std::size_t k = 0; k < 3; ++k) {
-    j[std::string(names[k]) + "_angle_rms_deg"] = deg(e.joints[k], false);
-    j[std::string(names[k]) + "_angle_max_deg"] = deg(e.joints[k], true);
-  }
-  j["ts_error_mm"] = mm(e.ts, false);
-  j["ts_error_max_mm"] = mm(e.ts, true);
-  j["ai_error_mm"] = mm(e.ai, false);
-  j["ai_error_max_mm"] = mm(e.ai, true);
-  j["gh_centre_error_mm"] = mm(e.gh_centre, false);
-  j["scapula_orientation_rms_deg"] = deg(e.scapula_orientation, false);
-  j["clavicle_orientation_rms_deg"] = deg(e.clavicle_orientation, false);
-  j["root_position_rms_mm"] = 1000.0 * e.root_position.rms;
-  j["root_rotation_rms_deg"] = rad_to_deg(e.root_rotation.rms);
-  nlohmann::json dofs = nlohmann::json::object();
-  for (const auto& d : e.dofs) dofs[d.label] = rad_to_deg(d.error.rms);
-  j["dofs_rms_deg"] = dofs;
-  return j;
 }
 
 }  // namespace rameno::io

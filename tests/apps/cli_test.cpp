@@ -46,7 +46,7 @@ fs::path synthetic_trial(const fs::path& dir, std::size_t frames = 40) {
                                      turn = Eigen::AngleAxisd(0.6 * u, Eigen::Vector3d::UnitY());
                                    });
   const fs::path p = dir / "walk.tsv";
-  EXPECT_FALSE(io::write_qualisys_tsv(p.string(), t).has_value());
+  EXPECT_TRUE(io::write_qualisys_tsv(p.string(), t).ok());
   return p;
 }
 

@@ -513,8 +513,8 @@ RigidTrial rigid_trial(const fs::path& dir) {
   cut(6, 40, 70);
   cut(5, 50, 54);
   cut(7, 76, 80);
-  EXPECT_FALSE(io::write_qualisys_tsv((dir / "rigid.tsv").string(), r.gappy).has_value());
-  EXPECT_FALSE(io::write_qualisys_tsv((dir / "rigid-truth.tsv").string(), r.truth).has_value());
+  EXPECT_TRUE(io::write_qualisys_tsv((dir / "rigid.tsv").string(), r.gappy).ok());
+  EXPECT_TRUE(io::write_qualisys_tsv((dir / "rigid-truth.tsv").string(), r.truth).ok());
   // The thesis's set plus the glenohumeral centre, so that four markers ride on the humerus.
   std::ofstream(dir / "set.json") << R"({ "format": "rameno-markerset", "version": 1, "name": "cluster", "markers": [
     { "name": "r_pelvis", "role": "root" }, { "name": "l_pelvis", "role": "root" }, { "name": "sacrum_cra", "role": "root" },
@@ -629,7 +629,7 @@ TEST_F(LabFiles, LowpassAttenuatesAsTheButterworthResponseSays) {
     if (k >= gap_b && k < gap_e) t.at(k, 0) = mocap::MarkerTrial::gap();
   }
   const fs::path in = dir / "sine.tsv", out = dir / "filtered.trc";
-  ASSERT_FALSE(io::write_qualisys_tsv(in.string(), t).has_value());
+  ASSERT_TRUE(io::write_qualisys_tsv(in.string(), t).ok());
   const CliResult r = cli(dir, "convert " + in.string() + " " + out.string() + " --lowpass 6");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("low-pass 6 Hz"), std::string::npos) << r.out;

@@ -127,7 +127,7 @@ struct Experiment {
     o.artefact.scale = 0.0;
     sim = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::abduction), o);
     // The thesis's experiment (§9.2, SPEC §14): the chain SC–AC–GH with D, EL, EM; the pelvis places the root.
-    std::vector<ik::MarkerBinding> b;
+    std::vector<mocap::BoundMarker> b;
     const auto& names = sim.markers.marker_names;
     for (std::size_t m = 0; m < names.size(); ++m) {
       std::string label = names[m];
@@ -135,7 +135,7 @@ struct Experiment {
       if (label == "r_elbow_lat") label = "EL";
       if (label == "r_elbow_med") label = "EM";
       const bool root = names[m] == "r_pelvis" || names[m] == "l_pelvis" || names[m] == "sacrum_cra";
-      b.push_back(ik::MarkerBinding{m, subject.site_id(names[m]), 1.0, label, root});
+      b.push_back(mocap::BoundMarker{m, subject.site_id(names[m]), 1.0, label, root});
     }
     const ik::ChainSpec chain{"shoulder", {"r_sternoclavicular", "r_acromioclavicular", "r_shoulder"}, {"D", "EL", "EM"}};
     plan = ik::make_plan(subject, dofs, b, {chain}, ik::PlacementMethod::rigid, names);

@@ -63,7 +63,7 @@ fs::path synthetic_trial(const fs::path& dir, std::size_t frames) {
     root = Eigen::Vector3d(0.1 * u, 0.0, 0.2 * u);
   });
   const fs::path p = dir / "elevation.tsv";
-  EXPECT_FALSE(io::write_qualisys_tsv(p.string(), t).has_value());
+  EXPECT_TRUE(io::write_qualisys_tsv(p.string(), t).ok());
   return p;
 }
 

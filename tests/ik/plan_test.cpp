@@ -11,11 +11,11 @@
 namespace rameno::ik {
 namespace {
 
-std::vector<MarkerBinding> bind_all(const model::Skeleton& s, const std::vector<std::string>& names,
+std::vector<BoundMarker> bind_all(const model::Skeleton& s, const std::vector<std::string>& names,
                                     const std::vector<std::string>& root = {}) {
-  std::vector<MarkerBinding> out;
+  std::vector<BoundMarker> out;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    MarkerBinding b;
+    BoundMarker b;
     b.marker = i;
     b.site = s.site_id(names[i]);
     b.label = names[i];

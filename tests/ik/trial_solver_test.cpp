@@ -49,9 +49,9 @@ struct Synthetic {
   }
 
   Plan plan(const std::vector<std::string>& root = {"r_pelvis", "l_pelvis", "sacrum_cra"}) const {
-    std::vector<MarkerBinding> b;
+    std::vector<BoundMarker> b;
     for (std::size_t m = 0; m < kMarkers.size(); ++m)
-      b.push_back(MarkerBinding{m, s.site_id(kMarkers[m]), 1.0, kMarkers[m],
+      b.push_back(BoundMarker{m, s.site_id(kMarkers[m]), 1.0, kMarkers[m],
                                 std::find(root.begin(), root.end(), kMarkers[m]) != root.end()});
     return make_plan(s, dm, b, plan_chains(s, dm, b), PlacementMethod::rigid, trial.marker_names);
   }
@@ -166,8 +166,8 @@ TEST(SolveTrial, MissingMarkersAreLeftOutAndMissingRootFailsTheFrame) {
 
 TEST(SolveTrial, ThesisPelvisPlacementWorksForAnUprightSubject) {
   Synthetic syn(20);
-  std::vector<MarkerBinding> b;
-  for (std::size_t m = 0; m < kMarkers.size(); ++m) b.push_back(MarkerBinding{m, syn.s.site_id(kMarkers[m]), 1.0, kMarkers[m], m < 3});
+  std::vector<BoundMarker> b;
+  for (std::size_t m = 0; m < kMarkers.size(); ++m) b.push_back(BoundMarker{m, syn.s.site_id(kMarkers[m]), 1.0, kMarkers[m], m < 3});
   const Plan plan = make_plan(syn.s, syn.dm, b, plan_chains(syn.s, syn.dm, b), PlacementMethod::thesis_pelvis, syn.trial.marker_names);
   TrialSolveOptions opt;
   opt.ccd.mode = MultiEffector::least_squares;

@@ -689,7 +689,7 @@ TEST(C3dWriter, RoundTripIsExactForFloatRepresentableMillimetres) {
   const MarkerTrial t = synthetic_trial();
   const auto dir = scratch_dir("roundtrip");
   const std::string path = (dir / "out.c3d").string();
-  ASSERT_EQ(write_c3d(path, t), std::nullopt);
+  ASSERT_TRUE(write_c3d(path, t).ok());
   auto r = read_c3d(path);
   ASSERT_TRUE(r.ok()) << r.error().to_string();
   EXPECT_TRUE(r->trial == t);
@@ -806,10 +806,10 @@ TEST(C3dWriter, RefusesWhatC3dCannotHold) {
 TEST(C3dWriter, NeverOverwritesItsInput) {
   const auto dir = scratch_dir("input");
   const std::string path = (dir / "in.c3d").string();
-  ASSERT_EQ(write_c3d(path, synthetic_trial()), std::nullopt);
+  ASSERT_TRUE(write_c3d(path, synthetic_trial()).ok());
   auto r = read_c3d(path);
   ASSERT_TRUE(r.ok());
-  EXPECT_TRUE(write_c3d(path, r->trial).has_value());  // source_path is the target
+  EXPECT_FALSE(write_c3d(path, r->trial).ok());  // source_path is the target
   std::filesystem::remove_all(dir);
 }
 

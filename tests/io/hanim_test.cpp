@@ -474,11 +474,11 @@ TEST(HanimWriter, WritesFilesAtomicallyAndNeverOverAnInput) {
   const auto dir = std::filesystem::temp_directory_path() / ("rameno_hanim_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "classic.x3d").string();
-  EXPECT_FALSE(write_hanim_x3d(out, s).has_value());
+  EXPECT_TRUE(write_hanim_x3d(out, s).ok());
   EXPECT_TRUE(must_read(out) == s);
   const auto refused = write_hanim_x3d(out, s, {}, {out});
-  ASSERT_TRUE(refused.has_value());
-  EXPECT_THAT(*refused, HasSubstr("refusing"));
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(refused.error().to_string(), HasSubstr("refusing"));
   std::filesystem::remove_all(dir);
 }
 

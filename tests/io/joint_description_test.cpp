@@ -253,9 +253,9 @@ TEST(ShippedFiles, WriteRefusesToOverwriteAnInput) {
   const fs::path dir = fs::temp_directory_path() / ("rameno_joint_write_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string out = (dir / "m2.xml").string();
-  EXPECT_FALSE(write_joint_description(out, set, JointFileSyntax::xml).has_value());
+  EXPECT_TRUE(write_joint_description(out, set, JointFileSyntax::xml).ok());
   EXPECT_EQ(must_read(out), set);
-  EXPECT_TRUE(write_joint_description(out, set, JointFileSyntax::legacy, {out}).has_value());
+  EXPECT_FALSE(write_joint_description(out, set, JointFileSyntax::legacy, {out}).ok());
   anatomy::JointModelSet odd = set;
   odd.joints[0].joint = "r sternoclavicular";
   EXPECT_TRUE(legacy_unwritable_reason(odd).has_value());

@@ -14,6 +14,10 @@ namespace {
 using mocap::MarkerRole;
 using mocap::MarkerSet;
 using mocap::MarkerTrial;
+using mocap::BoundMarker;
+using mocap::MarkerBinding;
+using mocap::resolve_marker_set;
+using mocap::ResolveOptions;
 using ::testing::HasSubstr;
 
 const std::string kSets = RAMENO_DATA_DIR "/markersets/";
@@ -339,17 +343,17 @@ TEST(ResolveMarkerSet, BindsTrialMarkersToSitesAndWarnsAboutTheRest) {
   const MarkerBinding b = resolve_marker_set(set, sk, trial, &w);
   ASSERT_EQ(b.markers.size(), 4u);
   // Trial column order.
-  EXPECT_EQ(b.markers[0].trial_index, 0u);
+  EXPECT_EQ(b.markers[0].marker, 0u);
   EXPECT_EQ(b.markers[0].site, sk.site_id("r_elbow_med"));
   EXPECT_EQ(b.markers[0].short_name, "EM");
-  EXPECT_EQ(b.markers[1].trial_index, 2u);
+  EXPECT_EQ(b.markers[1].marker, 2u);
   EXPECT_EQ(b.markers[1].site, sk.site_id("r_deltoid"));
   EXPECT_EQ(b.markers[1].weight, 0.5);
-  EXPECT_EQ(b.markers[2].trial_index, 3u);  // "Sub:r_elbow_lat" by its subject prefix
+  EXPECT_EQ(b.markers[2].marker, 3u);  // "Sub:r_elbow_lat" by its subject prefix
   EXPECT_EQ(b.markers[2].name, "Sub:r_elbow_lat");
   EXPECT_EQ(b.markers[2].entry_name, "r_elbow_lat");
   EXPECT_EQ(b.markers[2].site, sk.site_id("r_elbow_lat"));
-  EXPECT_EQ(b.markers[3].trial_index, 5u);
+  EXPECT_EQ(b.markers[3].marker, 5u);
   EXPECT_EQ(b.markers[3].role, MarkerRole::root);
   EXPECT_EQ(b.markers[3].set_index, 0u);
   ASSERT_EQ(w.size(), 3u);
@@ -414,7 +418,7 @@ TEST(ResolveMarkerSet, ExactNameBeatsAliasBeatsPrefix) {
   const MarkerBinding b =
       resolve_marker_set(small_set(), arm(), trial_with({"S:r_elbow_lat", "R_LE", "r_elbow_lat"}), &w);
   ASSERT_EQ(b.markers.size(), 1u);
-  EXPECT_EQ(b.markers[0].trial_index, 2u);
+  EXPECT_EQ(b.markers[0].marker, 2u);
   std::size_t both = 0;
   for (const auto& x : w) both += x.message.find("both match entry \"r_elbow_lat\"") != std::string::npos ? 1 : 0;
   EXPECT_EQ(both, 2u);

@@ -402,15 +402,15 @@ TEST(QualisysTsvWriter, WritesAFileAtomicallyAndRefusesToOverwriteTheInput) {
   fs::create_directories(dir);
   const std::string out = (dir / "out.tsv").string();
   const MarkerTrial t = synthetic(10, 3, 120.0, 9);
-  ASSERT_FALSE(write_qualisys_tsv(out, t).has_value());
+  ASSERT_TRUE(write_qualisys_tsv(out, t).ok());
   auto back = read_qualisys_tsv(out);
   ASSERT_TRUE(back.ok()) << back.error().to_string();
   expect_same_within(t, *back, 0.5e-6 + 1e-12);
-  EXPECT_TRUE(write_qualisys_tsv(out, t, {}, {out}).has_value());
+  EXPECT_FALSE(write_qualisys_tsv(out, t, {}, {out}).ok());
   MarkerTrial bad = t;
   bad.marker_names[0].clear();
   const std::string out2 = (dir / "out2.tsv").string();
-  EXPECT_TRUE(write_qualisys_tsv(out2, bad).has_value());
+  EXPECT_FALSE(write_qualisys_tsv(out2, bad).ok());
   EXPECT_FALSE(fs::exists(out2));
   fs::remove_all(dir);
 }

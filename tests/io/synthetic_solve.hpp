@@ -50,9 +50,9 @@ struct SyntheticSolve {
         });
     trial.format = "synthetic";
     trial.source_path = "synthetic-abd";
-    std::vector<ik::MarkerBinding> b;
+    std::vector<mocap::BoundMarker> b;
     for (std::size_t m = 0; m < kMarkers.size(); ++m)
-      b.push_back(ik::MarkerBinding{m, s.site_id(kMarkers[m]), 1.0, kMarkers[m], m < 3});
+      b.push_back(mocap::BoundMarker{m, s.site_id(kMarkers[m]), 1.0, kMarkers[m], m < 3});
     plan = ik::make_plan(s, dofs, b, ik::plan_chains(s, dofs, b), ik::PlacementMethod::rigid, trial.marker_names);
     ik::TrialSolveOptions opt;
     opt.ccd.tolerance_m = 0.002;

@@ -263,13 +263,13 @@ TEST(TrcWriter, RefusesTrialsTrcCannotHold) {
   const fs::path dir = fs::temp_directory_path() / ("rameno_trc_test_" + std::to_string(std::random_device{}()));
   fs::create_directories(dir);
   const std::string out = (dir / "t.trc").string();
-  EXPECT_TRUE(write_trc(out, bad).has_value());
+  EXPECT_FALSE(write_trc(out, bad).ok());
   EXPECT_FALSE(fs::exists(out));
-  ASSERT_FALSE(write_trc(out, t).has_value());
+  ASSERT_TRUE(write_trc(out, t).ok());
   auto back = read_trc(out);
   ASSERT_TRUE(back.ok()) << back.error().to_string();
   EXPECT_EQ(back->metadata.at("PathFileType"), "4\t(X/Y/Z)\tt.trc");
-  EXPECT_TRUE(write_trc(out, t, {}, {out}).has_value());
+  EXPECT_FALSE(write_trc(out, t, {}, {out}).ok());
   fs::remove_all(dir);
 }
 

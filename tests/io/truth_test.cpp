@@ -122,7 +122,7 @@ TEST(TruthFile, WritingRefusesUnwritableMetadata) {
   EXPECT_THROW((void)format_truth_csv(t), std::invalid_argument);
   t.metadata.erase("bad key");
   t.metadata["note"] = "two\nlines";
-  EXPECT_TRUE(write_truth_csv("/nonexistent-dir/x.truth.csv", t).has_value());
+  EXPECT_FALSE(write_truth_csv("/nonexistent-dir/x.truth.csv", t).ok());
 }
 
 TEST(TruthFile, TruncatedOrCorruptedFilesGiveErrorsNotCrashes) {

@@ -10,6 +10,10 @@
 namespace rameno::mocap {
 namespace {
 
+using math::Biquad;
+using math::filtfilt;
+using math::zero_lag_butterworth_section;
+
 constexpr double kPi = std::numbers::pi;
 
 /// Least-squares amplitude and phase (radians) of a sinusoid of frequency f over samples [b, e).

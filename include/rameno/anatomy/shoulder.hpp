@@ -24,6 +24,9 @@
 
 #include <optional>
 #include <string_view>
+#include <vector>
+
+#include "rameno/core/result.hpp"
 
 #include "rameno/anatomy/joint_model.hpp"
 
@@ -43,5 +46,14 @@ enum class ShoulderModel {
 /// the left shoulder is its mirror image. The shipped files data/joints/shoulder-model1.xml and
 /// shoulder-model2.xml hold the same models.
 [[nodiscard]] JointModelSet thesis_shoulder(ShoulderModel m);
+
+/// rameno's default joint model (what `rameno solve` and `rameno calibrate` use without
+/// --stiffness): the thesis's shoulder frames, sequences and ranges without dynamic stiffness
+/// (ShoulderModel::none, limits off), both sides, for every shoulder joint of `skeleton` whose
+/// frame it has the points of. A joint whose frame needs points the model lacks (a model without a
+/// shoulder complex or without the scapular Sites) keeps its default frame of anatomy/defaults.hpp,
+/// with a warning naming the missing point. Joints the skeleton lacks are left out silently.
+[[nodiscard]] JointModelSet default_joint_model_set(const model::Skeleton& skeleton,
+                                                    std::vector<Warning>* warnings = nullptr);
 
 }  // namespace rameno::anatomy

@@ -13,18 +13,15 @@
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/ik/chain.hpp"
+#include "rameno/mocap/binding.hpp"
+#include "rameno/model/chain_spec.hpp"
 #include "rameno/model/skeleton.hpp"
 
 namespace rameno::ik {
 
-/// A trial marker bound to a model Site (from a marker set).
-struct MarkerBinding {
-  std::size_t marker = 0;     ///< column in the MarkerTrial
-  model::SiteId site;
-  double weight = 1.0;
-  std::string label;          ///< marker name, or its short name where the marker set defines one
-  bool root = false;          ///< used to place the root (pelvis or thorax markers)
-};
+/// A trial marker bound to a model Site: the one binding type of mocap/binding.hpp.
+using mocap::BoundMarker;
+using model::ChainSpec;
 
 enum class PlacementMethod {
   rigid,          ///< least-squares rigid registration of every root marker (default)
@@ -38,18 +35,11 @@ struct RootPlacementPlan {
 };
 
 struct Plan {
-  std::vector<MarkerBinding> markers;
+  std::vector<BoundMarker> markers;
   RootPlacementPlan placement;
   std::vector<Chain> chains;
   /// For each chain, for each of its effectors, the index into `markers` that gives its target.
   std::vector<std::vector<std::size_t>> effector_markers;
-};
-
-/// Description of one chain by names (chain files, the experiment protocol).
-struct ChainSpec {
-  std::string name;
-  std::vector<std::string> joints;     ///< joint names, any order
-  std::vector<std::string> effectors;  ///< marker names or short names
 };
 
 /// The thesis's algorithm (§7.3.5): depth-first from each primary base with a stack of potential
@@ -57,12 +47,12 @@ struct ChainSpec {
 /// a chain of the joints from it up to, not including, the current base, and becomes the base of
 /// the chains below it. Joints without DOFs are skipped. Primary bases default to the root.
 std::vector<ChainSpec> plan_chains(const model::Skeleton& s, const anatomy::DofModel& dm,
-                                   const std::vector<MarkerBinding>& markers,
+                                   const std::vector<BoundMarker>& markers,
                                    const std::vector<model::JointId>& primary_bases = {});
 
 /// Turns chain specs into a Plan; effectors are looked up among the bindings by label or marker
 /// name. Throws std::invalid_argument with a message naming what is unknown.
-Plan make_plan(const model::Skeleton& s, const anatomy::DofModel& dm, std::vector<MarkerBinding> markers,
+Plan make_plan(const model::Skeleton& s, const anatomy::DofModel& dm, std::vector<BoundMarker> markers,
                const std::vector<ChainSpec>& chains, PlacementMethod placement,
                const std::vector<std::string>& marker_names);
 

@@ -16,6 +16,7 @@
 #include "rameno/ik/ccd.hpp"
 #include "rameno/ik/dls.hpp"
 #include "rameno/ik/plan.hpp"
+#include "rameno/ik/problem.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/mocap/placement.hpp"
 #include "rameno/model/pose.hpp"
@@ -49,6 +50,16 @@ struct TrialSolveOptions {
   std::optional<FrameSelection> frames;   ///< none = every frame
   int threads = 1;                        ///< >1: frames in parallel (only with StartPose::rest)
 };
+
+/// The names of the choices above and of plan.hpp's, as `rameno solve` and summary.json spell them:
+/// "averaging", "sequential", "state", "least-squares"; "rest", "previous"; "rigid", "thesis",
+/// "none". parse_* return nullopt for any other name.
+[[nodiscard]] std::string_view multi_effector_name(MultiEffector m);
+[[nodiscard]] std::optional<MultiEffector> parse_multi_effector(std::string_view name);
+[[nodiscard]] std::string_view start_pose_name(StartPose s);
+[[nodiscard]] std::optional<StartPose> parse_start_pose(std::string_view name);
+[[nodiscard]] std::string_view placement_method_name(PlacementMethod p);
+[[nodiscard]] std::optional<PlacementMethod> parse_placement_method(std::string_view name);
 
 /// Everything a thread needs to solve frames; sized once.
 struct FrameWorkspace {
@@ -115,5 +126,8 @@ using Progress = std::function<void(std::size_t, std::size_t)>;
 TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                           const mocap::MarkerTrial& trial, const TrialSolveOptions& options,
                           const Progress& progress = {});
+
+/// The same for an assembled problem (ik/problem.hpp).
+TrialSolution solve_trial(const SolveProblem& problem, const TrialSolveOptions& options, const Progress& progress = {});
 
 }  // namespace rameno::ik

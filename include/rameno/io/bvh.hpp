@@ -87,7 +87,7 @@ struct BvhWriteOptions {
 /// = its rest centre minus its parent's (the root's: its rest centre), the root with six channels
 /// (its world position, then rotations), every other joint with three rotation channels, End Site
 /// at the farthest Site of a joint without children (zero offset when it carries none). Angles are
-/// continuous from frame to frame (io::continuous_euler). Frame Time is the mean time step (1/30 s
+/// continuous from frame to frame (model::continuous_euler). Frame Time is the mean time step (1/30 s
 /// for a single frame); BVH has no room for uneven steps. Throws std::invalid_argument when the
 /// motion does not fit the skeleton or unit_m is not positive.
 [[nodiscard]] Bvh bvh_from_motion(const model::Skeleton& skeleton, const model::Motion& motion,

@@ -115,7 +115,7 @@ std::optional<std::string> encode_c3d(const mocap::MarkerTrial& trial, const C3d
                                       std::string& out);
 
 /// encode_c3d, then write_file_atomic. Never overwrites `inputs` nor the trial's own source_path.
-std::optional<std::string> write_c3d(const std::string& path, const mocap::MarkerTrial& trial,
+Result<void> write_c3d(const std::string& path, const mocap::MarkerTrial& trial,
                                      const C3dWriteOptions& options = {},
                                      const std::vector<std::string>& inputs = {});
 

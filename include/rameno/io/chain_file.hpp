@@ -12,13 +12,13 @@
 #include <string_view>
 #include <vector>
 
-#include "rameno/ik/plan.hpp"
+#include "rameno/model/chain_spec.hpp"
 #include "rameno/io/result.hpp"
 
 namespace rameno::io {
 
 struct ChainFile {
-  std::vector<ik::ChainSpec> chains;        ///< explicit chains (empty = plan automatically)
+  std::vector<model::ChainSpec> chains;        ///< explicit chains (empty = plan automatically)
   std::vector<std::string> primary_bases;   ///< joints the automatic planner starts from
 };
 

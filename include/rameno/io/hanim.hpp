@@ -139,8 +139,8 @@ std::optional<std::string> hanim_unwritable_reason(const model::Skeleton& skelet
 std::string format_hanim_x3d(const model::Skeleton& skeleton, const HanimWriteOptions& options = {});
 
 /// Writes format_hanim_x3d() to `path` atomically, refusing to overwrite any of `inputs`.
-/// Returns an error message, or nullopt on success.
-std::optional<std::string> write_hanim_x3d(const std::string& path, const model::Skeleton& skeleton,
+/// Returns the error, if any.
+Result<void> write_hanim_x3d(const std::string& path, const model::Skeleton& skeleton,
                                            const HanimWriteOptions& options = {},
                                            const std::vector<std::string>& inputs = {});
 

@@ -91,8 +91,8 @@ Result<anatomy::JointModelSet> read_joint_description(const std::string& path, s
 [[nodiscard]] std::string format_joint_description_legacy(const anatomy::JointModelSet& set);
 
 /// Writes `set` in `syntax` to `path` atomically, refusing to overwrite any of `inputs`.
-/// Returns an error message, or nullopt on success.
-std::optional<std::string> write_joint_description(const std::string& path, const anatomy::JointModelSet& set,
+/// Returns the error, if any.
+Result<void> write_joint_description(const std::string& path, const anatomy::JointModelSet& set,
                                                    JointFileSyntax syntax, const std::vector<std::string>& inputs = {});
 
 }  // namespace rameno::io

@@ -8,7 +8,7 @@
 /// motion's duration (looping), one PositionInterpolator on the root joint's translation, one
 /// OrientationInterpolator (axis–angle keyValues) per moving joint, keys in [0, 1] (the frame's time
 /// fraction), and the ROUTEs clock → set_fraction → value_changed → joint. Keys are reduced by
-/// Douglas–Peucker (io/animation.hpp) when thresholds are given; the browser's linear / spherical
+/// Douglas–Peucker (model/animation.hpp) when thresholds are given; the browser's linear / spherical
 /// interpolation then reproduces every solved frame within them. The placement of the figure is
 /// folded into the root joint (Keyframes), so the Humanoid node itself stays at rest.
 ///
@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "rameno/io/animation.hpp"
+#include "rameno/model/animation.hpp"
 #include "rameno/model/motion.hpp"
 #include "rameno/model/skeleton.hpp"
 
@@ -51,7 +51,7 @@ enum class X3dAnimation {
 };
 
 struct MotionSceneOptions {
-  KeyReduction reduction;
+  model::KeyReduction reduction;
   X3dAnimation animation = X3dAnimation::interpolators;
   /// Sites drawn as small blue spheres (names; unknown names are ignored).
   std::vector<std::string> site_spheres;
@@ -66,7 +66,7 @@ struct MotionSceneOptions {
 };
 
 struct MotionSceneReport {
-  ReductionStats position, rotation;  ///< keys kept (interpolators; HAnimMotion keeps every frame)
+  model::ReductionStats position, rotation;  ///< keys kept (interpolators; HAnimMotion keeps every frame)
   std::size_t interpolators = 0, routes = 0;
 };
 

@@ -95,8 +95,8 @@ std::optional<std::string> tsv_unwritable_reason(const mocap::MarkerTrial& trial
 std::string format_qualisys_tsv(const mocap::MarkerTrial& trial, const TsvWriteOptions& options = {});
 
 /// Writes format_qualisys_tsv() to `path` atomically, refusing to overwrite any of `inputs`.
-/// Returns an error message, or nullopt on success.
-std::optional<std::string> write_qualisys_tsv(const std::string& path, const mocap::MarkerTrial& trial,
+/// Returns the error, if any.
+Result<void> write_qualisys_tsv(const std::string& path, const mocap::MarkerTrial& trial,
                                               const TsvWriteOptions& options = {},
                                               const std::vector<std::string>& inputs = {});
 

@@ -72,8 +72,8 @@ std::optional<std::string> trc_unwritable_reason(const mocap::MarkerTrial& trial
 std::string format_trc(const mocap::MarkerTrial& trial, const TrcWriteOptions& options = {});
 
 /// Writes format_trc() to `path` atomically, refusing to overwrite any of `inputs`.
-/// Returns an error message, or nullopt on success.
-std::optional<std::string> write_trc(const std::string& path, const mocap::MarkerTrial& trial,
+/// Returns the error, if any.
+Result<void> write_trc(const std::string& path, const mocap::MarkerTrial& trial,
                                      const TrcWriteOptions& options = {}, const std::vector<std::string>& inputs = {});
 
 }  // namespace rameno::io

@@ -32,9 +32,6 @@
 #include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "rameno/eval/truth_errors.hpp"
 #include "rameno/io/result.hpp"
 #include "rameno/mocap/ground_truth.hpp"
 
@@ -53,18 +50,11 @@ namespace rameno::io {
 
 /// Writes format_truth_csv() atomically, refusing to overwrite any of `inputs`. Returns an error
 /// message, or nullopt.
-std::optional<std::string> write_truth_csv(const std::string& path, const mocap::GroundTruth& truth,
+Result<void> write_truth_csv(const std::string& path, const mocap::GroundTruth& truth,
                                            const std::vector<std::string>& inputs = {});
 
 /// Reads a truth file; positions come out in model space through its lab_axes, as in MarkerTrial.
 Result<mocap::GroundTruth> parse_truth_csv(std::string_view text, const std::string& file);
 Result<mocap::GroundTruth> read_truth_csv(const std::string& path);
-
-/// summary.json's "truth" block (degrees and millimetres, keys ending _deg / _mm): frames,
-/// humerothoracic_rms_deg and _max_deg, gh/sc/ac_angle_rms_deg and _max_deg, ts/ai_error_mm
-/// (RMS) and _max_mm, gh_centre_error_mm, scapula/clavicle_orientation_rms_deg,
-/// root_position_rms_mm, root_rotation_rms_deg, and "dofs_rms_deg": {label: RMS}, plus "file". A value the
-/// solving model cannot provide (no ISB landmarks, no TS Site) is null.
-[[nodiscard]] nlohmann::json truth_errors_json(const eval::TruthErrors& errors, const std::string& truth_file);
 
 }  // namespace rameno::io

@@ -98,7 +98,7 @@ inline constexpr std::array<EulerSequence, 12> kAllEulerSequences{kXYZ, kXZY, kY
 /// Parses a sequence name: three letters from x, y, z, case-insensitive ("xzy", "ZYX"), surrounding
 /// whitespace ignored. Anything else ("xxy", "xy", "abc") gives std::nullopt and, where given,
 /// *why says what is wrong and *offset is the 0-based byte offset of the offending character in
-/// `text` (for an io::ParseError built by the reader that knows the file and line).
+/// `text` (for a ParseError built by the reader that knows the file and line).
 [[nodiscard]] std::optional<EulerSequence> parse_euler_sequence(std::string_view text, std::string* why = nullptr,
                                                                 std::size_t* offset = nullptr);
 

@@ -18,7 +18,7 @@
 ///
 /// Preconditions (zero or non-finite axes, non-finite matrices) are programming errors at the API
 /// boundary and throw std::invalid_argument. Text parsing (SFRotation) never throws: it returns
-/// std::nullopt with a reason and a byte offset, which a reader turns into an io::ParseError with
+/// std::nullopt with a reason and a byte offset, which a reader turns into a ParseError with
 /// its file, line and column (math sits below io and does not link it).
 
 #include <Eigen/Core>

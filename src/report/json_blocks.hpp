@@ -1,5 +1,7 @@
 #pragma once
 /// \file
+/// The JSON blocks of the report module's files (private to src/report: no public header sees JSON).
+///
 /// The "realism" block of summary.json and results.json, and the per-frame realism columns
 /// (eval/realism.hpp; docs/EXPERIMENTS.md). Degrees and millimetres, keys ending _deg / _mm.
 ///
@@ -18,8 +20,11 @@
 #include <nlohmann/json.hpp>
 
 #include "rameno/eval/realism.hpp"
+#include "rameno/eval/truth_errors.hpp"
+#include "rameno/mocap/cleaning.hpp"
+#include "rameno/report/solve_report.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 
 [[nodiscard]] nlohmann::json realism_json(const eval::RealismReport& report, double slide_tolerance_m);
 
@@ -28,4 +33,21 @@ namespace rameno::io {
 [[nodiscard]] std::string realism_csv_header();
 [[nodiscard]] std::string realism_csv_fields(const eval::FrameRealism& frame);
 
-}  // namespace rameno::io
+/// summary.json's "truth" block (degrees and millimetres, keys ending _deg / _mm): frames,
+/// humerothoracic_rms_deg and _max_deg, gh/sc/ac_angle_rms_deg and _max_deg, ts/ai_error_mm
+/// (RMS) and _max_mm, gh_centre_error_mm, scapula/clavicle_orientation_rms_deg,
+/// root_position_rms_mm, root_rotation_rms_deg, and "dofs_rms_deg": {label: RMS}, plus "file". A value the
+/// solving model cannot provide (no ISB landmarks, no TS Site) is null.
+[[nodiscard]] nlohmann::json truth_errors_json(const eval::TruthErrors& errors, const std::string& truth_file);
+
+/// settings.fill: {"method", "max_gap_frames", "spline_window" (spline), "rigid_groups" (rigid),
+///  "gaps_filled", "frames_filled", "gaps_too_long", "gaps_at_ends", "gaps_unsupported",
+///  "per_marker": {name: {...}}}.
+[[nodiscard]] nlohmann::json fill_json(const mocap::CleaningReport& r, const mocap::MarkerTrial& trial);
+/// settings.lowpass: {"cutoff_hz" (null when off), and when applied "order", "zero_lag",
+///  "segments_filtered", "segments_too_short", "frames_unfiltered"}.
+[[nodiscard]] nlohmann::json lowpass_json(const mocap::CleaningReport& r);
+/// summary.json's "settings" block.
+[[nodiscard]] nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial);
+
+}  // namespace rameno::report

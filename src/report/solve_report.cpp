@@ -1,4 +1,4 @@
-#include "rameno/io/solve_report.hpp"
+#include "rameno/report/solve_report.hpp"
 
 #include <fmt/format.h>
 
@@ -7,10 +7,14 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <nlohmann/json.hpp>
 
+#include "json_blocks.hpp"
+#include "rameno/anatomy/rhythm.hpp"
 #include "rameno/io/result.hpp"
+#include "rameno/math/angle.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 
 namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -106,6 +110,7 @@ SolveStats solve_stats(const SolveRecord& r) {
     st.iterations_mean += fr.iterations;
     st.iterations_min = std::min(st.iterations_min, fr.iterations);
     st.iterations_max = std::max(st.iterations_max, fr.iterations);
+    st.any_placed = st.any_placed || fr.placed;
     for (std::size_t b = 0; b < sol.marker_count; ++b) {
       if (is_excluded(r, b)) continue;
       const double e = sol.marker_error_m[f * sol.marker_count + b];
@@ -157,7 +162,7 @@ std::string format_angles_csv(const SolveRecord& r) {
   return out;
 }
 
-std::string format_residuals_csv(const SolveRecord& r) {
+std::string format_residuals_csv(const SolveRecord& r, const SolveReport& report) {
   const auto& sol = r.solution;
   std::string out = "frame,time,rms_mm,max_mm,worst_marker";
   for (std::size_t b = 0; b < sol.marker_count; ++b)
@@ -172,21 +177,9 @@ std::string format_residuals_csv(const SolveRecord& r) {
   const std::vector<std::size_t> rows = r.report_filled ? trial_rows(r) : std::vector<std::size_t>{};
   for (std::size_t f = 0; f < sol.frames.size(); ++f) {
     const auto& fr = sol.frames[f];
-    double sq = 0.0, mx = 0.0;
-    std::size_t n = 0;
-    std::string worst;
-    for (std::size_t b = 0; b < sol.marker_count; ++b) {
-      const double e = sol.marker_error_m[f * sol.marker_count + b];
-      if (is_excluded(r, b) || !std::isfinite(e)) continue;
-      sq += e * e;
-      ++n;
-      if (e >= mx) {
-        mx = e;
-        worst = marker_name(r, b);
-      }
-    }
-    out += fmt::format("{},{:.6f},{},{},{}", fr.frame, fr.time, n ? num(std::sqrt(sq / static_cast<double>(n)) * 1000, 3) : "",
-                       n ? num(mx * 1000, 3) : "", csv(worst));
+    const eval::FrameMarkerErrors& fe = report.frame_errors[f];
+    out += fmt::format("{},{:.6f},{},{},{}", fr.frame, fr.time, fe.measured ? num(fe.rms_m * 1000, 3) : "",
+                       fe.measured ? num(fe.max_m * 1000, 3) : "", csv(fe.worst ? marker_name(r, *fe.worst) : ""));
     for (std::size_t b = 0; b < sol.marker_count; ++b) out += "," + num(sol.marker_error_m[f * sol.marker_count + b] * 1000, 3);
     for (std::size_t c = 0; c < sol.chain_count; ++c) {
       const auto& rep = sol.chain_reports[f * sol.chain_count + c];
@@ -202,8 +195,8 @@ std::string format_residuals_csv(const SolveRecord& r) {
   return out;
 }
 
-nlohmann::json summary_json(const SolveRecord& r, const nlohmann::json& settings) {
-  const SolveStats st = solve_stats(r);
+nlohmann::json summary_json(const SolveRecord& r, const SolveReport& report, const SolveSettings& settings) {
+  const SolveStats& st = report.stats;
   nlohmann::json j;
   j["units"] = "lengths in metres unless the key says _mm; angles in degrees";
   j["trial"] = r.trial.source_path;
@@ -263,24 +256,35 @@ nlohmann::json summary_json(const SolveRecord& r, const nlohmann::json& settings
   }
   j["markers"] = markers;
   j["filled_samples"] = filled_samples;
-  j["settings"] = settings;
+  j["settings"] = settings_json(settings, r.trial);
+  if (report.truth) j["truth"] = truth_errors_json(*report.truth, report.truth_path);
+  if (report.realism) {
+    j["realism"] = realism_json(*report.realism, report.slide_tolerance_m);
+  } else {
+    j["realism"] = nullptr;
+    j["realism_unavailable"] = report.realism_unavailable;
+  }
   return j;
 }
 
-std::optional<std::string> write_solve_outputs(const std::string& outdir, const SolveRecord& r,
-                                               const nlohmann::json& settings, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  std::filesystem::create_directories(outdir, ec);
-  if (ec) return "cannot create the output folder " + outdir + ": " + ec.message();
-  const std::filesystem::path dir(outdir);
-  if (auto e = write_file_atomic((dir / "angles.csv").string(), format_angles_csv(r), inputs)) return e;
-  if (auto e = write_file_atomic((dir / "residuals.csv").string(), format_residuals_csv(r), inputs)) return e;
-  if (auto e = write_file_atomic((dir / "summary.json").string(), summary_json(r, settings).dump(2) + "\n", inputs)) return e;
-  return std::nullopt;
+std::string format_summary_json(const SolveRecord& r, const SolveReport& report, const SolveSettings& settings) {
+  return summary_json(r, report, settings).dump(2) + "\n";
 }
 
-std::string format_solve_summary(const SolveRecord& r) {
-  const SolveStats st = solve_stats(r);
+Result<void> write_solve_outputs(const std::string& outdir, const SolveRecord& r, const SolveReport& report,
+                                 const SolveSettings& settings, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  std::filesystem::create_directories(outdir, ec);
+  if (ec) return ParseError{outdir, 0, 0, {}, "cannot create the output folder: " + ec.message()};
+  const std::filesystem::path dir(outdir);
+  if (auto e = io::write_file_atomic((dir / "angles.csv").string(), format_angles_csv(r), inputs); !e) return e;
+  if (auto e = io::write_file_atomic((dir / "residuals.csv").string(), format_residuals_csv(r, report), inputs); !e)
+    return e;
+  return io::write_file_atomic((dir / "summary.json").string(), format_summary_json(r, report, settings), inputs);
+}
+
+std::string format_solve_summary(const SolveReport& report) {
+  const SolveStats& st = report.stats;
   std::string s;
   s += fmt::format("solved {} frames: {} converged, {} failed; iterations per frame (summed over the chains) mean {:.1f} "
                    "(min {}, max {})\n",
@@ -295,7 +299,7 @@ std::string format_solve_summary(const SolveRecord& r) {
   return s;
 }
 
-std::string format_frame_lines(const SolveRecord& r, std::size_t only_worst) {
+std::string format_frame_lines(const SolveRecord& r, const SolveReport& report, std::size_t only_worst) {
   const auto& sol = r.solution;
   struct Line {
     std::size_t f;
@@ -306,20 +310,9 @@ std::string format_frame_lines(const SolveRecord& r, std::size_t only_worst) {
   std::vector<Line> lines;
   const std::vector<std::size_t> rows = r.trial.filled.empty() ? std::vector<std::size_t>{} : trial_rows(r);
   for (std::size_t f = 0; f < sol.frames.size(); ++f) {
-    double sq = 0.0, mx = 0.0;
-    std::size_t n = 0;
-    std::string worst = "-";
-    for (std::size_t b = 0; b < sol.marker_count; ++b) {
-      const double e = sol.marker_error_m[f * sol.marker_count + b];
-      if (is_excluded(r, b) || !std::isfinite(e)) continue;
-      sq += e * e;
-      ++n;
-      if (e >= mx) {
-        mx = e;
-        worst = marker_name(r, b);
-      }
-    }
-    lines.push_back(Line{f, n ? std::sqrt(sq / static_cast<double>(n)) : 0.0, mx, worst, rows.empty() ? 0 : filled_in_frame(r, rows[f])});
+    const eval::FrameMarkerErrors& fe = report.frame_errors[f];
+    lines.push_back(Line{f, fe.rms_m, fe.max_m, fe.worst ? marker_name(r, *fe.worst) : "-",
+                         rows.empty() ? 0 : filled_in_frame(r, rows[f])});
   }
   if (only_worst > 0 && lines.size() > only_worst) {
     std::partial_sort(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(only_worst), lines.end(),
@@ -338,4 +331,61 @@ std::string format_frame_lines(const SolveRecord& r, std::size_t only_worst) {
   return s;
 }
 
-}  // namespace rameno::io
+SolveRecord record_of(const ik::SolveProblem& p, const ik::TrialSolution& solution, bool report_filled) {
+  SolveRecord r{p.skeleton, p.dofs(), p.plan, p.trial, solution, p.excluded()};
+  r.report_filled = report_filled;
+  return r;
+}
+
+SolveReport make_solve_report(const SolveRecord& r, const mocap::GroundTruth* truth, const std::string& truth_path) {
+  SolveReport rep;
+  rep.stats = solve_stats(r);
+  rep.frame_errors = eval::frame_marker_errors(r.solution, r.excluded);
+  if (truth) {
+    rep.truth = eval::compare_with_truth(r.skeleton, r.dofs, r.trial, r.solution, *truth);
+    rep.truth_path = truth_path;
+  }
+  const eval::RealismOptions opt;
+  rep.slide_tolerance_m = opt.slide_tolerance_m;
+  rep.realism = eval::evaluate_realism(r.skeleton, r.dofs, r.trial, r.solution, truth, opt, &rep.realism_unavailable);
+  return rep;
+}
+
+std::string format_truth_line(const SolveReport& report) {
+  if (!report.truth) return {};
+  const eval::TruthErrors& e = *report.truth;
+  const auto deg = [](const std::optional<eval::ErrorStats>& s) {
+    return s ? fmt::format("{:.2f}", math::rad_to_deg(s->rms)) : std::string("-");
+  };
+  const auto mm = [](const std::optional<eval::ErrorStats>& s) {
+    return s ? fmt::format("{:.2f}", 1000.0 * s->rms) : std::string("-");
+  };
+  return fmt::format("truth ({} frames): humerothoracic {} deg RMS; GH {} / SC {} / AC {} deg RMS; TS {} mm, AI {} mm RMS\n",
+                     e.frames, deg(e.humerothoracic), deg(e.joints[2]), deg(e.joints[0]), deg(e.joints[1]), mm(e.ts),
+                     mm(e.ai));
+}
+
+std::string format_realism_line(const SolveReport& report) {
+  if (!report.realism) return {};
+  const auto& s = report.realism->summary;
+  const auto deg = [](double v) { return math::rad_to_deg(v); };
+  return fmt::format(
+      "realism ({} frames, against the {} rhythm): scapula upward rotation {:.1f}, tilt {:.1f}, protraction {:.1f} deg "
+      "RMS; TS {:.0f} mm, AI {:.0f} mm from the rhythm's; AI {:.0f}-{:.0f} mm from the spine ({} frames out of range)\n",
+      s.frames, anatomy::rhythm_model_name(s.rhythm), deg(s.scapula_upward_rotation.rms), deg(s.scapula_posterior_tilt.rms),
+      deg(s.scapula_protraction.rms), 1000 * s.ts_from_rhythm.rms, 1000 * s.ai_from_rhythm.rms, 1000 * s.ai_spine_min,
+      1000 * s.ai_spine.max, s.ai_spine_out_of_range);
+}
+
+std::string format_chains_line(const ik::Plan& plan) {
+  std::string s = "chains: ";
+  for (std::size_t c = 0; c < plan.chains.size(); ++c) {
+    s += (c ? " -> " : "") + plan.chains[c].name + " [";
+    for (std::size_t e = 0; e < plan.chains[c].effectors.size(); ++e)
+      s += (e ? "," : "") + plan.chains[c].effectors[e].label;
+    s += "]";
+  }
+  return s + "\n";
+}
+
+}  // namespace rameno::report

@@ -5,7 +5,7 @@
 ///
 /// | format | file | contents |
 /// |---|---|---|
-/// | csv   | angles.csv, residuals.csv, summary.json | the solver's own record (io/solve_report.hpp; written by write_solve_outputs, not here) |
+/// | csv   | angles.csv, residuals.csv, summary.json | the solver's own record (report/solve_report.hpp; written by write_solve_outputs, not here) |
 /// | mot   | motion.mot   | OpenSim coordinates, degrees (io/mot.hpp) |
 /// | x3d   | motion.x3d   | X3D 4 humanoid + interpolators or HAnimMotion (io/motion_x3d.hpp) |
 /// | wrl   | motion.wrl   | VRML97 H-Anim 1.1 humanoid + interpolators |
@@ -14,7 +14,7 @@
 /// | sites | sites.csv    | every model Site per frame in the lab's axes, metres (io/sites_csv.hpp) |
 ///
 /// Smoothing (smooth_hz) applies to every file written here — the animation and the .mot's DOF
-/// angles (projected back from the smoothed rotations, io::dof_angles_from_motion) alike — and
+/// angles (projected back from the smoothed rotations, anatomy::dof_angles_from_motion) alike — and
 /// not to the solver's record (angles.csv stays what the solver found). Key reduction applies to
 /// the interpolators of the X3D and VRML files only; BVH, HAnimMotion, .mot and JSON keep every
 /// frame.
@@ -25,12 +25,18 @@
 #include <string_view>
 #include <vector>
 
-#include "rameno/io/animation.hpp"
+#include "rameno/core/result.hpp"
 #include "rameno/io/bvh.hpp"
 #include "rameno/io/motion_x3d.hpp"
-#include "rameno/io/solve_report.hpp"
+#include "rameno/model/animation.hpp"
+#include "rameno/report/solve_report.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
+
+/// The motion of a solve (ik::motion_from_solution), with the measured markers the plan binds (names as in the trial, in the order of
+/// plan.markers; positions of the same frames, world, NaN for gaps).
+[[nodiscard]] model::Motion motion_from_solve(const SolveRecord& record);
+
 
 enum class ExportFormat { csv, mot, x3d, wrl, bvh, json, sites };
 
@@ -55,12 +61,12 @@ enum class SiteSpheres {
 
 struct ExportOptions {
   std::vector<ExportFormat> formats;
-  KeyReduction reduction;                 ///< X3D / VRML interpolators
+  model::KeyReduction reduction;          ///< X3D / VRML interpolators
   std::optional<double> smooth_hz;        ///< zero-lag low-pass cut-off (io::smooth_motion)
   SiteSpheres site_spheres = SiteSpheres::markers;
   bool measured_markers = true;           ///< X3D / VRML: the measured markers, animated
-  X3dAnimation x3d_animation = X3dAnimation::interpolators;
-  BvhWriteOptions bvh;
+  io::X3dAnimation x3d_animation = io::X3dAnimation::interpolators;
+  io::BvhWriteOptions bvh;
   std::string title;                      ///< for the X3D/VRML title and the viewer
 };
 
@@ -71,16 +77,16 @@ struct ExportedFile {
 
 struct ExportReport {
   std::vector<ExportedFile> files;
-  std::optional<SmoothingReport> smoothing;
-  std::optional<MotionSceneReport> scene;  ///< of the first X3D/VRML file written
+  std::optional<model::SmoothingReport> smoothing;
+  std::optional<io::MotionSceneReport> scene;  ///< of the first X3D/VRML file written
   /// A few lines for people: what was written, its size, the key reduction, the smoothing.
   [[nodiscard]] std::string summary() const;
 };
 
 /// Writes every chosen format except csv into `outdir` (created when missing), atomically, never
-/// over a path in `inputs`. Returns an error message (a bad smoothing cut-off, a file that cannot
-/// be written), or nullopt.
-std::optional<std::string> write_exports(const std::string& outdir, const SolveRecord& record, const ExportOptions& options,
-                                         const std::vector<std::string>& inputs = {}, ExportReport* report = nullptr);
+/// over a path in `inputs`. Fails for a bad smoothing cut-off (an argument error) or a file that
+/// cannot be written.
+Result<void> write_exports(const std::string& outdir, const SolveRecord& record, const ExportOptions& options,
+                           const std::vector<std::string>& inputs = {}, ExportReport* report = nullptr);
 
-}  // namespace rameno::io
+}  // namespace rameno::report

@@ -1,4 +1,4 @@
-#include "rameno/io/export.hpp"
+#include "rameno/report/export.hpp"
 
 #include <fmt/format.h>
 
@@ -7,13 +7,20 @@
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
+#include <unordered_map>
 
+#include "rameno/anatomy/dof_angles.hpp"
+#include "rameno/ik/motion.hpp"
+#include "rameno/io/bvh.hpp"
 #include "rameno/io/mot.hpp"
-#include "rameno/io/motion_json.hpp"
+#include "rameno/io/motion_x3d.hpp"
 #include "rameno/io/result.hpp"
 #include "rameno/io/sites_csv.hpp"
+#include "rameno/report/motion_json.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
+
+using namespace io;  // the file formats written here
 
 namespace {
 
@@ -39,6 +46,21 @@ std::string size_text(std::uintmax_t bytes) {
 }
 
 }  // namespace
+
+model::Motion motion_from_solve(const SolveRecord& r) {
+  model::Motion m = ik::motion_from_solution(r.skeleton, r.dofs, r.solution);
+  std::unordered_map<std::int64_t, std::size_t> index;
+  for (std::size_t i = 0; i < r.trial.frame_numbers.size(); ++i) index.emplace(r.trial.frame_numbers[i], i);
+  for (const auto& b : r.plan.markers) m.marker_names.push_back(r.trial.marker_names.at(b.marker));
+  const std::size_t nm = m.marker_names.size();
+  m.markers.assign(m.frame_count() * nm, mocap::MarkerTrial::gap());
+  for (std::size_t f = 0; f < m.frame_count(); ++f) {
+    const auto it = index.find(m.frame_numbers[f]);
+    if (it == index.end()) continue;
+    for (std::size_t k = 0; k < nm; ++k) m.markers[f * nm + k] = r.trial.at(it->second, r.plan.markers[k].marker);
+  }
+  return m;
+}
 
 std::string_view export_format_name(ExportFormat f) {
   switch (f) {
@@ -119,31 +141,31 @@ std::string ExportReport::summary() const {
   return out;
 }
 
-std::optional<std::string> write_exports(const std::string& outdir, const SolveRecord& r, const ExportOptions& o,
-                                         const std::vector<std::string>& inputs, ExportReport* report_out) {
+Result<void> write_exports(const std::string& outdir, const SolveRecord& r, const ExportOptions& o,
+                           const std::vector<std::string>& inputs, ExportReport* report_out) {
   namespace fs = std::filesystem;
   ExportReport report;
   const auto wants = [&](ExportFormat f) { return std::find(o.formats.begin(), o.formats.end(), f) != o.formats.end(); };
   std::error_code ec;
   fs::create_directories(outdir, ec);
-  if (ec) return "cannot create the output folder " + outdir + ": " + ec.message();
+  if (ec) return ParseError{outdir, 0, 0, {}, "cannot create the output folder: " + ec.message()};
 
   model::Motion motion = motion_from_solve(r);
   std::vector<double> q = r.solution.q;
   if (o.smooth_hz) {
     try {
-      report.smoothing = smooth_motion(motion, *o.smooth_hz);
+      report.smoothing = model::smooth_motion(motion, *o.smooth_hz);
     } catch (const std::invalid_argument& e) {
-      return std::string("--smooth: ") + e.what();
+      return argument_error(std::string("--smooth: ") + e.what());
     }
-    if (report.smoothing->applied) q = dof_angles_from_motion(r.skeleton, r.dofs, motion, r.solution.q);
+    if (report.smoothing->applied) q = anatomy::dof_angles_from_motion(r.skeleton, r.dofs, motion, r.solution.q);
   }
 
-  const auto write = [&](ExportFormat f, const std::string& text) -> std::optional<std::string> {
+  const auto write = [&](ExportFormat f, const std::string& text) -> Result<void> {
     const std::string path = (fs::path(outdir) / std::string(export_file_name(f))).string();
-    if (auto e = write_file_atomic(path, text, inputs)) return e;
+    if (auto e = write_file_atomic(path, text, inputs); !e) return e;
     report.files.push_back({path, static_cast<std::uintmax_t>(text.size())});
-    return std::nullopt;
+    return {};
   };
 
   MotionSceneOptions scene;
@@ -160,33 +182,33 @@ std::optional<std::string> write_exports(const std::string& outdir, const SolveR
 
   try {
     if (wants(ExportFormat::mot))
-      if (auto e = write(ExportFormat::mot, format_mot(r.skeleton, r.dofs, solved_dofs(r), motion, q))) return e;
+      if (auto e = write(ExportFormat::mot, format_mot(r.skeleton, r.dofs, solved_dofs(r), motion, q)); !e) return e;
     if (wants(ExportFormat::x3d)) {
       MotionSceneReport sr;
-      if (auto e = write(ExportFormat::x3d, format_motion_x3d(r.skeleton, motion, scene, &sr))) return e;
+      if (auto e = write(ExportFormat::x3d, format_motion_x3d(r.skeleton, motion, scene, &sr)); !e) return e;
       if (!report.scene) report.scene = sr;
     }
     if (wants(ExportFormat::wrl)) {
       MotionSceneReport sr;
-      if (auto e = write(ExportFormat::wrl, format_motion_vrml(r.skeleton, motion, scene, &sr))) return e;
+      if (auto e = write(ExportFormat::wrl, format_motion_vrml(r.skeleton, motion, scene, &sr)); !e) return e;
       if (!report.scene || o.x3d_animation == X3dAnimation::hanim_motion) report.scene = sr;
     }
     if (wants(ExportFormat::bvh))
-      if (auto e = write(ExportFormat::bvh, format_bvh(bvh_from_motion(r.skeleton, motion, o.bvh)))) return e;
+      if (auto e = write(ExportFormat::bvh, format_bvh(bvh_from_motion(r.skeleton, motion, o.bvh))); !e) return e;
     if (wants(ExportFormat::json)) {
       MotionJsonOptions jo;
       jo.title = o.title;
       if (report.smoothing && report.smoothing->applied) jo.smoothing_hz = report.smoothing->cutoff_hz;
       jo.scapula = scapula;
-      if (auto e = write(ExportFormat::json, motion_json(r, motion, q, jo).dump())) return e;
+      if (auto e = write(ExportFormat::json, format_motion_json(r, motion, q, jo)); !e) return e;
     }
     if (wants(ExportFormat::sites))
-      if (auto e = write(ExportFormat::sites, format_sites_csv(r.skeleton, motion, r.trial.lab_axes))) return e;
+      if (auto e = write(ExportFormat::sites, format_sites_csv(r.skeleton, motion, r.trial.lab_axes)); !e) return e;
   } catch (const std::invalid_argument& e) {
-    return e.what();
+    return ParseError{{}, 0, 0, {}, e.what()};
   }
   if (report_out) *report_out = std::move(report);
-  return std::nullopt;
+  return {};
 }
 
-}  // namespace rameno::io
+}  // namespace rameno::report

@@ -1,21 +1,20 @@
-#include "rameno/io/motion_json.hpp"
+#include "rameno/report/motion_json.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
-
-#include "rameno/math/slerp.hpp"
 #include <stdexcept>
 
-namespace rameno::io {
+#include "rameno/math/slerp.hpp"
+
+namespace rameno::report {
 
 namespace {
 
 double round6(double v) { return std::round(v * 1e6) / 1e6; }
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {round6(v.x()), round6(v.y()), round6(v.z())}; }
-
-}  // namespace
 
 nlohmann::json motion_json(const SolveRecord& r, const model::Motion& m, std::span<const double> q,
                            const MotionJsonOptions& o) {
@@ -138,4 +137,11 @@ nlohmann::json motion_json(const SolveRecord& r, const model::Motion& m, std::sp
   return j;
 }
 
-}  // namespace rameno::io
+}  // namespace
+
+std::string format_motion_json(const SolveRecord& r, const model::Motion& m, std::span<const double> q,
+                               const MotionJsonOptions& o) {
+  return motion_json(r, m, q, o).dump();
+}
+
+}  // namespace rameno::report

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// From a solve to animation curves (thesis §2.2.4, §7.2.3, §7.4; SPEC §13): the Motion of a
-/// solve, zero-lag smoothing of its rotation curves, DOF angles back from smoothed rotations, and
-/// the key-reduced keyframes that the X3D and VRML writers turn into interpolators.
+/// Animation curves of a Motion (thesis §2.2.4, §7.2.3, §7.4; SPEC §13): zero-lag smoothing of
+/// its rotation curves, the key-reduced keyframes that the X3D and VRML writers turn into
+/// interpolators, and continuous Euler angles for BVH channels.
 ///
 /// Frames and units as model::Motion: world = the trial's lab in model axes, metres, radians.
 
@@ -13,24 +13,13 @@
 #include <utility>
 #include <vector>
 
-#include "rameno/anatomy/dof_model.hpp"
-#include "rameno/ik/trial_solver.hpp"
-#include "rameno/io/solve_report.hpp"
+#include <Eigen/Geometry>
+
 #include "rameno/math/euler.hpp"
 #include "rameno/model/motion.hpp"
 #include "rameno/model/skeleton.hpp"
 
-namespace rameno::io {
-
-/// The motion of a solve: one frame per solved frame (frame numbers and times as the solution's),
-/// the root placement of each frame, and every joint's rotation from q (DofModel::joint_rotation).
-/// Quaternion curves are made sign-continuous.
-[[nodiscard]] model::Motion motion_from_solution(const model::Skeleton& skeleton, const anatomy::DofModel& dofs,
-                                                 const ik::TrialSolution& solution);
-
-/// The same, with the measured markers the plan binds (names as in the trial, in the order of
-/// plan.markers; positions of the same frames, world, NaN for gaps).
-[[nodiscard]] model::Motion motion_from_solve(const SolveRecord& record);
+namespace rameno::model {
 
 /// What smooth_motion did.
 struct SmoothingReport {
@@ -44,7 +33,7 @@ struct SmoothingReport {
 };
 
 /// Zero-lag low-pass filtering of the animation (thesis §7.4, §10.3.1: "clean the curves so the
-/// motion is smooth"): the second-order Butterworth section of mocap/filter.hpp run forward and
+/// motion is smooth"): the second-order Butterworth section of math/butterworth.hpp run forward and
 /// backward (4th order, −3 dB exactly at cutoff_hz, Winter 2009 §3.4.4) over each component of
 /// every sign-continuous quaternion curve (joints and root), each result renormalised, and over
 /// each coordinate of the root translation. Sign continuity first is what keeps a curve from
@@ -52,16 +41,7 @@ struct SmoothingReport {
 /// cut-off. Markers are measurements and are not touched.
 /// Throws std::invalid_argument when the frames are not evenly spaced in time (within 1 % of the
 /// mean step: a frame selection start:stop:step is) or cutoff_hz is not in (0, rate / 2).
-SmoothingReport smooth_motion(model::Motion& motion, double cutoff_hz);
-
-/// DOF angles (radians, frames × dofs.size(), like TrialSolution::q) whose joint rotations match
-/// the motion's, per joint in the least-squares sense on the rotation-vector error, by
-/// Gauss–Newton started from `start` (frames × dofs.size(), e.g. the unsmoothed solution, so the
-/// nearest branch of the Euler angles is kept). Exact for a joint with three independent DOFs;
-/// for one or two DOFs the nearest reachable rotation. Used to write smoothed .mot files that
-/// agree with the smoothed animation. Throws std::invalid_argument for mismatched sizes.
-[[nodiscard]] std::vector<double> dof_angles_from_motion(const model::Skeleton& skeleton, const anatomy::DofModel& dofs,
-                                                         const model::Motion& motion, std::span<const double> start);
+SmoothingReport smooth_motion(Motion& motion, double cutoff_hz);
 
 /// Thresholds of the Douglas–Peucker key reduction (math/douglas_peucker.hpp); none = keep every
 /// frame as a key.
@@ -86,7 +66,7 @@ struct PositionKeys {
 };
 
 struct RotationKeys {
-  model::JointId joint;
+  JointId joint;
   std::vector<double> keys;
   std::vector<Eigen::Quaterniond> values;  ///< sign-continuous
   std::size_t samples = 0;
@@ -114,7 +94,7 @@ struct Keyframes {
 /// distance, so that the interpolators reproduce every frame within the thresholds. A joint
 /// "moves" when its rotation leaves the identity by more than 1e-9 rad in some frame.
 /// Throws std::invalid_argument when the motion does not fit the skeleton or has no frame.
-[[nodiscard]] Keyframes make_keyframes(const model::Skeleton& skeleton, const model::Motion& motion,
+[[nodiscard]] Keyframes make_keyframes(const Skeleton& skeleton, const Motion& motion,
                                        const KeyReduction& reduction);
 
 /// Intrinsic Euler angles (radians, in sequence order: R = R_a1 R_a2 R_a3, the BVH channel
@@ -124,4 +104,4 @@ struct Keyframes {
 [[nodiscard]] std::vector<Eigen::Vector3d> continuous_euler(std::span<const Eigen::Quaterniond> curve,
                                                             math::EulerSequence sequence);
 
-}  // namespace rameno::io
+}  // namespace rameno::model

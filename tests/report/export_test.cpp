@@ -39,7 +39,7 @@ TEST(WriteExports, WritesEveryChosenFileAndReportsTheReduction) {
   o.reduction.rotation_rad = 0.5 * 3.14159265358979 / 180.0;
   o.reduction.position_m = 0.001;
   ExportReport rep;
-  ASSERT_FALSE(write_exports(dir.string(), rec, o, {}, &rep).has_value());
+  ASSERT_TRUE(write_exports(dir.string(), rec, o, {}, &rep).ok());
   ASSERT_EQ(rep.files.size(), 6u);
   for (const auto& f : rep.files) {
     EXPECT_TRUE(fs::exists(f.path)) << f.path;
@@ -58,15 +58,15 @@ TEST(WriteExports, WritesEveryChosenFileAndReportsTheReduction) {
   // Smoothing: refused above Nyquist (50 Hz frames), applied below, and reported.
   o.smooth_hz = 30.0;
   const auto e = write_exports(dir.string(), rec, o);
-  ASSERT_TRUE(e.has_value());
-  EXPECT_NE(e->find("half the frame rate"), std::string::npos) << *e;
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().to_string().find("half the frame rate"), std::string::npos) << e.error().to_string();
   o.smooth_hz = 6.0;
-  ASSERT_FALSE(write_exports(dir.string(), rec, o, {}, &rep).has_value());
+  ASSERT_TRUE(write_exports(dir.string(), rec, o, {}, &rep).ok());
   ASSERT_TRUE(rep.smoothing && rep.smoothing->applied);
   EXPECT_NE(rep.summary().find("smoothing: 6 Hz"), std::string::npos) << rep.summary();
   // It never writes over an input.
   o.formats = {ExportFormat::bvh};
-  EXPECT_TRUE(write_exports(dir.string(), rec, o, {(dir / "motion.bvh").string()}).has_value());
+  EXPECT_FALSE(write_exports(dir.string(), rec, o, {(dir / "motion.bvh").string()}).ok());
   fs::remove_all(dir);
 }
 

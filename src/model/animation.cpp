@@ -1,32 +1,30 @@
-#include "rameno/io/animation.hpp"
+#include "rameno/model/animation.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
+#include "rameno/math/butterworth.hpp"
 #include "rameno/math/douglas_peucker.hpp"
 #include "rameno/math/rotation.hpp"
 #include "rameno/math/slerp.hpp"
-#include "rameno/mocap/filter.hpp"
 
-namespace rameno::io {
+namespace rameno::model {
 
 namespace {
 
-constexpr double kMovingTolerance = 1e-9;
-constexpr double kMaxStep = 0.1;  // rad: longest Gauss–Newton step in dof_angles_from_motion  // rad: a joint whose rotation never exceeds this is at rest
+constexpr double kMovingTolerance = 1e-9;  // rad: a joint whose rotation never exceeds this is at rest
 
-void check_fits(const model::Skeleton& s, const model::Motion& m, const char* who) {
+void check_fits(const Skeleton& s, const Motion& m, const char* who) {
   m.validate();
   if (m.joint_count != s.joint_count())
     throw std::invalid_argument(std::string(who) + ": the motion is for " + std::to_string(m.joint_count) +
                                 " joints, the skeleton has " + std::to_string(s.joint_count()));
 }
 
-std::vector<double> key_fractions(const model::Motion& m) {
+std::vector<double> key_fractions(const Motion& m) {
   std::vector<double> k(m.frame_count(), 0.0);
   const double d = m.duration();
   for (std::size_t f = 0; f < k.size(); ++f) k[f] = d > 0.0 ? (m.times[f] - m.times.front()) / d : 0.0;
@@ -47,44 +45,7 @@ void pick(const std::vector<std::size_t>& kept, const std::vector<double>& fract
 
 }  // namespace
 
-model::Motion motion_from_solution(const model::Skeleton& s, const anatomy::DofModel& dofs,
-                                   const ik::TrialSolution& sol) {
-  if (dofs.joint_count() != s.joint_count())
-    throw std::invalid_argument("motion_from_solution: the DOF model is not for this skeleton");
-  if (sol.dof_count != dofs.size() || sol.q.size() != sol.frames.size() * sol.dof_count ||
-      sol.placement.size() != sol.frames.size())
-    throw std::invalid_argument("motion_from_solution: the solution's sizes do not match its DOF model");
-  const std::size_t nf = sol.frames.size(), nj = s.joint_count();
-  model::Motion m(nf, nj);
-  for (std::size_t f = 0; f < nf; ++f) {
-    m.frame_numbers[f] = sol.frames[f].frame;
-    m.times[f] = sol.frames[f].time;
-    m.root_translation[f] = sol.placement[f].translation;
-    m.root_rotation[f] = sol.placement[f].rotation.normalized();
-    const auto q = sol.q_of(f);
-    for (std::size_t j = 0; j < nj; ++j)
-      m.joint_rotations[f * nj + j] = dofs.joint_rotation(model::JointId{static_cast<std::int32_t>(j)}, q);
-  }
-  m.make_sign_continuous();
-  return m;
-}
-
-model::Motion motion_from_solve(const SolveRecord& r) {
-  model::Motion m = motion_from_solution(r.skeleton, r.dofs, r.solution);
-  std::unordered_map<std::int64_t, std::size_t> index;
-  for (std::size_t i = 0; i < r.trial.frame_numbers.size(); ++i) index.emplace(r.trial.frame_numbers[i], i);
-  for (const auto& b : r.plan.markers) m.marker_names.push_back(r.trial.marker_names.at(b.marker));
-  const std::size_t nm = m.marker_names.size();
-  m.markers.assign(m.frame_count() * nm, mocap::MarkerTrial::gap());
-  for (std::size_t f = 0; f < m.frame_count(); ++f) {
-    const auto it = index.find(m.frame_numbers[f]);
-    if (it == index.end()) continue;
-    for (std::size_t k = 0; k < nm; ++k) m.markers[f * nm + k] = r.trial.at(it->second, r.plan.markers[k].marker);
-  }
-  return m;
-}
-
-SmoothingReport smooth_motion(model::Motion& m, double cutoff_hz) {
+SmoothingReport smooth_motion(Motion& m, double cutoff_hz) {
   m.validate();
   SmoothingReport rep;
   rep.cutoff_hz = cutoff_hz;
@@ -102,7 +63,7 @@ SmoothingReport smooth_motion(model::Motion& m, double cutoff_hz) {
   if (!(cutoff_hz < rep.rate_hz / 2.0))
     throw std::invalid_argument("smooth_motion: the cut-off " + std::to_string(cutoff_hz) +
                                 " Hz is not below half the frame rate (" + std::to_string(rep.rate_hz / 2.0) + " Hz)");
-  const mocap::Biquad section = mocap::zero_lag_butterworth_section(cutoff_hz, rep.rate_hz);
+  const math::Biquad section = math::zero_lag_butterworth_section(cutoff_hz, rep.rate_hz);
   rep.pad_frames = static_cast<std::size_t>(std::ceil(3.0 * rep.rate_hz / cutoff_hz));
   rep.applied = true;
 
@@ -112,7 +73,7 @@ SmoothingReport smooth_motion(model::Motion& m, double cutoff_hz) {
     math::make_sign_continuous(curve);
     for (int c = 0; c < 4; ++c) {
       for (std::size_t f = 0; f < n; ++f) line[f] = curve[f].coeffs()[c];
-      mocap::filtfilt(section, line, rep.pad_frames, scratch);
+      math::filtfilt(section, line, rep.pad_frames, scratch);
       for (std::size_t f = 0; f < n; ++f) curve[f].coeffs()[c] = line[f];
     }
     for (std::size_t f = 0; f < n; ++f) {
@@ -122,7 +83,7 @@ SmoothingReport smooth_motion(model::Motion& m, double cutoff_hz) {
   };
   smooth_quaternions(m.root_rotation);
   for (std::size_t j = 0; j < m.joint_count; ++j) {
-    const model::JointId id{static_cast<std::int32_t>(j)};
+    const JointId id{static_cast<std::int32_t>(j)};
     if (!m.joint_moves(id)) continue;  // the identity filters to itself
     std::vector<Eigen::Quaterniond> curve = m.joint_curve(id);
     smooth_quaternions(curve);
@@ -131,7 +92,7 @@ SmoothingReport smooth_motion(model::Motion& m, double cutoff_hz) {
   const std::vector<Eigen::Vector3d> translation = m.root_translation;
   for (int c = 0; c < 3; ++c) {
     for (std::size_t f = 0; f < n; ++f) line[f] = m.root_translation[f][c];
-    mocap::filtfilt(section, line, rep.pad_frames, scratch);
+    math::filtfilt(section, line, rep.pad_frames, scratch);
     for (std::size_t f = 0; f < n; ++f) m.root_translation[f][c] = line[f];
   }
   for (std::size_t f = 0; f < n; ++f)
@@ -139,49 +100,7 @@ SmoothingReport smooth_motion(model::Motion& m, double cutoff_hz) {
   return rep;
 }
 
-std::vector<double> dof_angles_from_motion(const model::Skeleton& s, const anatomy::DofModel& dofs,
-                                           const model::Motion& m, std::span<const double> start) {
-  check_fits(s, m, "dof_angles_from_motion");
-  if (dofs.joint_count() != s.joint_count())
-    throw std::invalid_argument("dof_angles_from_motion: the DOF model is not for this skeleton");
-  const std::size_t nd = dofs.size(), nf = m.frame_count();
-  if (start.size() != nf * nd)
-    throw std::invalid_argument("dof_angles_from_motion: `start` must hold frames × DOFs angles");
-  std::vector<double> q(start.begin(), start.end());
-  for (std::size_t j = 0; j < s.joint_count(); ++j) {
-    const model::JointId id{static_cast<std::int32_t>(j)};
-    const anatomy::JointDofs& jd = dofs.joint(id);
-    if (jd.count == 0) continue;
-    const auto k = static_cast<Eigen::Index>(jd.count);
-    for (std::size_t f = 0; f < nf; ++f) {
-      const std::span<double> qf(q.data() + f * nd, nd);
-      const Eigen::Quaterniond target = m.rotation(f, id);
-      // Gauss–Newton on e = log(target · R(q)⁻¹) (parent frame). With R = R_{k−1} ⋯ R_0 the
-      // angular velocity of DOF i is ω_i = (R_{k−1} ⋯ R_{i+1}) a_i, the columns of J.
-      for (int it = 0; it < 100; ++it) {
-        const Eigen::Vector3d e = math::rotation_vector_from_quat(target * dofs.joint_rotation(id, qf).conjugate());
-        if (e.norm() < 1e-13) break;
-        Eigen::Matrix<double, 3, Eigen::Dynamic> jac(3, k);
-        Eigen::Quaterniond outer = Eigen::Quaterniond::Identity();
-        for (Eigen::Index i = k; i-- > 0;) {
-          const auto d = static_cast<std::size_t>(jd.first + i);
-          jac.col(i) = outer * dofs.dofs()[d].axis;
-          outer = outer * Eigen::Quaterniond(Eigen::AngleAxisd(qf[d], dofs.dofs()[d].axis));
-        }
-        Eigen::VectorXd step = jac.completeOrthogonalDecomposition().solve(e);
-        // Near gimbal lock J is nearly singular and a full step could jump to the other Euler
-        // branch; short steps keep the nearest solution to `start`.
-        const double len = step.norm();
-        if (len > kMaxStep) step *= kMaxStep / len;
-        for (Eigen::Index i = 0; i < k; ++i) qf[static_cast<std::size_t>(jd.first + i)] += step[i];
-        if (len < 1e-14) break;
-      }
-    }
-  }
-  return q;
-}
-
-Keyframes make_keyframes(const model::Skeleton& s, const model::Motion& m, const KeyReduction& reduction) {
+Keyframes make_keyframes(const Skeleton& s, const Motion& m, const KeyReduction& reduction) {
   check_fits(s, m, "make_keyframes");
   const std::size_t n = m.frame_count();
   if (n == 0) throw std::invalid_argument("make_keyframes: the motion has no frame");
@@ -201,7 +120,7 @@ Keyframes make_keyframes(const model::Skeleton& s, const model::Motion& m, const
   };
 
   // Root: translation t = T + P c − c and rotation P · R_0 (see Keyframes).
-  const model::JointId root = s.root();
+  const JointId root = s.root();
   const Eigen::Vector3d c = s.joint(root).center;
   std::vector<Eigen::Vector3d> root_t(n);
   std::vector<Eigen::Quaterniond> root_r(n);
@@ -218,7 +137,7 @@ Keyframes make_keyframes(const model::Skeleton& s, const model::Motion& m, const
     out.position_stats.samples += n;
     out.position_stats.keys += kept.size();
   }
-  const auto add_rotation = [&](model::JointId j, std::vector<Eigen::Quaterniond> curve) {
+  const auto add_rotation = [&](JointId j, std::vector<Eigen::Quaterniond> curve) {
     math::make_sign_continuous(curve);
     RotationKeys rk;
     rk.joint = j;
@@ -232,7 +151,7 @@ Keyframes make_keyframes(const model::Skeleton& s, const model::Motion& m, const
   };
   add_rotation(root, root_r);
   for (std::size_t j = 1; j < s.joint_count(); ++j) {
-    const model::JointId id{static_cast<std::int32_t>(j)};
+    const JointId id{static_cast<std::int32_t>(j)};
     if (m.joint_moves(id, kMovingTolerance)) add_rotation(id, m.joint_curve(id));
   }
 
@@ -260,10 +179,6 @@ Keyframes make_keyframes(const model::Skeleton& s, const model::Motion& m, const
   return out;
 }
 
-}  // namespace rameno::io
-
-namespace rameno::io {
-
 std::vector<Eigen::Vector3d> continuous_euler(std::span<const Eigen::Quaterniond> curve, math::EulerSequence sequence) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(curve.size());
@@ -274,4 +189,4 @@ std::vector<Eigen::Vector3d> continuous_euler(std::span<const Eigen::Quaterniond
   return out;
 }
 
-}  // namespace rameno::io
+}  // namespace rameno::model

@@ -16,16 +16,15 @@
 ///   iterations, converged (per frame), angles: {labels, degrees: one curve per DOF}.
 /// Numbers are rounded to 1e-6 (µm, µrad) to keep the file small.
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "rameno/io/solve_report.hpp"
+#include "rameno/report/solve_report.hpp"
 #include "rameno/model/motion.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 
 struct MotionJsonOptions {
   std::string title;
@@ -33,10 +32,10 @@ struct MotionJsonOptions {
   std::vector<std::string> scapula;     ///< Site names shown as the scapula (io::scapula_sites)
 };
 
-/// `motion` is the solve's (possibly smoothed) motion with its markers (io::motion_from_solve);
-/// `q` the DOF angles of the same frames (frames × DOFs, radians) whose curves are plotted.
-/// Throws std::invalid_argument for sizes that do not match the record.
-[[nodiscard]] nlohmann::json motion_json(const SolveRecord& record, const model::Motion& motion,
+/// The text of motion.json. `motion` is the solve's (possibly smoothed) motion with its markers
+/// (report::motion_from_solve); `q` the DOF angles of the same frames (frames × DOFs, radians)
+/// whose curves are plotted. Throws std::invalid_argument for sizes that do not match the record.
+[[nodiscard]] std::string format_motion_json(const SolveRecord& record, const model::Motion& motion,
                                          std::span<const double> q, const MotionJsonOptions& options = {});
 
-}  // namespace rameno::io
+}  // namespace rameno::report

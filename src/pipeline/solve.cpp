@@ -1,0 +1,173 @@
+#include "rameno/pipeline/solve.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "rameno/anatomy/isb_frames.hpp"
+#include "rameno/anatomy/shoulder.hpp"
+#include "rameno/io/chain_file.hpp"
+#include "rameno/io/hanim.hpp"
+#include "rameno/io/joint_description.hpp"
+#include "rameno/io/marker_set.hpp"
+#include "rameno/io/truth.hpp"
+#include "rameno/mocap/binding.hpp"
+
+namespace rameno::pipeline {
+
+namespace {
+
+// Reads a file with a reader of io/, passing its warnings on.
+template <class T, class Read>
+Result<T> read_with_warnings(std::vector<Warning>& warnings, Read read) {
+  std::vector<Warning> w;
+  Result<T> r = read(&w);
+  warnings.insert(warnings.end(), w.begin(), w.end());
+  return r;
+}
+
+Result<anatomy::JointModelSet> joint_model_set(const SolveJob& job, const model::Skeleton& skel,
+                                               std::vector<Warning>& warnings) {
+  if (job.joints_path.empty()) return anatomy::default_joint_model_set(skel, &warnings);
+  return read_with_warnings<anatomy::JointModelSet>(
+      warnings, [&](std::vector<Warning>* w) { return io::read_joint_description(job.joints_path, w); });
+}
+
+// The trial's truth file (a trial made by `rameno simulate`), when there is one and it reads.
+std::optional<mocap::GroundTruth> truth_of(const std::string& trial_path, std::vector<Warning>& warnings) {
+  const std::string path = io::truth_path_for(trial_path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  auto truth = io::read_truth_csv(path);
+  if (truth.ok()) return std::move(truth).value();
+  warnings.push_back(warning("the truth file next to the trial cannot be read, no truth evaluation: " +
+                             truth.error().to_string()));
+  return std::nullopt;
+}
+
+report::SolveSettings settings_of(const SolveJob& job, const SolveOutcome& o) {
+  report::SolveSettings s;
+  s.model = job.model_path;
+  s.markers = job.set_path;
+  s.chains = job.chains_path.empty() ? "auto" : job.chains_path;
+  s.effectors = std::string(ik::multi_effector_name(job.solve.ccd.mode));
+  for (const auto& k : job.problem.effector_order) s.order += (s.order.empty() ? "" : ",") + k;
+  s.frames = job.frames_text;
+  s.start = std::string(ik::start_pose_name(job.solve.start));
+  s.placement = std::string(ik::placement_method_name(job.problem.placement));
+  s.exclude_markers = job.problem.excluded_markers;
+  s.lab_axes = o.problem.trial.lab_axes.to_string();
+  s.stiffness = job.stiffness_name;
+  s.joints = job.joints_path.empty() ? "builtin:none" : job.joints_path;
+  s.limits = o.problem.joints.limits;
+  s.limits_option = !job.problem.joints.limits ? "auto" : *job.problem.joints.limits ? "on" : "off";
+  s.options = job.solve;
+  s.cleaning = o.cleaning;
+  return s;
+}
+
+bool wants(const report::ExportOptions& o, report::ExportFormat f) {
+  return std::find(o.formats.begin(), o.formats.end(), f) != o.formats.end();
+}
+
+Result<ik::SolveProblem> assemble(const SolveJob& job, std::vector<Warning>& warnings) {
+  auto skel = read_with_warnings<model::Skeleton>(
+      warnings, [&](std::vector<Warning>* w) { return io::read_hanim(job.model_path, {}, w); });
+  if (!skel.ok()) return skel.error();
+  auto set = read_with_warnings<mocap::MarkerSet>(
+      warnings, [&](std::vector<Warning>* w) { return io::load_marker_set(job.set_path, w); });
+  if (!set.ok()) return set.error();
+  auto trial = read_with_warnings<mocap::MarkerTrial>(
+      warnings, [&](std::vector<Warning>* w) { return io::read_marker_file(job.trial_path, job.read, w); });
+  if (!trial.ok()) return trial.error();
+  auto joints = joint_model_set(job, *skel, warnings);
+  if (!joints.ok()) return joints.error();
+  ik::ProblemOptions po = job.problem;
+  if (!job.chains_path.empty()) {
+    auto cf = io::read_chain_file(job.chains_path);
+    if (!cf.ok()) return cf.error();
+    po.chains = cf->chains;
+    po.primary_bases = cf->primary_bases;
+  }
+  if (po.model_name.empty()) po.model_name = job.model_path;
+  if (po.set_name.empty()) po.set_name = job.set_path;
+  if (job.solve.solver == ik::SolverKind::dls && job.solve.dls.rhythm_weight > 0.0) {
+    std::string why;
+    if (!anatomy::isb_shoulder_frames(*skel, &why))
+      return ParseError{job.model_path, 0, 0, {}, "--rhythm needs the ISB shoulder landmarks of the model: " + why};
+  }
+  auto problem = ik::make_solve_problem(std::move(skel).value(), *set, std::move(trial).value(), *joints, po);
+  if (problem.ok()) warnings.insert(warnings.end(), problem->diagnostics.begin(), problem->diagnostics.end());
+  return problem;
+}
+
+Result<void> write_outputs(const SolveJob& job, SolveOutcome& o, std::vector<std::string> inputs) {
+  const report::SolveRecord rec = o.record();
+  if (wants(job.exports, report::ExportFormat::csv)) {
+    if (auto e = report::write_solve_outputs(job.outdir, rec, o.report, o.settings, inputs); !e) return e;
+    for (const char* f : {"angles.csv", "residuals.csv", "summary.json"})
+      o.written.push_back((std::filesystem::path(job.outdir) / f).string());
+  }
+  return report::write_exports(job.outdir, rec, job.exports, inputs, &o.exports);
+}
+
+}  // namespace
+
+report::SolveRecord SolveOutcome::record() const {
+  return report::record_of(problem, solution, cleaning.fill_requested());
+}
+
+Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnings, const ik::Progress& progress) {
+  auto problem = assemble(job, warnings);
+  if (!problem.ok()) return problem.error();
+  SolveOutcome o;
+  o.problem = std::move(problem).value();
+  // Gap filling (rigid: donors on the same segment, from the binding) and low-pass, before solving.
+  auto cleaning = mocap::clean_markers(o.problem.trial, job.cleaning,
+                                       mocap::rigid_groups_of(o.problem.binding, o.problem.skeleton), &warnings);
+  if (!cleaning.ok()) return cleaning.error();
+  o.cleaning = std::move(cleaning).value();
+
+  o.solution = ik::solve_trial(o.problem, job.solve, progress);
+  if (o.solution.frames.empty())
+    return ParseError{job.trial_path, 0, 0, {}, "the frame selection " + job.frames_text + " picks no frame of the trial"};
+  if (std::none_of(o.solution.frames.begin(), o.solution.frames.end(), [](const ik::FrameResult& f) { return f.placed; }))
+    return ParseError{job.trial_path, 0, 0, {},
+                      "no frame could be solved: the root could not be placed in any frame (fewer than three root "
+                      "markers measured that the model has Sites for); check --markers, --placement, or place the "
+                      "subject's markers with rameno calibrate"};
+
+  std::vector<std::string> inputs{job.trial_path, job.model_path, job.set_path};
+  if (!job.joints_path.empty()) inputs.push_back(job.joints_path);
+  const auto truth = truth_of(job.trial_path, warnings);
+  if (truth) inputs.push_back(io::truth_path_for(job.trial_path));
+  o.report = report::make_solve_report(o.record(), truth ? &*truth : nullptr,
+                                       truth ? io::truth_path_for(job.trial_path) : std::string());
+  o.settings = settings_of(job, o);
+  if (auto e = write_outputs(job, o, inputs); !e) return e.error();
+  return o;
+}
+
+std::string format_outcome(const SolveOutcome& o, bool every_frame) {
+  const report::SolveRecord rec = o.record();
+  const report::SolveStats& st = o.report.stats;
+  std::string s = report::format_truth_line(o.report) + report::format_realism_line(o.report) + o.exports.summary();
+  if (every_frame || o.solution.frames.size() <= 50)
+    s += report::format_frame_lines(rec, o.report);
+  else
+    s += "the 5 frames with the largest marker error (--verbose prints every frame):\n" +
+         report::format_frame_lines(rec, o.report, 5);
+  s += mocap::format_cleaning_summary(o.cleaning) + report::format_solve_summary(o.report) +
+       report::format_chains_line(o.problem.plan);
+  if (st.median_marker_error_m > 0.03)
+    s += fmt::format("warning: the median marker error is {:.0f} mm: the model does not seem to match this subject "
+                     "(scale it to the subject: rameno calibrate STATIC_TRIAL --model MODEL --markers SET -o "
+                     "subject.x3d, then solve with --model subject.x3d, docs/CALIBRATION.md; or check --axes and "
+                     "the marker set)\n",
+                     st.median_marker_error_m * 1000);
+  if (!o.written.empty()) s += fmt::format("wrote {}, {}, {}\n", o.written[0], o.written[1], o.written[2]);
+  return s;
+}
+
+}  // namespace rameno::pipeline

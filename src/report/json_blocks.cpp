@@ -1,0 +1,204 @@
+#include "json_blocks.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "rameno/anatomy/rhythm.hpp"
+#include "rameno/ik/dls.hpp"
+#include "rameno/math/angle.hpp"
+
+namespace rameno::report {
+namespace {
+
+nlohmann::json stats(const eval::Summary& s, double scale) {
+  return {{"mean", s.mean * scale}, {"rms", s.rms * scale}, {"max", s.max * scale}};
+}
+nlohmann::json stats(const std::optional<eval::Summary>& s, double scale) {
+  if (!s) return nullptr;
+  return stats(*s, scale);
+}
+constexpr double kDeg = 180.0 / math::kPi;
+constexpr double kMm = 1000.0;
+
+std::string num(double v, double scale) {
+  if (!std::isfinite(v)) return "";
+  return fmt::format("{:.3f}", v * scale);
+}
+
+}  // namespace
+
+nlohmann::json realism_json(const eval::RealismReport& r, double slide_tolerance_m) {
+  const eval::RealismSummary& s = r.summary;
+  nlohmann::json j;
+  j["frames"] = s.frames;
+  j["rhythm"] = std::string(anatomy::rhythm_model_name(s.rhythm));
+  j["scapula_protraction_err_deg"] = stats(s.scapula_protraction, kDeg);
+  j["scapula_upward_rotation_err_deg"] = stats(s.scapula_upward_rotation, kDeg);
+  j["scapula_tilt_err_deg"] = stats(s.scapula_posterior_tilt, kDeg);
+  j["clavicle_elevation_err_deg"] = stats(s.clavicle_elevation, kDeg);
+  j["clavicle_retraction_err_deg"] = stats(s.clavicle_retraction, kDeg);
+  j["ts_from_rhythm_mm"] = stats(s.ts_from_rhythm, kMm);
+  j["ai_from_rhythm_mm"] = stats(s.ai_from_rhythm, kMm);
+  j["ts_off_thorax_mm"] = stats(s.ts_off_thorax, kMm);
+  j["ai_off_thorax_mm"] = stats(s.ai_off_thorax, kMm);
+  j["ai_spine_mm"] = {{"mean", s.ai_spine.mean * kMm}, {"min", s.ai_spine_min * kMm}, {"max", s.ai_spine.max * kMm}};
+  j["ai_spine_out_of_range_frames"] = s.ai_spine_out_of_range;
+  j["ai_spine_tolerance_mm"] = slide_tolerance_m * kMm;
+  if (r.ellipsoid) {
+    const auto& e = *r.ellipsoid;
+    j["thorax_ellipsoid"] = {{"centre_mm", {e.centre.x() * kMm, e.centre.y() * kMm, e.centre.z() * kMm}},
+                             {"radii_mm", {e.radii.x() * kMm, e.radii.y() * kMm, e.radii.z() * kMm}},
+                             {"fit_rms_mm", e.fit_rms_m * kMm},
+                             {"points", e.points},
+                             {"frame", "ISB thorax at rest, origin IJ (X forward, Y up, Z right)"}};
+  } else {
+    j["thorax_ellipsoid"] = nullptr;
+  }
+  if (s.truth_frames > 0) {
+    j["truth"] = {{"frames", s.truth_frames},
+                  {"scapula_protraction_err_deg", stats(s.truth_scapula_protraction, kDeg)},
+                  {"scapula_upward_rotation_err_deg", stats(s.truth_scapula_upward_rotation, kDeg)},
+                  {"scapula_tilt_err_deg", stats(s.truth_scapula_posterior_tilt, kDeg)},
+                  {"clavicle_elevation_err_deg", stats(s.truth_clavicle_elevation, kDeg)},
+                  {"clavicle_retraction_err_deg", stats(s.truth_clavicle_retraction, kDeg)},
+                  {"ts_error_mm", stats(s.truth_ts, kMm)},
+                  {"ai_error_mm", stats(s.truth_ai, kMm)}};
+  } else {
+    j["truth"] = nullptr;
+  }
+  return j;
+}
+
+std::string realism_csv_header() {
+  return "ht_plane_deg,ht_elevation_deg,scapula_protraction_err_deg,scapula_upward_rotation_err_deg,"
+         "scapula_tilt_err_deg,clavicle_elevation_err_deg,clavicle_retraction_err_deg,ts_from_rhythm_mm,"
+         "ai_from_rhythm_mm,ts_off_thorax_mm,ai_off_thorax_mm,ai_spine_mm,ai_spine_reference_mm,ai_spine_in_range,"
+         "truth_scapula_protraction_err_deg,truth_scapula_upward_rotation_err_deg,truth_scapula_tilt_err_deg,"
+         "truth_ts_error_mm,truth_ai_error_mm";
+}
+
+std::string realism_csv_fields(const eval::FrameRealism& f) {
+  const auto& e = f.rhythm_error;
+  std::string out = fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{}", num(f.humerothoracic.plane_of_elevation, kDeg),
+      num(f.humerothoracic.elevation, kDeg), num(e.scapula_protraction, kDeg), num(e.scapula_upward_rotation, kDeg),
+      num(e.scapula_posterior_tilt, kDeg), num(e.clavicle_elevation, kDeg), num(e.clavicle_retraction, kDeg),
+      num(f.ts_from_rhythm_m, kMm), num(f.ai_from_rhythm_m, kMm), num(f.ts_off_thorax_m, kMm),
+      num(f.ai_off_thorax_m, kMm), num(f.ai_spine_m, kMm), num(f.ai_spine_reference_m, kMm), f.ai_spine_in_range ? 1 : 0);
+  if (f.truth_error) {
+    out += fmt::format(",{},{},{},{},{}", num(f.truth_error->scapula_protraction, kDeg),
+                       num(f.truth_error->scapula_upward_rotation, kDeg), num(f.truth_error->scapula_posterior_tilt, kDeg),
+                       num(f.ts_truth_m, kMm), num(f.ai_truth_m, kMm));
+  } else {
+    out += ",,,,,";
+  }
+  return out;
+}
+
+nlohmann::json truth_errors_json(const eval::TruthErrors& e, const std::string& truth_file) {
+  nlohmann::json j;
+  auto deg = [](const std::optional<eval::ErrorStats>& s, bool max) -> nlohmann::json {
+    if (!s) return nullptr;
+    return math::rad_to_deg(max ? s->max : s->rms);
+  };
+  auto mm = [](const std::optional<eval::ErrorStats>& s, bool max) -> nlohmann::json {
+    if (!s) return nullptr;
+    return 1000.0 * (max ? s->max : s->rms);
+  };
+  j["file"] = truth_file;
+  j["frames"] = e.frames;
+  j["humerothoracic_rms_deg"] = deg(e.humerothoracic, false);
+  j["humerothoracic_max_deg"] = deg(e.humerothoracic, true);
+  const char* names[] = {"sc", "ac", "gh"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    j[std::string(names[k]) + "_angle_rms_deg"] = deg(e.joints[k], false);
+    j[std::string(names[k]) + "_angle_max_deg"] = deg(e.joints[k], true);
+  }
+  j["ts_error_mm"] = mm(e.ts, false);
+  j["ts_error_max_mm"] = mm(e.ts, true);
+  j["ai_error_mm"] = mm(e.ai, false);
+  j["ai_error_max_mm"] = mm(e.ai, true);
+  j["gh_centre_error_mm"] = mm(e.gh_centre, false);
+  j["scapula_orientation_rms_deg"] = deg(e.scapula_orientation, false);
+  j["clavicle_orientation_rms_deg"] = deg(e.clavicle_orientation, false);
+  j["root_position_rms_mm"] = 1000.0 * e.root_position.rms;
+  j["root_rotation_rms_deg"] = math::rad_to_deg(e.root_rotation.rms);
+  nlohmann::json dofs = nlohmann::json::object();
+  for (const auto& d : e.dofs) dofs[d.label] = math::rad_to_deg(d.error.rms);
+  j["dofs_rms_deg"] = dofs;
+  return j;
+}
+
+namespace {
+nlohmann::json counts_json(const mocap::GapFillCounts& c) {
+  return {{"gaps_filled", c.gaps_filled},
+          {"frames_filled", c.frames_filled},
+          {"gaps_too_long", c.gaps_too_long},
+          {"gaps_at_ends", c.gaps_at_ends},
+          {"gaps_unsupported", c.gaps_unsupported}};
+}
+}  // namespace
+
+nlohmann::json fill_json(const mocap::CleaningReport& r, const mocap::MarkerTrial& trial) {
+  nlohmann::json j = counts_json(r.fill.total);
+  j["method"] = mocap::to_string(r.fill_options.method);
+  j["max_gap_frames"] = r.fill_options.max_gap;
+  if (r.fill_options.method == mocap::FillMethod::spline) j["spline_window"] = r.fill_options.spline_window;
+  if (r.fill_options.method == mocap::FillMethod::rigid) {
+    nlohmann::json gs = nlohmann::json::array();
+    for (const auto& g : r.groups) gs.push_back(g.markers);
+    j["rigid_groups"] = gs;
+  }
+  nlohmann::json per = nlohmann::json::object();
+  for (std::size_t m = 0; m < r.fill.per_marker.size() && m < trial.marker_count(); ++m) {
+    const auto& c = r.fill.per_marker[m];
+    if (c == mocap::GapFillCounts{}) continue;
+    per[trial.marker_names[m]] = counts_json(c);
+  }
+  j["per_marker"] = per;
+  return j;
+}
+
+nlohmann::json lowpass_json(const mocap::CleaningReport& r) {
+  nlohmann::json j;
+  j["cutoff_hz"] = r.lowpass_options.cutoff_hz ? nlohmann::json(*r.lowpass_options.cutoff_hz) : nlohmann::json(nullptr);
+  if (r.lowpass.applied) {
+    j["order"] = 4;
+    j["zero_lag"] = true;
+    j["segments_filtered"] = r.lowpass.segments_filtered;
+    j["segments_too_short"] = r.lowpass.segments_too_short;
+    j["frames_unfiltered"] = r.lowpass.frames_unfiltered;
+  }
+  return j;
+}
+
+nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial) {
+  const ik::TrialSolveOptions& opt = s.options;
+  nlohmann::json j = {{"model", s.model}, {"markers", s.markers}, {"chains", s.chains}, {"effectors", s.effectors},
+                      {"order", s.order}, {"tolerance_m", opt.ccd.tolerance_m}, {"max_iterations", opt.ccd.max_iterations},
+                      {"frames", s.frames}, {"start", s.start}, {"threads", opt.threads},
+                      {"placement", s.placement}, {"exclude_markers", s.exclude_markers},
+                      {"lab_axes", s.lab_axes}, {"stiffness", s.stiffness},
+                      {"joints", s.joints}, {"limits", s.limits ? "on" : "off"},
+                      {"limits_option", s.limits_option}};
+  j["fill"] = fill_json(s.cleaning, trial);
+  j["lowpass"] = lowpass_json(s.cleaning);
+  j["solver"] = std::string(ik::solver_kind_name(opt.solver));
+  j["rhythm_weight"] = opt.dls.rhythm_weight;
+  j["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));
+  if (opt.solver != ik::SolverKind::ccd) {
+    const ik::DlsOptions d = ik::effective_dls_options(opt);
+    j["dls"] = {{"method", d.transpose ? "transpose" : "damped-least-squares"},
+                {"max_step_deg", math::rad_to_deg(d.max_step_rad)},
+                {"max_error_m", d.max_error_m},
+                {"damping_max_m", d.damping_max},
+                {"damping_threshold_m", d.damping_threshold},
+                {"min_error_change_m", d.min_error_change_m},
+                {"secondary_iterations", d.secondary_iterations}};
+  }
+  return j;
+}
+
+}  // namespace rameno::report
