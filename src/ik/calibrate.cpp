@@ -16,6 +16,7 @@
 #include "rameno/ik/plan.hpp"
 #include "rameno/math/angle.hpp"
 #include "rameno/mocap/placement.hpp"
+#include "rameno/model/geometry.hpp"
 #include "rameno/model/pose.hpp"
 
 namespace rameno::ik {
@@ -55,35 +56,135 @@ void refine_sphere(const std::vector<std::vector<Eigen::Vector3d>>& groups, Sphe
   }
 }
 
-// ---- editable geometry of a skeleton --------------------------------------------------------
+// ---- axis fit -----------------------------------------------------------------------------------
 
-struct NewSite {
-  model::Site site;  // joint id valid in the base skeleton
+// The scatter of the trajectories about their own means (each group about its mean), the mean of
+// all their points, and how many there are (finite ones only).
+struct Scatter {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
 };
 
-struct Geometry {
-  std::vector<Eigen::Vector3d> centers, sites, coms;
-  std::vector<Eigen::Quaterniond> axes;  // each joint's limitOrientation: the frame of its DOF axes
-  std::vector<double> masses;
-  std::vector<NewSite> extra;  // Sites the base lacks, appended after its own
-
-  explicit Geometry(const model::Skeleton& s) {
-    for (const auto& j : s.joints()) {
-      centers.push_back(j.center);
-      axes.push_back(j.limit_orientation);
-    }
-    for (const auto& x : s.sites()) sites.push_back(x.position);
-    for (const auto& g : s.segments()) {
-      coms.push_back(g.center_of_mass);
-      masses.push_back(g.mass);
-    }
+Scatter trajectory_scatter(const std::vector<std::vector<Eigen::Vector3d>>& groups) {
+  Scatter s;
+  for (const auto& grp : groups) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    std::size_t k = 0;
+    for (const auto& p : grp)
+      if (p.allFinite()) {
+        m += p;
+        ++k;
+      }
+    if (k == 0) continue;
+    m /= static_cast<double>(k);
+    for (const auto& p : grp)
+      if (p.allFinite()) s.scatter.noalias() += (p - m) * (p - m).transpose();
+    s.mean += m * static_cast<double>(k);
+    s.n += k;
   }
+  if (s.n > 0) s.mean /= static_cast<double>(s.n);
+  return s;
+}
+
+// Circles with a common centre c in the plane, algebraically: 2 q·c + e_k = |q|², r_k² = e_k + |c|².
+// False when the points do not determine the centre (on a line, or a group of a single point).
+bool algebraic_circles(const std::vector<std::vector<Eigen::Vector2d>>& q, Eigen::Vector2d& c, std::vector<double>& r) {
+  const std::size_t g = q.size();
+  std::size_t n = 0;
+  for (const auto& qk : q) n += qk.size();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(2 + g));
+  Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+  Eigen::Index row = 0;
+  for (std::size_t k = 0; k < g; ++k)
+    for (const auto& d : q[k]) {
+      a.block<1, 2>(row, 0) = 2.0 * d.transpose();
+      a(row, static_cast<Eigen::Index>(2 + k)) = 1.0;
+      rhs[row] = d.squaredNorm();
+      ++row;
+    }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto& sv = svd.singularValues();
+  if (!(sv[sv.size() - 1] > 1e-9 * sv[0])) return false;
+  const Eigen::VectorXd x = svd.solve(rhs);
+  c = x.head<2>();
+  r.assign(g, 0.0);
+  for (std::size_t k = 0; k < g; ++k)
+    r[k] = std::sqrt(std::max(x[static_cast<Eigen::Index>(2 + k)] + c.squaredNorm(), 0.0));
+  return true;
+}
+
+// Gauss-Newton on Σ (|q − c| − r_k)², as refine_sphere in the plane.
+void refine_circles(const std::vector<std::vector<Eigen::Vector2d>>& q, Eigen::Vector2d& c, std::vector<double>& r) {
+  const std::size_t g = q.size();
+  const Eigen::Index cols = static_cast<Eigen::Index>(2 + g);
+  for (int it = 0; it < 100; ++it) {
+    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
+    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(cols);
+    Eigen::VectorXd rowv(cols);
+    for (std::size_t k = 0; k < g; ++k)
+      for (const auto& p : q[k]) {
+        const Eigen::Vector2d d = p - c;
+        const double len = d.norm();
+        if (!(len > 1e-12)) continue;
+        rowv.setZero();
+        rowv.head<2>() = -d / len;
+        rowv[static_cast<Eigen::Index>(2 + k)] = -1.0;
+        jtj.noalias() += rowv * rowv.transpose();
+        jtr.noalias() += rowv * (len - r[k]);
+      }
+    const Eigen::VectorXd step = jtj.ldlt().solve(-jtr);
+    if (!step.allFinite()) break;
+    c += step.head<2>();
+    for (std::size_t k = 0; k < g; ++k) r[k] += step[static_cast<Eigen::Index>(2 + k)];
+    if (step.norm() < 1e-12) break;
+  }
+}
+
+// The rotation swept by the widest circle (of two points or more): its points' angles about the
+// centre, unwrapped in frame order, range over [lo, hi] from the first point's 0.
+struct Sweep {
+  std::size_t widest = 0;
+  double lo = 0.0, hi = 0.0;
 };
+
+Sweep sweep_of(const std::vector<std::vector<Eigen::Vector2d>>& q, const Eigen::Vector2d& c,
+               const std::vector<double>& r) {
+  Sweep s;
+  for (std::size_t k = 1; k < q.size(); ++k)
+    if (q[k].size() >= 2 && (q[s.widest].size() < 2 || r[k] > r[s.widest])) s.widest = k;
+  double angle = 0.0;
+  const auto& w = q[s.widest];
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    const Eigen::Vector2d d0 = w[i - 1] - c, d1 = w[i] - c;
+    angle += std::atan2(d0.x() * d1.y() - d0.y() * d1.x(), d0.dot(d1));
+    s.lo = std::min(s.lo, angle);
+    s.hi = std::max(s.hi, angle);
+  }
+  return s;
+}
+
+// Why circles that sweep `fit.swept_rad` at `radius` with scatter `fit.rms_m` are not a rotation
+// about one axis: too little rotation, or motion that is not about one fixed axis.
+std::string not_an_axis(const AxisFit& fit, double radius, double arc, double min_swept_rad) {
+  char buf[240];
+  std::snprintf(buf, sizeof buf, "swept %.1f deg (need %.0f), an arc of %.1f mm at radius %.1f mm, circle RMS %.1f mm",
+                math::rad_to_deg(fit.swept_rad), math::rad_to_deg(min_swept_rad), arc * 1e3, radius * 1e3,
+                fit.rms_m * 1e3);
+  const bool swept_enough = fit.swept_rad >= min_swept_rad;
+  return std::string("axis fit: the markers do not circle about an axis (") + buf + "): " +
+         (swept_enough ? "the segment turns, but not about one fixed axis relative to the frame segment (the "
+                         "markers leave their circles: a second rotation such as forearm pronation, or markers "
+                         "sliding on the skin)"
+                       : "the trial does not flex the joint through a range of motion");
+}
+
+// ---- scaled geometry ------------------------------------------------------------------------
 
 // Scales the base: the root about the model origin, every segment about its joint's centre by its
 // factor; each child's centre keeps its offset from the parent scaled by the parent's factor.
-Geometry scaled_geometry(const model::Skeleton& base, const std::vector<double>& f) {
-  Geometry g(base);
+model::SkeletonGeometry scaled_geometry(const model::Skeleton& base, const std::vector<double>& f) {
+  model::SkeletonGeometry g = model::geometry_of(base);
   const auto& joints = base.joints();
   for (std::size_t j = 0; j < joints.size(); ++j) {
     if (!joints[j].parent) {
@@ -95,40 +196,14 @@ Geometry scaled_geometry(const model::Skeleton& base, const std::vector<double>&
   }
   for (std::size_t i = 0; i < base.sites().size(); ++i) {
     const auto j = static_cast<std::size_t>(base.sites()[i].joint.value);
-    g.sites[i] = g.centers[j] + f[j] * (base.sites()[i].position - joints[j].center);
+    g.site_positions[i] = g.centers[j] + f[j] * (base.sites()[i].position - joints[j].center);
   }
   for (std::size_t i = 0; i < base.segments().size(); ++i) {
     const auto j = static_cast<std::size_t>(base.segments()[i].joint.value);
-    g.coms[i] = g.centers[j] + f[j] * (base.segments()[i].center_of_mass - joints[j].center);
+    g.centers_of_mass[i] = g.centers[j] + f[j] * (base.segments()[i].center_of_mass - joints[j].center);
     g.masses[i] = base.segments()[i].mass * f[j] * f[j] * f[j];
   }
   return g;
-}
-
-model::Skeleton build_skeleton(const model::Skeleton& base, const Geometry& g, const model::HumanoidInfo& info) {
-  model::SkeletonBuilder b;
-  b.info(info);
-  for (std::size_t i = 0; i < base.joint_count(); ++i) {
-    model::Joint j = base.joints()[i];
-    j.center = g.centers[i];
-    j.limit_orientation = g.axes[i];
-    j.children.clear();
-    if (j.parent) b.add_joint(j, std::string_view(base.joint(*j.parent).name));
-    else b.add_joint(j);
-  }
-  for (std::size_t i = 0; i < base.segments().size(); ++i) {
-    model::Segment seg = base.segments()[i];
-    seg.center_of_mass = g.coms[i];
-    seg.mass = g.masses[i];
-    b.add_segment(seg, base.joint(seg.joint).name);
-  }
-  for (std::size_t i = 0; i < base.sites().size(); ++i) {
-    model::Site site = base.sites()[i];
-    site.position = g.sites[i];
-    b.add_site(site, base.joint(site.joint).name);
-  }
-  for (const auto& e : g.extra) b.add_site(e.site, base.joint(e.site.joint).name);
-  return std::move(b).build();
 }
 
 // ---- markers --------------------------------------------------------------------------------
@@ -387,78 +462,26 @@ std::optional<AxisFit> fit_axis(const std::vector<std::vector<Eigen::Vector3d>>&
   const std::size_t g = groups.size();
   if (g == 0) return fail("axis fit: no group of points");
   // Direction: the least-variance direction of the trajectories about their own means.
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  std::size_t n = 0;
-  for (const auto& grp : groups) {
-    Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    std::size_t k = 0;
-    for (const auto& p : grp)
-      if (p.allFinite()) {
-        m += p;
-        ++k;
-      }
-    if (k == 0) continue;
-    m /= static_cast<double>(k);
-    for (const auto& p : grp)
-      if (p.allFinite()) scatter.noalias() += (p - m) * (p - m).transpose();
-    mean += m * static_cast<double>(k);
-    n += k;
-  }
+  const Scatter sc = trajectory_scatter(groups);
+  const std::size_t n = sc.n;
   if (n < 3 + g) return fail("axis fit: " + std::to_string(n) + " points cannot determine an axis and " + std::to_string(g) +
                              " radii (need at least " + std::to_string(3 + g) + ")");
-  mean /= static_cast<double>(n);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const Eigen::Vector3d& mean = sc.mean;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(sc.scatter);
   Eigen::Vector3d dir = eig.eigenvectors().col(0).normalized();
   Eigen::Vector3d u = eig.eigenvectors().col(2).normalized();
   Eigen::Vector3d w = dir.cross(u);
   // Circles with a common centre in the plane (u, w): 2 q·c + e_k = |q|², then Gauss-Newton.
-  const Eigen::Index cols = static_cast<Eigen::Index>(2 + g);
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), cols);
-  Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
   std::vector<std::vector<Eigen::Vector2d>> q(g);
-  Eigen::Index row = 0;
   for (std::size_t k = 0; k < g; ++k)
-    for (const auto& p : groups[k]) {
-      if (!p.allFinite()) continue;
-      const Eigen::Vector2d d(u.dot(p - mean), w.dot(p - mean));
-      q[k].push_back(d);
-      a.block<1, 2>(row, 0) = 2.0 * d.transpose();
-      a(row, static_cast<Eigen::Index>(2 + k)) = 1.0;
-      rhs[row] = d.squaredNorm();
-      ++row;
-    }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const auto& sv = svd.singularValues();
-  if (!(sv[sv.size() - 1] > 1e-9 * sv[0]))
+    for (const auto& p : groups[k])
+      if (p.allFinite()) q[k].emplace_back(u.dot(p - mean), w.dot(p - mean));
+  Eigen::Vector2d c;
+  std::vector<double> r;
+  if (!algebraic_circles(q, c, r))
     return fail("axis fit: the points lie on a line (or a group has a single point): no rotation about an axis; the "
                 "trial must flex the joint");
-  const Eigen::VectorXd x = svd.solve(rhs);
-  Eigen::Vector2d c = x.head<2>();
-  std::vector<double> r(g);
-  for (std::size_t k = 0; k < g; ++k)
-    r[k] = std::sqrt(std::max(x[static_cast<Eigen::Index>(2 + k)] + c.squaredNorm(), 0.0));
-  for (int it = 0; it < 100; ++it) {
-    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
-    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(cols);
-    Eigen::VectorXd rowv(cols);
-    for (std::size_t k = 0; k < g; ++k)
-      for (const auto& p : q[k]) {
-        const Eigen::Vector2d d = p - c;
-        const double len = d.norm();
-        if (!(len > 1e-12)) continue;
-        rowv.setZero();
-        rowv.head<2>() = -d / len;
-        rowv[static_cast<Eigen::Index>(2 + k)] = -1.0;
-        jtj.noalias() += rowv * rowv.transpose();
-        jtr.noalias() += rowv * (len - r[k]);
-      }
-    const Eigen::VectorXd step = jtj.ldlt().solve(-jtr);
-    if (!step.allFinite()) break;
-    c += step.head<2>();
-    for (std::size_t k = 0; k < g; ++k) r[k] += step[static_cast<Eigen::Index>(2 + k)];
-    if (step.norm() < 1e-12) break;
-  }
+  refine_circles(q, c, r);
   AxisFit fit;
   fit.points = n;
   fit.radii = r;
@@ -466,41 +489,21 @@ std::optional<AxisFit> fit_axis(const std::vector<std::vector<Eigen::Vector3d>>&
   for (std::size_t k = 0; k < g; ++k)
     for (const auto& p : q[k]) s2 += std::pow((p - c).norm() - r[k], 2);
   fit.rms_m = std::sqrt(s2 / static_cast<double>(n));
-  // The rotation swept by the widest circle: its points' angles about the centre, unwrapped in
-  // frame order; the direction is turned so that the motion from the first point to the farthest
-  // one is positive about it.
-  std::size_t widest = 0;
-  for (std::size_t k = 1; k < g; ++k)
-    if (q[k].size() >= 2 && (q[widest].size() < 2 || r[k] > r[widest])) widest = k;
-  double angle = 0.0, lo = 0.0, hi = 0.0;
-  for (std::size_t i = 1; i < q[widest].size(); ++i) {
-    const Eigen::Vector2d d0 = q[widest][i - 1] - c, d1 = q[widest][i] - c;
-    angle += std::atan2(d0.x() * d1.y() - d0.y() * d1.x(), d0.dot(d1));
-    lo = std::min(lo, angle);
-    hi = std::max(hi, angle);
-  }
-  fit.swept_rad = hi - lo;
-  if (-lo > hi) {
+  // The direction is turned so that the motion from the first point of the widest circle to the
+  // farthest one is positive about it.
+  const Sweep sweep = sweep_of(q, c, r);
+  fit.swept_rad = sweep.hi - sweep.lo;
+  if (-sweep.lo > sweep.hi) {
     dir = -dir;
     w = -w;
     c.y() = -c.y();
   }
   // A still segment's noise also fits some circle: the arc travelled must also stand well above
   // the scatter about the circles.
-  const double arc = fit.swept_rad * r[widest];
-  char buf[240];
-  if (!(fit.swept_rad >= min_swept_rad) || !(fit.rms_m <= 0.1 * r[widest]) || !(arc >= 20.0 * fit.rms_m)) {
-    std::snprintf(buf, sizeof buf, "swept %.1f deg (need %.0f), an arc of %.1f mm at radius %.1f mm, circle RMS %.1f mm",
-                  math::rad_to_deg(fit.swept_rad), math::rad_to_deg(min_swept_rad), arc * 1e3, r[widest] * 1e3,
-                  fit.rms_m * 1e3);
-    // Say which test failed: too little rotation, or motion that is not about one fixed axis.
-    const bool swept_enough = fit.swept_rad >= min_swept_rad;
-    return fail(std::string("axis fit: the markers do not circle about an axis (") + buf + "): " +
-                (swept_enough ? "the segment turns, but not about one fixed axis relative to the frame segment (the "
-                                "markers leave their circles: a second rotation such as forearm pronation, or markers "
-                                "sliding on the skin)"
-                              : "the trial does not flex the joint through a range of motion"));
-  }
+  const double radius = r[sweep.widest];
+  const double arc = fit.swept_rad * radius;
+  if (!(fit.swept_rad >= min_swept_rad) || !(fit.rms_m <= 0.1 * radius) || !(arc >= 20.0 * fit.rms_m))
+    return fail(not_an_axis(fit, radius, arc, min_swept_rad));
   fit.direction = dir;
   const Eigen::Vector3d on_axis = mean + c.x() * u + c.y() * w;
   fit.point = on_axis + dir * dir.dot(near - on_axis);
@@ -525,426 +528,541 @@ anatomy::DofModel default_calibration_dofs(const model::Skeleton& skel) {
   return anatomy::build_joint_model(skel, set).dofs;
 }
 
-CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,
-                            const std::vector<FunctionalTrial>& functional, const CalibrationOptions& o) {
-  if (auto why = set.validate()) throw std::invalid_argument("calibrate: marker set " + set.source_path + ": " + *why);
-  CalibrationResult res;
-  auto build_dofs = [&](const model::Skeleton& s) {
+namespace {
+
+// ---- the steps of calibrate() ---------------------------------------------------------------
+
+// What the steps share: the inputs, the markers bound and the static frames picked, and the
+// geometry being calibrated with the skeleton built from it.
+struct Calibration {
+  const model::Skeleton& base;
+  const mocap::MarkerSet& set;
+  const mocap::MarkerTrial& trial;
+  const CalibrationOptions& o;
+  CalibrationResult& res;
+  std::vector<Bound> bound;
+  std::vector<std::size_t> frames;  // static frames
+  model::HumanoidInfo info;         // the subject's
+  model::SkeletonGeometry geo;      // as calibrated so far
+  model::Skeleton current;          // built from geo
+  model::SkeletonGeometry scaled;   // geo as scaling (1-2) left it
+
+  Calibration(const model::Skeleton& b, const mocap::MarkerSet& s, const mocap::MarkerTrial& t,
+              const CalibrationOptions& opt, CalibrationResult& r)
+      : base(b), set(s), trial(t), o(opt), res(r), bound(bind(b, s, t, r.warnings)),
+        frames(sample(select_frames(t, opt.frames), opt.max_static_frames)), info(b.info()), geo(model::geometry_of(b)),
+        current(b) {
+    if (frames.empty())
+      throw std::invalid_argument("calibrate: the frame selection picks no frame of " + trial.source_path);
+    res.static_frames = frames.size();
+  }
+
+  [[nodiscard]] anatomy::DofModel dofs(const model::Skeleton& s) const {
     return o.dof_model ? o.dof_model(s) : default_calibration_dofs(s);
-  };
-  const std::vector<Bound> bound = bind(base, set, trial, res.warnings);
-  const std::vector<std::size_t> frames = sample(select_frames(trial, o.frames), o.max_static_frames);
-  if (frames.empty()) throw std::invalid_argument("calibrate: the frame selection picks no frame of " + trial.source_path);
-  res.static_frames = frames.size();
-  const std::size_t nj = base.joint_count();
-
-  // Scaling rules -> per-joint rule index.
-  std::vector<int> rule_of(nj, -1);
-  int default_rule = -1;
-  for (std::size_t r = 0; r < set.scaling.size(); ++r) {
-    for (const auto& name : set.scaling[r].joints) {
-      if (name == "*") {
-        default_rule = static_cast<int>(r);
-        continue;
-      }
-      const auto j = base.find_joint(name);
-      if (!j)
-        throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name + "\" of " + set.source_path +
-                                    " names joint \"" + name + "\", which the model lacks");
-      rule_of[static_cast<std::size_t>(j->value)] = static_cast<int>(r);
-    }
   }
-  if (default_rule >= 0)
-    for (auto& r : rule_of)
-      if (r < 0) r = default_rule;
+  void rebuild() { current = model::with_geometry(base, geo, info); }
+};
 
-  // A scaling pair's end: a bound marker (measured; the model's Site) or a joint centre. A pair
-  // with a marker the static trial lacks is left out; a rule left without pairs is not measured and
-  // its joints take the factor of the "*" rule (or 1).
-  struct End {
-    std::optional<std::size_t> bound;  // index into `bound`
-    std::optional<model::JointId> joint;
-  };
-  std::vector<std::vector<std::pair<End, End>>> rule_pairs(set.scaling.size());
-  std::vector<std::vector<std::size_t>> rule_pair_index(set.scaling.size());
-  for (std::size_t r = 0; r < set.scaling.size(); ++r) {
-    for (std::size_t pi = 0; pi < set.scaling[r].pairs.size(); ++pi) {
-      const auto& p = set.scaling[r].pairs[pi];
-      auto end = [&](const std::string& name) -> std::optional<End> {
-        End e;
-        if (const auto jn = mocap::scaling_joint(name)) {
-          e.joint = base.find_joint(*jn);
-          if (!e.joint)
-            throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name + "\" of " + set.source_path +
-                                        " measures from joint \"" + std::string(*jn) + "\", which the model lacks");
-          return e;
-        }
-        const auto entry = set.find_by_marker(name);
-        for (std::size_t b = 0; b < bound.size(); ++b)
-          if (entry && bound[b].entry == *entry) e.bound = b;
-        if (!e.bound) return std::nullopt;
-        if (!bound[*e.bound].in_base)
-          throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name + "\" of " + set.source_path +
-                                      " measures from marker \"" + name +
-                                      "\", which has no Site in the model (a technical marker cannot scale)");
-        return e;
-      };
-      const auto a = end(p.a), b = end(p.b);
-      if (!a || !b) continue;
-      rule_pairs[r].push_back({*a, *b});
-      rule_pair_index[r].push_back(pi);
-    }
-    if (rule_pairs[r].empty() && o.scale) {
-      res.warnings.push_back("scaling rule \"" + set.scaling[r].name + "\": the static trial lacks its markers; " +
-                             (default_rule >= 0 && static_cast<int>(r) != default_rule
-                                  ? "its joints take the factor of rule \"" + set.scaling[static_cast<std::size_t>(default_rule)].name + "\""
-                                  : std::string("its joints are not scaled")));
-      for (auto& ro : rule_of)
-        if (ro == static_cast<int>(r)) ro = static_cast<int>(r) == default_rule ? -1 : default_rule;
-    }
-  }
-  if (set.scaling.empty() && o.scale)
-    res.warnings.push_back("the marker set " + set.source_path + " has no \"scaling\" rules; the model is not scaled");
+// A scaling pair's end: a bound marker (measured; the model's Site) or a joint centre.
+struct End {
+  std::optional<std::size_t> bound;  // index into Calibration::bound
+  std::optional<model::JointId> joint;
+};
 
-  std::vector<double> factor(set.scaling.size(), 1.0);
-  auto joint_factors = [&] {
-    std::vector<double> f(nj, 1.0);
-    for (std::size_t j = 0; j < nj; ++j)
+// The set's scaling rules as the static trial measures them.
+struct Scaling {
+  std::vector<int> rule_of;  // per joint: the rule that scales it, -1 = none
+  int default_rule = -1;     // the "*" rule
+  std::vector<std::vector<std::pair<End, End>>> pairs;  // per rule: the pairs the trial measures
+  std::vector<std::vector<std::size_t>> pair_index;     // per rule: those pairs' index in the rule
+  std::vector<double> factor;                           // per rule
+  std::vector<ScaleReport> reports;                     // per rule
+
+  [[nodiscard]] std::vector<double> joint_factors() const {
+    std::vector<double> f(rule_of.size(), 1.0);
+    for (std::size_t j = 0; j < rule_of.size(); ++j)
       if (rule_of[j] >= 0) f[j] = factor[static_cast<std::size_t>(rule_of[j])];
     return f;
-  };
-  model::HumanoidInfo info = base.info();
+  }
+};
 
-  // Residuals of the base model (only the markers it has Sites for).
-  std::vector<std::string> solver_warnings;
-  Solver base_solver(base, build_dofs(base), bound, trial, false, &solver_warnings);
-  const Residuals before = residuals(base_solver, bound, trial, frames, o.ccd);
-
-  // 1-2. Posture, then scale, until the factors settle.
-  Geometry geo(base);
-  model::Skeleton current = base;
-  std::vector<ScaleReport> reports(set.scaling.size());
-  if (o.scale && !set.scaling.empty()) {
-    for (int it = 0; it < o.scaling_iterations; ++it) {
-      Solver solver(current, build_dofs(current), bound, trial, false, nullptr);
-      std::vector<std::vector<double>> sum(set.scaling.size());
-      std::vector<std::vector<std::size_t>> count(set.scaling.size());
-      for (std::size_t r = 0; r < set.scaling.size(); ++r) {
-        sum[r].assign(rule_pairs[r].size(), 0.0);
-        count[r].assign(rule_pairs[r].size(), 0);
+// Scaling rules -> per-joint rule index.
+void assign_rules(const Calibration& c, Scaling& sc) {
+  const auto& rules = c.set.scaling;
+  sc.rule_of.assign(c.base.joint_count(), -1);
+  for (std::size_t r = 0; r < rules.size(); ++r) {
+    for (const auto& name : rules[r].joints) {
+      if (name == "*") {
+        sc.default_rule = static_cast<int>(r);
+        continue;
       }
-      solver.run(trial, frames, o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
-        auto at = [&](const End& e) -> Eigen::Vector3d {
-          if (e.joint) return fk.joint_position[static_cast<std::size_t>(e.joint->value)];
-          return trial.at(f, bound[*e.bound].column);
-        };
-        for (std::size_t r = 0; r < rule_pairs.size(); ++r)
-          for (std::size_t p = 0; p < rule_pairs[r].size(); ++p) {
-            const Eigen::Vector3d a = at(rule_pairs[r][p].first), b = at(rule_pairs[r][p].second);
-            if (!a.allFinite() || !b.allFinite()) continue;
-            sum[r][p] += (a - b).norm();
-            ++count[r][p];
-          }
-      });
-      double change = 0.0;
-      for (std::size_t r = 0; r < rule_pairs.size(); ++r) {
-        auto model_pos = [&](const model::Skeleton& s, const End& e) -> Eigen::Vector3d {
-          if (e.joint) return s.joint(*e.joint).center;
-          return s.site(s.site_id(bound[*e.bound].site)).position;
-        };
-        double ratio = 0.0;
-        std::size_t used = 0;
-        reports[r].pairs.clear();
-        for (std::size_t p = 0; p < rule_pairs[r].size(); ++p) {
-          ScalePairReport pr;
-          pr.a = set.scaling[r].pairs[rule_pair_index[r][p]].a;
-          pr.b = set.scaling[r].pairs[rule_pair_index[r][p]].b;
-          pr.frames = count[r][p];
-          pr.model_m = (model_pos(base, rule_pairs[r][p].first) - model_pos(base, rule_pairs[r][p].second)).norm();
-          const double now =
-              (model_pos(current, rule_pairs[r][p].first) - model_pos(current, rule_pairs[r][p].second)).norm();
-          if (count[r][p] > 0 && now > 1e-6) {
-            pr.measured_m = sum[r][p] / static_cast<double>(count[r][p]);
-            ratio += pr.measured_m / now;
-            ++used;
-          } else {
-            pr.measured_m = kNaN;
-          }
-          reports[r].pairs.push_back(pr);
-        }
-        if (rule_pairs[r].empty()) continue;
-        if (used == 0)
-          throw std::invalid_argument("calibrate: scaling rule \"" + set.scaling[r].name +
-                                      "\": no pair was measured in any static frame");
-        ratio /= static_cast<double>(used);
-        change = std::max(change, std::abs(ratio - 1.0));
-        factor[r] *= ratio;
-      }
-      geo = scaled_geometry(base, joint_factors());
-      current = build_skeleton(base, geo, info);
-      res.scaling_iterations = it + 1;
-      if (change < 1e-5) break;
+      const auto j = c.base.find_joint(name);
+      if (!j)
+        throw std::invalid_argument("calibrate: scaling rule \"" + rules[r].name + "\" of " + c.set.source_path +
+                                    " names joint \"" + name + "\", which the model lacks");
+      sc.rule_of[static_cast<std::size_t>(j->value)] = static_cast<int>(r);
     }
   }
-  for (std::size_t r = 0; r < set.scaling.size(); ++r) {
-    reports[r].rule = set.scaling[r].name;
-    reports[r].joints = set.scaling[r].joints;
-    reports[r].factor = factor[r];
-    reports[r].covers = static_cast<std::size_t>(std::count(rule_of.begin(), rule_of.end(), static_cast<int>(r)));
-  }
-  res.scales = reports;
-  const Geometry scaled = geo;
+  if (sc.default_rule >= 0)
+    for (auto& r : sc.rule_of)
+      if (r < 0) r = sc.default_rule;
+}
 
-  // 3. Marker placement: the mean of the measured positions in the carrying segment's rest frame.
-  auto place = [&](std::vector<SitePlacement>* out, bool all_markers) {
-    Solver solver(current, build_dofs(current), bound, trial, all_markers, nullptr);
-    std::vector<Eigen::Vector3d> sum(bound.size(), Eigen::Vector3d::Zero());
-    std::vector<std::vector<Eigen::Vector3d>> samples(bound.size());
-    solver.run(trial, frames, o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
-      for (std::size_t b = 0; b < bound.size(); ++b) {
-        if (!bound[b].place) continue;
-        const Eigen::Vector3d& m = trial.at(f, bound[b].column);
-        if (!m.allFinite()) continue;
-        const auto j = static_cast<std::size_t>(bound[b].joint.value);
-        samples[b].push_back(current.joints()[j].center + fk.joint_rotation[j].transpose() * (m - fk.joint_position[j]));
+// The end `name` of a pair of rule r; none for a marker the static trial lacks.
+std::optional<End> scaling_end(const Calibration& c, std::size_t r, const std::string& name) {
+  const auto& rule = c.set.scaling[r];
+  End e;
+  if (const auto jn = mocap::scaling_joint(name)) {
+    e.joint = c.base.find_joint(*jn);
+    if (!e.joint)
+      throw std::invalid_argument("calibrate: scaling rule \"" + rule.name + "\" of " + c.set.source_path +
+                                  " measures from joint \"" + std::string(*jn) + "\", which the model lacks");
+    return e;
+  }
+  const auto entry = c.set.find_by_marker(name);
+  for (std::size_t b = 0; b < c.bound.size(); ++b)
+    if (entry && c.bound[b].entry == *entry) e.bound = b;
+  if (!e.bound) return std::nullopt;
+  if (!c.bound[*e.bound].in_base)
+    throw std::invalid_argument("calibrate: scaling rule \"" + rule.name + "\" of " + c.set.source_path +
+                                " measures from marker \"" + name +
+                                "\", which has no Site in the model (a technical marker cannot scale)");
+  return e;
+}
+
+// A pair with a marker the static trial lacks is left out; a rule left without pairs is not
+// measured and its joints take the factor of the "*" rule (or 1).
+void find_pairs(Calibration& c, Scaling& sc) {
+  const auto& rules = c.set.scaling;
+  sc.pairs.resize(rules.size());
+  sc.pair_index.resize(rules.size());
+  for (std::size_t r = 0; r < rules.size(); ++r) {
+    for (std::size_t pi = 0; pi < rules[r].pairs.size(); ++pi) {
+      const auto& p = rules[r].pairs[pi];
+      const auto a = scaling_end(c, r, p.a), b = scaling_end(c, r, p.b);
+      if (!a || !b) continue;
+      sc.pairs[r].push_back({*a, *b});
+      sc.pair_index[r].push_back(pi);
+    }
+    if (sc.pairs[r].empty() && c.o.scale) {
+      const int d = sc.default_rule;
+      std::string instead = "its joints are not scaled";
+      if (d >= 0 && static_cast<int>(r) != d)
+        instead = "its joints take the factor of rule \"" + rules[static_cast<std::size_t>(d)].name + "\"";
+      c.res.warnings.push_back("scaling rule \"" + rules[r].name + "\": the static trial lacks its markers; " +
+                               instead);
+      for (auto& ro : sc.rule_of)
+        if (ro == static_cast<int>(r)) ro = static_cast<int>(r) == d ? -1 : d;
+    }
+  }
+}
+
+Scaling scaling_rules(Calibration& c) {
+  Scaling sc;
+  assign_rules(c, sc);
+  find_pairs(c, sc);
+  if (c.set.scaling.empty() && c.o.scale)
+    c.res.warnings.push_back("the marker set " + c.set.source_path +
+                             " has no \"scaling\" rules; the model is not scaled");
+  sc.factor.assign(c.set.scaling.size(), 1.0);
+  sc.reports.resize(c.set.scaling.size());
+  return sc;
+}
+
+// Per rule and pair: the sum of the pair's measured lengths over the static frames, and how many.
+struct PairLengths {
+  std::vector<std::vector<double>> sum;
+  std::vector<std::vector<std::size_t>> count;
+};
+
+// 1. Posture: the static frames solved with the current model; a joint end is where it puts it.
+PairLengths measure_pairs(const Calibration& c, const Scaling& sc) {
+  Solver solver(c.current, c.dofs(c.current), c.bound, c.trial, false, nullptr);
+  PairLengths len;
+  len.sum.resize(sc.pairs.size());
+  len.count.resize(sc.pairs.size());
+  for (std::size_t r = 0; r < sc.pairs.size(); ++r) {
+    len.sum[r].assign(sc.pairs[r].size(), 0.0);
+    len.count[r].assign(sc.pairs[r].size(), 0);
+  }
+  solver.run(c.trial, c.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+    auto at = [&](const End& e) -> Eigen::Vector3d {
+      if (e.joint) return fk.joint_position[static_cast<std::size_t>(e.joint->value)];
+      return c.trial.at(f, c.bound[*e.bound].column);
+    };
+    for (std::size_t r = 0; r < sc.pairs.size(); ++r)
+      for (std::size_t p = 0; p < sc.pairs[r].size(); ++p) {
+        const Eigen::Vector3d a = at(sc.pairs[r][p].first), b = at(sc.pairs[r][p].second);
+        if (!a.allFinite() || !b.allFinite()) continue;
+        len.sum[r][p] += (a - b).norm();
+        ++len.count[r][p];
       }
-    });
-    std::vector<NewSite> extra;
+  });
+  return len;
+}
+
+// 2. Scale: each rule's factor by the mean ratio of its measured to its current lengths. Returns
+// the largest change of a factor (relative).
+double update_factors(const Calibration& c, Scaling& sc, const PairLengths& len) {
+  auto model_pos = [&](const model::Skeleton& s, const End& e) -> Eigen::Vector3d {
+    if (e.joint) return s.joint(*e.joint).center;
+    return s.site(s.site_id(c.bound[*e.bound].site)).position;
+  };
+  double change = 0.0;
+  for (std::size_t r = 0; r < sc.pairs.size(); ++r) {
+    double ratio = 0.0;
+    std::size_t used = 0;
+    sc.reports[r].pairs.clear();
+    for (std::size_t p = 0; p < sc.pairs[r].size(); ++p) {
+      const auto& [ea, eb] = sc.pairs[r][p];
+      ScalePairReport pr;
+      pr.a = c.set.scaling[r].pairs[sc.pair_index[r][p]].a;
+      pr.b = c.set.scaling[r].pairs[sc.pair_index[r][p]].b;
+      pr.frames = len.count[r][p];
+      pr.model_m = (model_pos(c.base, ea) - model_pos(c.base, eb)).norm();
+      const double now = (model_pos(c.current, ea) - model_pos(c.current, eb)).norm();
+      if (len.count[r][p] > 0 && now > 1e-6) {
+        pr.measured_m = len.sum[r][p] / static_cast<double>(len.count[r][p]);
+        ratio += pr.measured_m / now;
+        ++used;
+      } else {
+        pr.measured_m = kNaN;
+      }
+      sc.reports[r].pairs.push_back(pr);
+    }
+    if (sc.pairs[r].empty()) continue;
+    if (used == 0)
+      throw std::invalid_argument("calibrate: scaling rule \"" + c.set.scaling[r].name +
+                                  "\": no pair was measured in any static frame");
+    ratio /= static_cast<double>(used);
+    change = std::max(change, std::abs(ratio - 1.0));
+    sc.factor[r] *= ratio;
+  }
+  return change;
+}
+
+// 1-2. Posture, then scale, until the factors settle.
+void scale(Calibration& c, Scaling& sc) {
+  for (int it = 0; it < c.o.scaling_iterations; ++it) {
+    const double change = update_factors(c, sc, measure_pairs(c, sc));
+    c.geo = scaled_geometry(c.base, sc.joint_factors());
+    c.rebuild();
+    c.res.scaling_iterations = it + 1;
+    if (change < 1e-5) break;
+  }
+}
+
+std::vector<ScaleReport> scale_reports(const Calibration& c, const Scaling& sc) {
+  std::vector<ScaleReport> reports = sc.reports;
+  for (std::size_t r = 0; r < c.set.scaling.size(); ++r) {
+    reports[r].rule = c.set.scaling[r].name;
+    reports[r].joints = c.set.scaling[r].joints;
+    reports[r].factor = sc.factor[r];
+    reports[r].covers = static_cast<std::size_t>(std::count(sc.rule_of.begin(), sc.rule_of.end(), static_cast<int>(r)));
+  }
+  return reports;
+}
+
+// 3. Marker placement: the mean of the measured positions in the carrying segment's rest frame, on
+// the posture of the markers the model has Sites for (all_markers: the placed ones too, else only
+// those of the base). Sites the base lacks are created; `current` is rebuilt with them.
+void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_markers) {
+  const auto& bound = c.bound;
+  Solver solver(c.current, c.dofs(c.current), bound, c.trial, all_markers, nullptr);
+  std::vector<std::vector<Eigen::Vector3d>> samples(bound.size());
+  solver.run(c.trial, c.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t b = 0; b < bound.size(); ++b) {
       if (!bound[b].place) continue;
-      if (samples[b].empty()) {
-        if (!all_markers)  // said once, on the first placement
-          res.warnings.push_back("marker \"" + bound[b].name + "\" is missing in every static frame; its Site is not placed");
-        if (!bound[b].in_base) continue;
-      }
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const auto& p : samples[b]) mean += p;
-      double spread = 0.0;
-      if (!samples[b].empty()) {
-        mean /= static_cast<double>(samples[b].size());
-        for (const auto& p : samples[b]) spread += (p - mean).squaredNorm();
-        spread = std::sqrt(spread / static_cast<double>(samples[b].size()));
-      }
-      SitePlacement sp;
-      sp.site = bound[b].site;
-      sp.marker = bound[b].name;
-      sp.joint = base.joint(bound[b].joint).name;
-      sp.created = !bound[b].in_base;
-      sp.spread_m = spread;
-      if (bound[b].in_base) {
-        const auto id = static_cast<std::size_t>(base.site_id(bound[b].site).value);
-        sp.scaled = scaled.sites[id];
-        if (!samples[b].empty()) geo.sites[id] = mean;
-        sp.placed = geo.sites[id];
-      } else {
-        model::Site site;
-        site.name = bound[b].site;
-        site.joint = bound[b].joint;
-        site.position = mean;
-        extra.push_back(NewSite{site});
-        sp.scaled = sp.placed = mean;
-      }
-      if (out) out->push_back(sp);
+      const Eigen::Vector3d& m = c.trial.at(f, bound[b].column);
+      if (!m.allFinite()) continue;
+      const auto j = static_cast<std::size_t>(bound[b].joint.value);
+      const Eigen::Vector3d& center = c.current.joints()[j].center;
+      samples[b].push_back(center + fk.joint_rotation[j].transpose() * (m - fk.joint_position[j]));
     }
-    geo.extra = std::move(extra);
-    current = build_skeleton(base, geo, info);
-  };
-  // Placed Sites change the posture the IK finds once they are tracked too (a technical root
-  // marker changes the root placement): place again on the posture every marker gives, until the
-  // Sites settle.
-  if (o.place_markers) {
-    place(&res.sites, false);
-    for (int it = 0; it < 4; ++it) {
-      std::vector<SitePlacement> again;
-      place(&again, true);
-      double moved = 0.0;
-      for (std::size_t i = 0; i < again.size() && i < res.sites.size(); ++i) {
-        moved = std::max(moved, (again[i].placed - res.sites[i].placed).norm());
-        res.sites[i].placed = again[i].placed;
-        res.sites[i].spread_m = again[i].spread_m;
-      }
-      if (moved < 1e-4) break;
+  });
+  std::vector<model::Site> extra;
+  for (std::size_t b = 0; b < bound.size(); ++b) {
+    if (!bound[b].place) continue;
+    if (samples[b].empty()) {
+      if (!all_markers)  // said once, on the first placement
+        c.res.warnings.push_back("marker \"" + bound[b].name +
+                                 "\" is missing in every static frame; its Site is not placed");
+      if (!bound[b].in_base) continue;
+    }
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : samples[b]) mean += p;
+    double spread = 0.0;
+    if (!samples[b].empty()) {
+      mean /= static_cast<double>(samples[b].size());
+      for (const auto& p : samples[b]) spread += (p - mean).squaredNorm();
+      spread = std::sqrt(spread / static_cast<double>(samples[b].size()));
+    }
+    SitePlacement sp;
+    sp.site = bound[b].site;
+    sp.marker = bound[b].name;
+    sp.joint = c.base.joint(bound[b].joint).name;
+    sp.created = !bound[b].in_base;
+    sp.spread_m = spread;
+    if (bound[b].in_base) {
+      const auto id = static_cast<std::size_t>(c.base.site_id(bound[b].site).value);
+      sp.scaled = c.scaled.site_positions[id];
+      if (!samples[b].empty()) c.geo.site_positions[id] = mean;
+      sp.placed = c.geo.site_positions[id];
+    } else {
+      model::Site site;
+      site.name = bound[b].site;
+      site.joint = bound[b].joint;
+      site.position = mean;
+      extra.push_back(site);
+      sp.scaled = sp.placed = mean;
+    }
+    if (out) out->push_back(sp);
+  }
+  c.geo.extra_sites = std::move(extra);
+  c.rebuild();
+}
+
+// Placed Sites change the posture the IK finds once they are tracked too (a technical root
+// marker changes the root placement): place again on the posture every marker gives, until the
+// Sites settle.
+void place_markers(Calibration& c) {
+  auto& sites = c.res.sites;
+  place_sites(c, &sites, false);
+  for (int it = 0; it < 4; ++it) {
+    std::vector<SitePlacement> again;
+    place_sites(c, &again, true);
+    double moved = 0.0;
+    for (std::size_t i = 0; i < again.size() && i < sites.size(); ++i) {
+      moved = std::max(moved, (again[i].placed - sites[i].placed).norm());
+      sites[i].placed = again[i].placed;
+      sites[i].spread_m = again[i].spread_m;
+    }
+    if (moved < 1e-4) break;
+  }
+}
+
+// A functional trial's joint, the proximal joint whose rest frame the centre is fitted in, and the
+// markers of the trial that pose them.
+struct FunctionalSetup {
+  model::JointId joint, frame_joint;
+  std::vector<Bound> bound;          // the set bound to the functional trial
+  std::vector<std::size_t> distal;   // markers carried by the joint
+  std::vector<bool> in_subtree;      // per marker: carried by the joint's subtree
+  bool frame_marked = false;         // a marker poses the frame segment, or one between
+  std::vector<std::size_t> cluster;  // markers carried by the frame segment itself
+  std::vector<std::size_t> frames;
+};
+
+FunctionalSetup functional_setup(Calibration& c, const FunctionalTrial& ft) {
+  if (!ft.trial) throw std::invalid_argument("calibrate: a functional trial without data");
+  const mocap::MarkerTrial& tr = *ft.trial;
+  const model::Skeleton& base = c.base;
+  const auto joint = base.find_joint(ft.joint);
+  const std::string what = "calibrate: functional trial " + tr.source_path + ": ";
+  if (!joint) throw std::invalid_argument(what + "the model has no joint \"" + ft.joint + "\"");
+  if (!base.joint(*joint).parent) throw std::invalid_argument(what + "joint \"" + ft.joint + "\" is the root");
+  FunctionalSetup fs;
+  fs.joint = *joint;
+  fs.frame_joint = *base.joint(*joint).parent;
+  if (!ft.frame_joint.empty()) {
+    const auto fj = base.find_joint(ft.frame_joint);
+    if (!fj || !base.is_ancestor(*fj, *joint) || *fj == *joint)
+      throw std::invalid_argument(what + "\"" + ft.frame_joint + "\" is not a joint proximal to " + ft.joint);
+    fs.frame_joint = *fj;
+  }
+  std::vector<std::string> w;
+  fs.bound = bind(base, c.set, tr, w);
+  const auto& fbound = fs.bound;
+  // The proximal frame is posed by the markers outside the joint's subtree only, so that the
+  // centre being fitted does not bias it; it needs markers of its own (or of a segment between).
+  fs.in_subtree.assign(fbound.size(), false);
+  for (std::size_t b = 0; b < fbound.size(); ++b) {
+    if (!c.current.find_site(fbound[b].site)) continue;
+    if (fbound[b].joint == *joint) fs.distal.push_back(b);
+    fs.in_subtree[b] = base.is_ancestor(*joint, fbound[b].joint);
+    if (!fs.in_subtree[b] && base.is_ancestor(fs.frame_joint, fbound[b].joint) && fbound[b].weight > 0.0)
+      fs.frame_marked = true;
+  }
+  if (fs.distal.empty())
+    throw std::invalid_argument(what + "no marker of the set is carried by " + ft.joint);
+  for (std::size_t b = 0; b < fbound.size(); ++b)
+    if (fbound[b].joint == fs.frame_joint && fbound[b].weight > 0.0 && c.current.find_site(fbound[b].site))
+      fs.cluster.push_back(b);
+  if (!fs.frame_marked)
+    c.res.warnings.push_back("functional trial " + tr.source_path + ": no marker is carried by " +
+                             base.joint(fs.frame_joint).name + " or a segment between it and " + ft.joint +
+                             "; its pose follows the " + ft.joint +
+                             " markers and the fitted centre is biased (track the segment, e.g. a scapula cluster)");
+  fs.frames = sample(select_frames(tr, ft.frames), c.o.max_functional_frames);
+  return fs;
+}
+
+// Per distal marker, its positions in the frame joint's rest frame (model space at rest).
+using Trajectories = std::vector<std::vector<Eigen::Vector3d>>;
+
+// The frame segment carries three or more markers: its pose per frame is the rigid registration of
+// their Sites (a cluster), free of any joint model. `used` counts the frames registered.
+Trajectories cluster_trajectories(const Calibration& c, const FunctionalSetup& fs, const mocap::MarkerTrial& tr,
+                                  std::size_t& used) {
+  Trajectories groups(fs.distal.size());
+  std::vector<Eigen::Vector3d> model_pts(fs.cluster.size()), measured(fs.cluster.size());
+  for (std::size_t k = 0; k < fs.cluster.size(); ++k)
+    model_pts[k] = c.current.site(c.current.site_id(fs.bound[fs.cluster[k]].site)).position;
+  for (const std::size_t f : fs.frames) {
+    for (std::size_t k = 0; k < fs.cluster.size(); ++k) measured[k] = tr.at(f, fs.bound[fs.cluster[k]].column);
+    const auto reg = mocap::register_rigid(model_pts, measured);
+    if (!reg) continue;
+    ++used;
+    for (std::size_t k = 0; k < fs.distal.size(); ++k) {
+      const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].column);
+      if (m.allFinite()) groups[k].push_back(reg->transform.rotation.conjugate() * (m - reg->transform.translation));
     }
   }
+  return groups;
+}
 
-  // 4. Functional joint centres.
-  for (const FunctionalTrial& ft : functional) {
-    if (!ft.trial) throw std::invalid_argument("calibrate: a functional trial without data");
-    const mocap::MarkerTrial& tr = *ft.trial;
-    const auto joint = base.find_joint(ft.joint);
-    if (!joint) throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": the model has no joint \"" + ft.joint + "\"");
-    if (!base.joint(*joint).parent)
-      throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": joint \"" + ft.joint + "\" is the root");
-    model::JointId frame_joint = *base.joint(*joint).parent;
-    if (!ft.frame_joint.empty()) {
-      const auto fj = base.find_joint(ft.frame_joint);
-      if (!fj || !base.is_ancestor(*fj, *joint) || *fj == *joint)
-        throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": \"" + ft.frame_joint +
-                                    "\" is not a joint proximal to " + ft.joint);
-      frame_joint = *fj;
+// Else the frame segment's pose per frame is the IK solution of the current model (posed without
+// the joint's subtree when the frame has markers of its own). `used` counts the frames solved.
+Trajectories ik_trajectories(const Calibration& c, const FunctionalSetup& fs, const mocap::MarkerTrial& tr,
+                             std::size_t& used) {
+  Trajectories groups(fs.distal.size());
+  const auto fj = static_cast<std::size_t>(fs.frame_joint.value);
+  Solver solver(c.current, c.dofs(c.current), fs.bound, tr, true, nullptr, fs.frame_marked ? &fs.in_subtree : nullptr);
+  used = solver.run(tr, fs.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+    for (std::size_t k = 0; k < fs.distal.size(); ++k) {
+      const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].column);
+      if (!m.allFinite()) continue;
+      const Eigen::Vector3d& center = c.current.joints()[fj].center;
+      groups[k].push_back(center + fk.joint_rotation[fj].transpose() * (m - fk.joint_position[fj]));
     }
-    std::vector<std::string> w;
-    const std::vector<Bound> fbound = bind(base, set, tr, w);
-    std::vector<std::size_t> distal;
-    // The proximal frame is posed by the markers outside the joint's subtree only, so that the
-    // centre being fitted does not bias it; it needs markers of its own (or of a segment between).
-    std::vector<bool> in_subtree(fbound.size(), false);
-    bool frame_marked = false;
-    for (std::size_t b = 0; b < fbound.size(); ++b) {
-      if (!current.find_site(fbound[b].site)) continue;
-      if (fbound[b].joint == *joint) distal.push_back(b);
-      in_subtree[b] = base.is_ancestor(*joint, fbound[b].joint);
-      if (!in_subtree[b] && base.is_ancestor(frame_joint, fbound[b].joint) && fbound[b].weight > 0.0) frame_marked = true;
-    }
-    if (distal.empty())
-      throw std::invalid_argument("calibrate: functional trial " + tr.source_path + ": no marker of the set is carried by " +
-                                  ft.joint);
-    std::vector<std::size_t> cluster;  // markers carried by the frame segment itself
-    for (std::size_t b = 0; b < fbound.size(); ++b)
-      if (fbound[b].joint == frame_joint && fbound[b].weight > 0.0 && current.find_site(fbound[b].site)) cluster.push_back(b);
-    if (!frame_marked)
-      res.warnings.push_back("functional trial " + tr.source_path + ": no marker is carried by " + base.joint(frame_joint).name +
-                             " or a segment between it and " + ft.joint + "; its pose follows the " + ft.joint +
-                             " markers and the fitted centre is biased (track the segment, e.g. a scapula cluster)");
-    const std::vector<std::size_t> fframes = sample(select_frames(tr, ft.frames), o.max_functional_frames);
-    FunctionalReport rep;
-    rep.trial = tr.source_path;
-    rep.joint = base.joint(*joint).name;
-    rep.frame_joint = base.joint(frame_joint).name;
-    rep.scaled_center = scaled.centers[static_cast<std::size_t>(joint->value)];
-    const Eigen::Vector3d start_center = geo.centers[static_cast<std::size_t>(joint->value)];
-    const std::string& jname = base.joint(*joint).name;
-    const bool axis = ft.fit == FunctionalFit::axis ||
-                      (ft.fit == FunctionalFit::automatic && (jname.ends_with("_elbow") || jname.ends_with("_knee")));
-    rep.fit = axis ? "axis" : "sphere";
-    std::optional<SphereFit> fit;
-    for (int it = 0; it < std::max(1, o.functional_iterations); ++it) {
-      std::vector<std::vector<Eigen::Vector3d>> groups(distal.size());
-      const auto fj = static_cast<std::size_t>(frame_joint.value);
-      std::size_t used = 0;
-      if (cluster.size() >= 3) {
-        // The frame segment carries three or more markers: its pose per frame is the rigid
-        // registration of their Sites (a cluster), free of any joint model.
-        rep.frame_method = "cluster";
-        std::vector<Eigen::Vector3d> model_pts(cluster.size()), measured(cluster.size());
-        for (std::size_t k = 0; k < cluster.size(); ++k)
-          model_pts[k] = current.site(current.site_id(fbound[cluster[k]].site)).position;
-        for (const std::size_t f : fframes) {
-          for (std::size_t k = 0; k < cluster.size(); ++k) measured[k] = tr.at(f, fbound[cluster[k]].column);
-          const auto reg = mocap::register_rigid(model_pts, measured);
-          if (!reg) continue;
-          ++used;
-          for (std::size_t k = 0; k < distal.size(); ++k) {
-            const Eigen::Vector3d& m = tr.at(f, fbound[distal[k]].column);
-            if (m.allFinite()) groups[k].push_back(reg->transform.rotation.conjugate() * (m - reg->transform.translation));
-          }
-        }
-      } else {
-        rep.frame_method = "ik";
-        Solver solver(current, build_dofs(current), fbound, tr, true, nullptr, frame_marked ? &in_subtree : nullptr);
-        used = solver.run(tr, fframes, o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
-          for (std::size_t k = 0; k < distal.size(); ++k) {
-            const Eigen::Vector3d& m = tr.at(f, fbound[distal[k]].column);
-            if (!m.allFinite()) continue;
-            groups[k].push_back(current.joints()[fj].center + fk.joint_rotation[fj].transpose() * (m - fk.joint_position[fj]));
-          }
-        });
-      }
-      rep.frames = used;
-      std::string why;
-      if (axis) {
-        // A hinge: the centre moves along nothing but onto the fitted axis, to its point nearest to
-        // the scaled estimate (for the elbow the mid-epicondyle point).
-        const auto afit = fit_axis(groups, rep.scaled_center, &why);
-        if (!afit) throw std::invalid_argument("calibrate: functional trial " + tr.source_path + " for " + ft.joint + ": " + why);
-        fit = SphereFit{afit->point, afit->radii, afit->rms_m, afit->points, 0};
-        rep.axis = afit->direction;
-        rep.swept_rad = afit->swept_rad;
-        // The hinge's DOF axis nearest to the fitted one is turned onto it (the smallest rotation
-        // of the joint's axes, written as its H-Anim limitOrientation, which rameno's DOF models
-        // take as the joint's axes), so that solve flexes the joint about the subject's axis.
-        const auto ji = static_cast<std::size_t>(joint->value);
-        // The axes the DOF model gives the joint in the base model (for the elbow the ISB frame).
-        const Eigen::Matrix3d frame = build_dofs(base).joint(*joint).frame;
-        const Eigen::Quaterniond base_axes(frame);
-        Eigen::Index k = 0;
-        (frame.transpose() * afit->direction).cwiseAbs().maxCoeff(&k);
-        const Eigen::Vector3d from = frame.col(k);
-        const Eigen::Vector3d to = from.dot(afit->direction) >= 0.0 ? afit->direction : Eigen::Vector3d(-afit->direction);
-        geo.axes[ji] = (Eigen::Quaterniond::FromTwoVectors(from, to) * base_axes).normalized();
-        rep.dof_axis = static_cast<char>('x' + k);
-        rep.axis_turned_rad = std::acos(std::clamp(from.dot(to), -1.0, 1.0));
-      } else {
-        fit = fit_sphere(groups, &why);
-      }
-      if (!fit) throw std::invalid_argument("calibrate: functional trial " + tr.source_path + " for " + ft.joint + ": " + why);
-      // The fitted centre is in the frame joint's rest frame, which is model space at rest.
-      const Eigen::Vector3d old = geo.centers[static_cast<std::size_t>(joint->value)];
-      geo.centers[static_cast<std::size_t>(joint->value)] = fit->center;
-      for (std::size_t i = 0; i < base.sites().size(); ++i)
-        if (base.sites()[i].joint == *joint && (geo.sites[i] - old).norm() < 1e-3) geo.sites[i] = fit->center;
-      current = build_skeleton(base, geo, info);
-      if ((fit->center - old).norm() < 1e-5 || rep.frame_method == "cluster") break;
-    }
-    rep.center = fit->center;
-    // Joint centres vary between subjects by a centimetre or two about anatomical estimates (the
-    // simulator's 3 mm SD per axis is the same order); a fit five centimetres away is the sign of a
-    // trial that moved the joint too little, or of markers sliding on the skin.
-    if (const double moved = (fit->center - rep.scaled_center).norm(); moved > 0.05) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "%.0f mm from the scaled estimate (fit RMS %.1f mm)", moved * 1e3, fit->rms_m * 1e3);
-      res.warnings.push_back("functional trial " + tr.source_path + ": the fitted " + ft.joint + " centre lies " + buf +
+  });
+  return groups;
+}
+
+// A hinge: the centre moves along nothing but onto the fitted axis, to its point nearest to the
+// scaled estimate (for the elbow the mid-epicondyle point). The hinge's DOF axis nearest to the
+// fitted one is turned onto it (the smallest rotation of the joint's axes, written as its H-Anim
+// limitOrientation, which rameno's DOF models take as the joint's axes), so that solve flexes the
+// joint about the subject's axis.
+std::optional<SphereFit> fit_hinge(Calibration& c, model::JointId joint, const Trajectories& groups,
+                                   FunctionalReport& rep, std::string* why) {
+  const auto afit = fit_axis(groups, rep.scaled_center, why);
+  if (!afit) return std::nullopt;
+  rep.axis = afit->direction;
+  rep.swept_rad = afit->swept_rad;
+  // The axes the DOF model gives the joint in the base model (for the elbow the ISB frame).
+  const Eigen::Matrix3d frame = c.dofs(c.base).joint(joint).frame;
+  const Eigen::Quaterniond base_axes(frame);
+  Eigen::Index k = 0;
+  (frame.transpose() * afit->direction).cwiseAbs().maxCoeff(&k);
+  const Eigen::Vector3d from = frame.col(k);
+  const Eigen::Vector3d to = from.dot(afit->direction) >= 0.0 ? afit->direction : Eigen::Vector3d(-afit->direction);
+  c.geo.limit_orientations[static_cast<std::size_t>(joint.value)] =
+      (Eigen::Quaterniond::FromTwoVectors(from, to) * base_axes).normalized();
+  rep.dof_axis = static_cast<char>('x' + k);
+  rep.axis_turned_rad = std::acos(std::clamp(from.dot(to), -1.0, 1.0));
+  return SphereFit{afit->point, afit->radii, afit->rms_m, afit->points, 0};
+}
+
+// 4. A functional joint centre: fitted to the distal markers' trajectories in the frame joint's
+// rest frame, again on the model with the fitted centre until it settles.
+FunctionalReport fit_functional(Calibration& c, const FunctionalTrial& ft) {
+  const FunctionalSetup fs = functional_setup(c, ft);
+  const mocap::MarkerTrial& tr = *ft.trial;
+  const auto ji = static_cast<std::size_t>(fs.joint.value);
+  FunctionalReport rep;
+  rep.trial = tr.source_path;
+  rep.joint = c.base.joint(fs.joint).name;
+  rep.frame_joint = c.base.joint(fs.frame_joint).name;
+  rep.scaled_center = c.scaled.centers[ji];
+  const std::string& jname = c.base.joint(fs.joint).name;
+  const bool axis = ft.fit == FunctionalFit::axis ||
+                    (ft.fit == FunctionalFit::automatic && (jname.ends_with("_elbow") || jname.ends_with("_knee")));
+  rep.fit = axis ? "axis" : "sphere";
+  const bool by_cluster = fs.cluster.size() >= 3;
+  rep.frame_method = by_cluster ? "cluster" : "ik";
+  std::optional<SphereFit> fit;
+  for (int it = 0; it < std::max(1, c.o.functional_iterations); ++it) {
+    std::size_t used = 0;
+    const Trajectories groups = by_cluster ? cluster_trajectories(c, fs, tr, used) : ik_trajectories(c, fs, tr, used);
+    rep.frames = used;
+    std::string why;
+    fit = axis ? fit_hinge(c, fs.joint, groups, rep, &why) : fit_sphere(groups, &why);
+    if (!fit)
+      throw std::invalid_argument("calibrate: functional trial " + tr.source_path + " for " + ft.joint + ": " + why);
+    // The fitted centre is in the frame joint's rest frame, which is model space at rest.
+    const Eigen::Vector3d old = c.geo.centers[ji];
+    c.geo.centers[ji] = fit->center;
+    for (std::size_t i = 0; i < c.base.sites().size(); ++i)
+      if (c.base.sites()[i].joint == fs.joint && (c.geo.site_positions[i] - old).norm() < 1e-3)
+        c.geo.site_positions[i] = fit->center;
+    c.rebuild();
+    // A cluster's frames do not depend on the model: one fit is final.
+    if ((fit->center - old).norm() < 1e-5 || by_cluster) break;
+  }
+  rep.center = fit->center;
+  // Joint centres vary between subjects by a centimetre or two about anatomical estimates (the
+  // simulator's 3 mm SD per axis is the same order); a fit five centimetres away is the sign of a
+  // trial that moved the joint too little, or of markers sliding on the skin.
+  if (const double moved = (fit->center - rep.scaled_center).norm(); moved > 0.05) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%.0f mm from the scaled estimate (fit RMS %.1f mm)", moved * 1e3, fit->rms_m * 1e3);
+    c.res.warnings.push_back("functional trial " + tr.source_path + ": the fitted " + ft.joint + " centre lies " + buf +
                              ", beyond anatomical variation; check that the trial moves the joint through a wide range "
                              "and that its markers are rigid with their segments");
-    }
-    rep.points = fit->points;
-    rep.fit_rms_m = fit->rms_m;
-    for (std::size_t k = 0; k < distal.size(); ++k) rep.radii.emplace_back(fbound[distal[k]].name, fit->radii[k]);
-    res.functional.push_back(rep);
-    (void)start_center;
   }
-  if (!functional.empty() && o.place_markers) {
-    std::vector<SitePlacement> again;
-    place(&again, true);  // technical Sites again, on the posture the moved centres give
-    for (std::size_t i = 0; i < again.size() && i < res.sites.size(); ++i) res.sites[i].placed = again[i].placed;
-  }
+  rep.points = fit->points;
+  rep.fit_rms_m = fit->rms_m;
+  for (std::size_t k = 0; k < fs.distal.size(); ++k) rep.radii.emplace_back(fs.bound[fs.distal[k]].name, fit->radii[k]);
+  return rep;
+}
 
-  // 5. Report.
-  for (std::size_t j = 0; j < nj; ++j) {
-    const Eigen::Vector3d& b = base.joints()[j].center;
-    const Eigen::Vector3d& a = geo.centers[j];
+// 5. Report: the joints calibration moved, and how.
+std::vector<JointMove> joint_moves(const Calibration& c) {
+  std::vector<JointMove> moves;
+  for (std::size_t j = 0; j < c.base.joint_count(); ++j) {
+    const Eigen::Vector3d& b = c.base.joints()[j].center;
+    const Eigen::Vector3d& a = c.geo.centers[j];
     if ((a - b).norm() < 1e-4) continue;
-    JointMove mv{base.joints()[j].name, b, a, "scaled"};
-    for (const auto& f : res.functional)
+    JointMove mv{c.base.joints()[j].name, b, a, "scaled"};
+    for (const auto& f : c.res.functional)
       if (f.joint == mv.joint) mv.how = "functional (" + f.trial + ")";
-    res.joints.push_back(mv);
+    moves.push_back(mv);
   }
-  info.info["description"] = "rameno calibrate: " + base.info().name + " scaled and its markers placed from " +
-                             trial.source_path + (functional.empty() ? "" : ", functional joint centres");
-  if (base.info().info.count("height") && rule_of[0] >= 0) {
+  return moves;
+}
+
+// The subject's Humanoid info: a description of the calibration, the scaled height and weight.
+void describe_subject(Calibration& c, bool functional, const Scaling& sc) {
+  const auto& base_info = c.base.info().info;
+  c.info.info["description"] = "rameno calibrate: " + c.base.info().name + " scaled and its markers placed from " +
+                               c.trial.source_path + (functional ? ", functional joint centres" : "");
+  if (base_info.count("height") && sc.rule_of[0] >= 0) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4f", std::stod(base.info().info.at("height")) * factor[static_cast<std::size_t>(rule_of[0])]);
-    info.info["height"] = buf;
+    const double f = sc.factor[static_cast<std::size_t>(sc.rule_of[0])];
+    std::snprintf(buf, sizeof buf, "%.4f", std::stod(base_info.at("height")) * f);
+    c.info.info["height"] = buf;
   }
-  if (const auto w = base.info().info.find("weight"); w != base.info().info.end()) {
+  if (const auto w = base_info.find("weight"); w != base_info.end()) {
     // The body's mass follows the segments' (each scaled with the cube of its factor).
     double before = 0.0, after = 0.0;
-    for (std::size_t i = 0; i < base.segments().size(); ++i) {
-      before += base.segments()[i].mass;
-      after += geo.masses[i];
+    for (std::size_t i = 0; i < c.base.segments().size(); ++i) {
+      before += c.base.segments()[i].mass;
+      after += c.geo.masses[i];
     }
     char* end = nullptr;
     const double kg = std::strtod(w->second.c_str(), &end);
     if (end && *end == '\0' && kg > 0.0 && before > 0.0 && std::abs(after - before) > 1e-9 * before) {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.1f", kg * after / before);
-      info.info["weight"] = buf;
+      c.info.info["weight"] = buf;
     }
   }
-  res.subject = build_skeleton(base, geo, info);
+}
 
-  Solver after_solver(res.subject, build_dofs(res.subject), bound, trial, true, nullptr);
-  const Residuals after = residuals(after_solver, bound, trial, frames, o.ccd);
+// Each marker's residuals before and after, and their totals: those the base model tracks, and all.
+void report_residuals(const std::vector<Bound>& bound, const Residuals& before, const Residuals& after,
+                      CalibrationResult& res) {
   double b2 = 0.0, a2 = 0.0, all2 = 0.0;
   std::size_t bn = 0, an = 0, alln = 0;
   for (std::size_t b = 0; b < bound.size(); ++b) {
@@ -977,6 +1095,41 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
   res.before_rms_m = bn ? std::sqrt(b2 / static_cast<double>(bn)) : 0.0;
   res.after_rms_m = an ? std::sqrt(a2 / static_cast<double>(an)) : 0.0;
   res.after_all_rms_m = alln ? std::sqrt(all2 / static_cast<double>(alln)) : 0.0;
+}
+
+}  // namespace
+
+CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,
+                            const std::vector<FunctionalTrial>& functional, const CalibrationOptions& o) {
+  if (auto why = set.validate()) throw std::invalid_argument("calibrate: marker set " + set.source_path + ": " + *why);
+  CalibrationResult res;
+  Calibration c(base, set, trial, o, res);
+  Scaling scaling = scaling_rules(c);
+
+  // Residuals of the base model (only the markers it has Sites for).
+  std::vector<std::string> solver_warnings;
+  Solver base_solver(base, c.dofs(base), c.bound, trial, false, &solver_warnings);
+  const Residuals before = residuals(base_solver, c.bound, trial, c.frames, o.ccd);
+
+  // 1-2. Scaling; 3. marker placement; 4. functional joint centres (the Sites placed again on the
+  // posture the moved centres give).
+  if (o.scale && !set.scaling.empty()) scale(c, scaling);
+  res.scales = scale_reports(c, scaling);
+  c.scaled = c.geo;
+  if (o.place_markers) place_markers(c);
+  for (const FunctionalTrial& ft : functional) res.functional.push_back(fit_functional(c, ft));
+  if (!functional.empty() && o.place_markers) {
+    std::vector<SitePlacement> again;
+    place_sites(c, &again, true);
+    for (std::size_t i = 0; i < again.size() && i < res.sites.size(); ++i) res.sites[i].placed = again[i].placed;
+  }
+
+  // 5. Report.
+  res.joints = joint_moves(c);
+  describe_subject(c, !functional.empty(), scaling);
+  res.subject = model::with_geometry(base, c.geo, c.info);
+  Solver after_solver(res.subject, c.dofs(res.subject), c.bound, trial, true, nullptr);
+  report_residuals(c.bound, before, residuals(after_solver, c.bound, trial, c.frames, o.ccd), res);
   for (auto& w : solver_warnings) res.warnings.push_back(w);
   return res;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "random.hpp"
+#include "rameno/model/geometry.hpp"
 
 namespace rameno::mocap {
 namespace {
@@ -22,35 +23,26 @@ std::string shortest(double v) {
   return std::string(buf, r.ptr);
 }
 
-// The editable copy of a skeleton's geometry, indexed as in the source skeleton.
-struct Geometry {
+// The subject's geometry being edited, indexed as in the base skeleton `s`.
+struct Geometry : model::SkeletonGeometry {
   const model::Skeleton& s;
-  std::vector<Eigen::Vector3d> centers, sites, coms;
-  std::vector<double> masses;
 
-  explicit Geometry(const model::Skeleton& sk) : s(sk) {
-    for (const auto& j : s.joints()) centers.push_back(j.center);
-    for (const auto& x : s.sites()) sites.push_back(x.position);
-    for (const auto& g : s.segments()) {
-      coms.push_back(g.center_of_mass);
-      masses.push_back(g.mass);
-    }
-  }
+  explicit Geometry(const model::Skeleton& sk) : model::SkeletonGeometry(model::geometry_of(sk)), s(sk) {}
 
   void scale(double k) {
     for (auto& c : centers) c *= k;
-    for (auto& p : sites) p *= k;
-    for (auto& p : coms) p *= k;
+    for (auto& p : site_positions) p *= k;
+    for (auto& p : centers_of_mass) p *= k;
     for (auto& m : masses) m *= k * k * k;
   }
 
   // Points carried by joint j (its sites and segments' centres of mass).
   template <class F>
   void for_points_of(model::JointId j, F&& f) {
-    for (std::size_t i = 0; i < sites.size(); ++i)
-      if (s.sites()[i].joint == j) f(sites[i]);
-    for (std::size_t i = 0; i < coms.size(); ++i)
-      if (s.segments()[i].joint == j) f(coms[i]);
+    for (std::size_t i = 0; i < site_positions.size(); ++i)
+      if (s.sites()[i].joint == j) f(site_positions[i]);
+    for (std::size_t i = 0; i < centers_of_mass.size(); ++i)
+      if (s.segments()[i].joint == j) f(centers_of_mass[i]);
   }
 
   // Shift the subtree of joint `from` (its centre and everything it and its descendants carry).
@@ -141,7 +133,7 @@ model::Skeleton make_subject(const model::Skeleton& base, const SubjectOptions& 
     if (gh) {
       g.centers[static_cast<std::size_t>(gh->value)] += rep.gh_shift[si];
       if (const auto site = base.find_site(p + "glenohumeral_site"))
-        g.sites[static_cast<std::size_t>(site->value)] += rep.gh_shift[si];
+        g.site_positions[static_cast<std::size_t>(site->value)] += rep.gh_shift[si];
     }
   }
 
@@ -159,27 +151,8 @@ model::Skeleton make_subject(const model::Skeleton& base, const SubjectOptions& 
                              " m" + (o.perturb ? ", proportions and joint centres perturbed" : "") +
                              (base.info().info.count("description") ? "; base model: " + base.info().info.at("description") : "");
   info.translation *= rep.scale;
-  model::SkeletonBuilder b;
-  b.info(info);
-  for (std::size_t i = 0; i < base.joint_count(); ++i) {
-    model::Joint j = base.joints()[i];
-    j.center = g.centers[i];
-    if (j.parent) b.add_joint(j, std::string_view(base.joint(*j.parent).name));
-    else b.add_joint(j);
-  }
-  for (std::size_t i = 0; i < base.segments().size(); ++i) {
-    model::Segment seg = base.segments()[i];
-    seg.center_of_mass = g.coms[i];
-    seg.mass = g.masses[i];
-    b.add_segment(seg, base.joint(seg.joint).name);
-  }
-  for (std::size_t i = 0; i < base.sites().size(); ++i) {
-    model::Site site = base.sites()[i];
-    site.position = g.sites[i];
-    b.add_site(site, base.joint(site.joint).name);
-  }
   if (report) *report = rep;
-  return std::move(b).build();
+  return model::with_geometry(base, g, std::move(info));
 }
 
 }  // namespace rameno::mocap
