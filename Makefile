@@ -1,5 +1,5 @@
 # rameno — the two commands of the README's quick start, and the rest.
-#   make demo    install what is missing (Debian packages), build, solve the bundled sample trial
+#   make demo    install what is missing (Debian packages), build the CLI, solve the bundled sample trial
 #   make test    the same set-up, then the whole test suite
 #   make bench   the same set-up, then the Google Benchmark suite (Release build)
 #   make trials  regenerate the bundled synthetic trials data/trials/synthetic (docs/SIMULATOR.md)
@@ -22,7 +22,10 @@ configure: bootstrap $(BUILD)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
-demo: build
+# The demo needs only the command-line tool (and the viewer page it links); the test suite is
+# built by `make test`.
+demo: configure
+	cmake --build $(BUILD) -j$(JOBS) --target rameno_cli
 	@bash scripts/demo.sh $(BUILD)
 
 test: build

@@ -1,4 +1,5 @@
 #include "rameno/io/marker_set.hpp"
+#include "rameno/mocap/binding.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

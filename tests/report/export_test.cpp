@@ -1,4 +1,4 @@
-#include "rameno/io/export.hpp"
+#include "rameno/report/export.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,12 +6,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/synthetic_solve.hpp"
+#include "support/synthetic_solve.hpp"
 #include "rameno/io/bvh.hpp"
 #include "rameno/io/hanim.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 namespace {
+
+using namespace rameno::io;     // the formats under test
+using namespace rameno::model;  // Motion and its curves
 
 namespace fs = std::filesystem;
 
@@ -71,4 +74,4 @@ TEST(WriteExports, WritesEveryChosenFileAndReportsTheReduction) {
 }
 
 }  // namespace
-}  // namespace rameno::io
+}  // namespace rameno::report

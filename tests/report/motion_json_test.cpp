@@ -1,15 +1,22 @@
-#include "rameno/io/motion_json.hpp"
+#include "rameno/report/motion_json.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
-#include "io/synthetic_solve.hpp"
-#include "rameno/io/animation.hpp"
+#include "support/synthetic_solve.hpp"
+#include "rameno/anatomy/dof_angles.hpp"
+#include "rameno/ik/motion.hpp"
+#include "rameno/model/animation.hpp"
+#include "rameno/report/export.hpp"
 #include "rameno/io/motion_x3d.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 namespace {
+
+using namespace rameno::io;     // the formats under test
+using namespace rameno::model;  // Motion and its curves
 
 TEST(MotionJson, HoldsWhatTheViewerShowsFrameByFrame) {
   static const testing::SyntheticSolve sy(30);
@@ -19,7 +26,7 @@ TEST(MotionJson, HoldsWhatTheViewerShowsFrameByFrame) {
   o.scapula = scapula_sites(sy.skeleton);
   o.title = "abd";
   // Through text, as the viewer gets it.
-  const nlohmann::json j = nlohmann::json::parse(motion_json(rec, m, sy.solution.q, o).dump());
+  const nlohmann::json j = nlohmann::json::parse(format_motion_json(rec, m, sy.solution.q, o));
   const std::size_t nf = 30;
   EXPECT_EQ(j["format"], "rameno-motion");
   EXPECT_EQ(j["version"], 1);
@@ -64,4 +71,4 @@ TEST(MotionJson, HoldsWhatTheViewerShowsFrameByFrame) {
 }
 
 }  // namespace
-}  // namespace rameno::io
+}  // namespace rameno::report

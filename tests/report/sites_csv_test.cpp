@@ -4,11 +4,17 @@
 
 #include <sstream>
 
-#include "io/synthetic_solve.hpp"
-#include "rameno/io/animation.hpp"
+#include "support/synthetic_solve.hpp"
+#include "rameno/anatomy/dof_angles.hpp"
+#include "rameno/ik/motion.hpp"
+#include "rameno/model/animation.hpp"
+#include "rameno/report/export.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 namespace {
+
+using namespace rameno::io;     // the formats under test
+using namespace rameno::model;  // Motion and its curves
 
 std::vector<std::string> split(const std::string& l, char d) {
   std::vector<std::string> out;
@@ -77,4 +83,4 @@ TEST(SitesCsv, MarkerSitesOfASolvedTrialComeBackToTheMeasuredLabPositions) {
 }
 
 }  // namespace
-}  // namespace rameno::io
+}  // namespace rameno::report

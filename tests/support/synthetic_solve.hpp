@@ -1,7 +1,7 @@
 #pragma once
 // A solve of a trial synthesised by forward kinematics of the default humanoid: the subject walks
 // and turns while abducting the right arm to about 86° and back (an ABD-like trial), the thesis's
-// marker set on the right side. Shared by the export tests.
+// marker set on the right side. Shared by the export tests (tests/report).
 
 #include <cmath>
 #include <numbers>
@@ -9,8 +9,12 @@
 #include <vector>
 
 #include "rameno/anatomy/defaults.hpp"
+#include "rameno/anatomy/dof_angles.hpp"
+#include "rameno/ik/motion.hpp"
+#include "rameno/model/animation.hpp"
+#include "rameno/report/export.hpp"
 #include "rameno/io/hanim.hpp"
-#include "rameno/io/solve_report.hpp"
+#include "rameno/report/solve_report.hpp"
 #include "rameno/ik/plan.hpp"
 #include "rameno/ik/trial_solver.hpp"
 #include "rameno/mocap/marker_trial.hpp"
@@ -60,7 +64,7 @@ struct SyntheticSolve {
     solution = ik::solve_trial(s, dofs, plan, trial, opt);
   }
 
-  [[nodiscard]] io::SolveRecord record() const { return io::SolveRecord{skeleton, dofs, plan, trial, solution, {}}; }
+  [[nodiscard]] report::SolveRecord record() const { return report::SolveRecord{skeleton, dofs, plan, trial, solution, {}}; }
 };
 
 }  // namespace rameno::testing

@@ -6,11 +6,17 @@
 #include <numbers>
 #include <sstream>
 
-#include "io/synthetic_solve.hpp"
-#include "rameno/io/animation.hpp"
+#include "support/synthetic_solve.hpp"
+#include "rameno/anatomy/dof_angles.hpp"
+#include "rameno/ik/motion.hpp"
+#include "rameno/model/animation.hpp"
+#include "rameno/report/export.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 namespace {
+
+using namespace rameno::io;     // the formats under test
+using namespace rameno::model;  // Motion and its curves
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -73,4 +79,4 @@ TEST(Mot, HeaderIsOpenSimsAndAnglesAreDegrees) {
 }
 
 }  // namespace
-}  // namespace rameno::io
+}  // namespace rameno::report

@@ -1,4 +1,7 @@
-#include "rameno/io/animation.hpp"
+#include "rameno/anatomy/dof_angles.hpp"
+#include "rameno/ik/motion.hpp"
+#include "rameno/model/animation.hpp"
+#include "rameno/report/export.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,12 +11,17 @@
 #include <numbers>
 #include <random>
 
-#include "io/synthetic_solve.hpp"
+#include "support/synthetic_solve.hpp"
 #include "rameno/math/rotation.hpp"
 #include "rameno/math/slerp.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 namespace {
+
+using namespace rameno::io;     // the formats under test
+using namespace rameno::model;  // Motion and its curves
+using anatomy::dof_angles_from_motion;
+using ik::motion_from_solution;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -186,4 +194,4 @@ TEST(MakeKeyframes, KeysSpanTheCycleAndReproduceEveryFrameWithinTheThresholds) {
 }
 
 }  // namespace
-}  // namespace rameno::io
+}  // namespace rameno::report

@@ -11,14 +11,19 @@
 #include <iterator>
 #include <sstream>
 
-#include "io/synthetic_solve.hpp"
+#include "rameno/model/animation.hpp"
+#include "rameno/report/export.hpp"
+#include "support/synthetic_solve.hpp"
 #include "rameno/io/hanim.hpp"
 #include "rameno/math/euler.hpp"
 #include "rameno/math/rotation.hpp"
 #include "rameno/math/slerp.hpp"
 
-namespace rameno::io {
+namespace rameno::report {
 namespace {
+
+using namespace rameno::io;     // the formats under test
+using namespace rameno::model;  // Motion and its curves
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -335,4 +340,4 @@ TEST(MotionX3d, RefusesAMotionOfAnotherSkeleton) {
 }
 
 }  // namespace
-}  // namespace rameno::io
+}  // namespace rameno::report
