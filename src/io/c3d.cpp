@@ -322,13 +322,61 @@ const char* processor_name(C3dProcessor p) {
   return "?";
 }
 
-C3dContents parse(const Reader& r0, const C3dReadOptions& opt, const std::string& name) {
-  Reader r = r0;
+/// What every step of the parse shares: the file (its processor known once the header is read), the
+/// options, the parameters once read, and the contents being filled in, warnings included.
+struct ParseState {
+  Reader r;
+  const C3dReadOptions& opt;
+  const std::string& name;
+  ParameterSection ps;
   C3dContents out;
-  std::vector<std::string> notes;
-  auto warn = [&](std::string msg) { out.warnings.push_back(Warning{name, 0, std::move(msg)}); };
 
-  // --- header -----------------------------------------------------------------------------
+  void warn(std::string msg) { out.warnings.push_back(Warning{name, 0, std::move(msg)}); }
+
+  /// The first element of a count or frame-number parameter; warns when it is not one.
+  std::optional<std::uint64_t> whole_param(std::string_view g, std::string_view n) {
+    const Parameter* p = ps.find(g, n);
+    if (!p || p->count == 0) return std::nullopt;
+    auto v = whole(r, *p, 0);
+    if (!v) warn(fmt::format("byte {}: {}:{} is not a non-negative whole number; ignored", p->record_offset, g, n));
+    return v;
+  }
+  [[nodiscard]] std::optional<double> real_param(std::string_view g, std::string_view n) const {
+    const Parameter* p = ps.find(g, n);
+    if (!p || p->count == 0 || p->type == -1) return std::nullopt;
+    return number(r, *p, 0);
+  }
+};
+
+/// The header words that the parameters may override.
+struct Header {
+  std::uint64_t section = 0;  // byte offset of the parameter section
+  std::uint64_t points = 0, analog = 0, first = 0, last = 0, data_block = 0;
+  double scale = 0.0, rate = 0.0;
+};
+
+/// The point data's layout once the header and the parameters are reconciled, handed from step to
+/// step.
+struct PointLayout {
+  std::uint64_t points = 0;
+  double scale = 0.0;  // POINT:SCALE: negative for float storage
+  bool is_float = false;
+  double rate = 0.0;  // point frames per second
+  std::string units;
+  double per_metre = 1.0;  // units in a metre
+  std::uint64_t first = 0;  // number of the first frame
+  std::uint64_t frames = 0;
+  std::uint64_t data_offset = 0;  // byte offset of the first frame
+  std::uint64_t frame_bytes = 0;  // points and analog samples
+
+  /// Bytes of one stored coordinate.
+  [[nodiscard]] std::uint64_t word() const { return is_float ? 4 : 2; }
+};
+
+/// Checks the header, sets the processor from the parameter section's header and reads the header
+/// words.
+Header read_header(ParseState& st) {
+  Reader& r = st.r;
   if (r.size() < kBlock)
     throw Failure{r.size(), fmt::format("file is {} bytes long; a C3D file starts with a 512-byte header", r.size())};
   if (r.u8(1) != kFormatKey)
@@ -337,139 +385,123 @@ C3dContents parse(const Reader& r0, const C3dReadOptions& opt, const std::string
   if (param_block < 2)
     throw Failure{0, fmt::format("the header points to parameter block {}; the parameters start at block 2 or later",
                                  param_block)};
-  const std::uint64_t section = (param_block - 1u) * kBlock;
-  if (!r.has(section, 4))
+  Header h;
+  h.section = (param_block - 1u) * kBlock;
+  if (!r.has(h.section, 4))
     throw Failure{0, fmt::format("the header points to the parameter section at byte {}, past the end of the {}-byte "
                                  "file",
-                                 section, r.size())};
-  const std::uint8_t proc_byte = r.u8(section + 3);
+                                 h.section, r.size())};
+  const std::uint8_t proc_byte = r.u8(h.section + 3);
   if (proc_byte < 84 || proc_byte > 86)
-    throw Failure{section + 3, fmt::format("processor type byte is {}; expected 84 (Intel), 85 (DEC) or 86 (SGI/MIPS)",
-                                           proc_byte)};
+    throw Failure{h.section + 3, fmt::format("processor type byte is {}; expected 84 (Intel), 85 (DEC) or 86 "
+                                             "(SGI/MIPS)",
+                                             proc_byte)};
   r.set_processor(static_cast<C3dProcessor>(proc_byte));
-  out.layout.processor = r.processor();
+  st.out.layout.processor = r.processor();
 
-  const std::uint64_t hdr_points = r.u16(word_offset(2));
-  const std::uint64_t hdr_analog = r.u16(word_offset(3));
-  const std::uint64_t hdr_first = r.u16(word_offset(4));
-  const std::uint64_t hdr_last = r.u16(word_offset(5));
-  const double hdr_scale = r.real(word_offset(7));
-  const std::uint64_t hdr_data_block = r.u16(word_offset(9));
-  const double hdr_rate = r.real(word_offset(11));
+  h.points = r.u16(word_offset(2));
+  h.analog = r.u16(word_offset(3));
+  h.first = r.u16(word_offset(4));
+  h.last = r.u16(word_offset(5));
+  h.scale = r.real(word_offset(7));
+  h.data_block = r.u16(word_offset(9));
+  h.rate = r.real(word_offset(11));
+  return h;
+}
 
-  // --- parameters ---------------------------------------------------------------------------
-  const ParameterSection ps = read_parameters(r, section, notes);
-  for (auto& n : notes) warn(std::move(n));
-  notes.clear();
-
-  auto whole_param = [&](std::string_view g, std::string_view n) -> std::optional<std::uint64_t> {
-    const Parameter* p = ps.find(g, n);
-    if (!p || p->count == 0) return std::nullopt;
-    auto v = whole(r, *p, 0);
-    if (!v) warn(fmt::format("byte {}: {}:{} is not a non-negative whole number; ignored", p->record_offset, g, n));
-    return v;
-  };
-  auto real_param = [&](std::string_view g, std::string_view n) -> std::optional<double> {
-    const Parameter* p = ps.find(g, n);
-    if (!p || p->count == 0 || p->type == -1) return std::nullopt;
-    return number(r, *p, 0);
-  };
-
-  // Number of points.
-  std::uint64_t points = hdr_points;
-  if (const auto used = whole_param("POINT", "USED")) {
-    if (*used != hdr_points)
-      warn(fmt::format("POINT:USED is {} but the header says {} points; POINT:USED is used", *used, hdr_points));
+std::uint64_t point_count(ParseState& st, const Header& h) {
+  std::uint64_t points = h.points;
+  if (const auto used = st.whole_param("POINT", "USED")) {
+    if (*used != h.points)
+      st.warn(fmt::format("POINT:USED is {} but the header says {} points; POINT:USED is used", *used, h.points));
     points = *used;
   }
   // Point counts are 16-bit quantities in C3D (header word 2); a larger POINT:USED (possible only
   // as a real) is corrupt, and bounding it here bounds every allocation that follows.
   if (points > 65535)
-    throw Failure{ps.find("POINT", "USED")->data_offset,
+    throw Failure{st.ps.find("POINT", "USED")->data_offset,
                   fmt::format("POINT:USED is {}; C3D holds at most 65535 points", points)};
+  return points;
+}
 
-  // Storage: the sign of POINT:SCALE (float when negative).
-  double scale = hdr_scale;
-  if (const auto s = real_param("POINT", "SCALE")) {
-    if (std::isfinite(*s) && *s != 0.0 && std::isfinite(hdr_scale) && hdr_scale != 0.0 && ((*s < 0) != (hdr_scale < 0)))
-      warn(fmt::format("POINT:SCALE ({}) and the header's scale ({}) disagree in sign; POINT:SCALE is used",
-                       format_value(*s), format_value(hdr_scale)));
+/// POINT:SCALE, whose sign gives the storage (float when negative).
+double point_scale(ParseState& st, const Header& h) {
+  double scale = h.scale;
+  if (const auto s = st.real_param("POINT", "SCALE")) {
+    if (std::isfinite(*s) && *s != 0.0 && std::isfinite(h.scale) && h.scale != 0.0 && ((*s < 0) != (h.scale < 0)))
+      st.warn(fmt::format("POINT:SCALE ({}) and the header's scale ({}) disagree in sign; POINT:SCALE is used",
+                          format_value(*s), format_value(h.scale)));
     scale = *s;
   }
   if (!std::isfinite(scale) || scale == 0.0)
     throw Failure{word_offset(7), fmt::format("POINT:SCALE is {}; it must be a non-zero number (negative for float "
                                               "storage)",
                                               format_value(scale))};
-  const bool is_float = scale < 0.0;
-  out.layout.float_storage = is_float;
-  out.layout.point_scale = scale;
+  return scale;
+}
 
-  // Frame rate.
-  double rate = hdr_rate;
-  if (const auto pr = real_param("POINT", "RATE")) rate = *pr;
-  if (!std::isfinite(rate) || rate <= 0.0)
-    throw Failure{word_offset(11), fmt::format("the point frame rate (POINT:RATE) is {}; it must be positive",
-                                               format_value(rate))};
-
-  // Units.
-  std::string units;
-  if (const Parameter* pu = ps.find("POINT", "UNITS")) {
-    const auto s = strings(r, *pu, 1);
-    if (!s.empty()) units = s.front();
+/// POINT:UNITS and how many of them make a metre.
+void point_units(ParseState& st, PointLayout& l) {
+  if (const Parameter* pu = st.ps.find("POINT", "UNITS")) {
+    const auto s = strings(st.r, *pu, 1);
+    if (!s.empty()) l.units = s.front();
   }
-  if (units.empty()) {
-    units = opt.default_units;
-    warn(fmt::format("POINT:UNITS is missing or empty; assuming \"{}\"", units));
+  if (l.units.empty()) {
+    l.units = st.opt.default_units;
+    st.warn(fmt::format("POINT:UNITS is missing or empty; assuming \"{}\"", l.units));
   }
-  const auto per_metre = units_per_metre(units);
+  const auto per_metre = units_per_metre(l.units);
   if (!per_metre) {
-    const Parameter* pu = ps.find("POINT", "UNITS");
-    throw Failure{pu ? pu->data_offset : 0,
-                  fmt::format("POINT:UNITS is \"{}\"; expected mm, cm or m", units)};
+    const Parameter* pu = st.ps.find("POINT", "UNITS");
+    throw Failure{pu ? pu->data_offset : 0, fmt::format("POINT:UNITS is \"{}\"; expected mm, cm or m", l.units)};
   }
+  l.per_metre = *per_metre;
+}
 
-  // First frame and frame count. TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD hold 32-bit frame
-  // numbers as (low word, high word) and take precedence (trials longer than 65535 frames), then
-  // POINT:LONG_FRAMES, then POINT:FRAMES, then the header's first and last frame words.
-  std::uint64_t first = hdr_first;
+/// First frame and frame count. TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD hold 32-bit frame
+/// numbers as (low word, high word) and take precedence (trials longer than 65535 frames), then
+/// POINT:LONG_FRAMES, then POINT:FRAMES, then the header's first and last frame words.
+void frame_range(ParseState& st, const Header& h, PointLayout& l) {
+  const Reader& r = st.r;
+  l.first = h.first;
   std::optional<std::uint64_t> frames;
-  {
-    const Parameter* ps_start = ps.find("TRIAL", "ACTUAL_START_FIELD");
-    const Parameter* ps_end = ps.find("TRIAL", "ACTUAL_END_FIELD");
-    if (ps_start && ps_end && ps_start->type == 2 && ps_end->type == 2 && ps_start->count >= 2 && ps_end->count >= 2) {
-      const std::uint64_t s = static_cast<std::uint64_t>(r.u16(ps_start->data_offset)) |
-                              static_cast<std::uint64_t>(r.u16(ps_start->data_offset + 2)) << 16;
-      const std::uint64_t e = static_cast<std::uint64_t>(r.u16(ps_end->data_offset)) |
-                              static_cast<std::uint64_t>(r.u16(ps_end->data_offset + 2)) << 16;
-      if (e >= s) {
-        first = s;
-        frames = e - s + 1;
-      } else {
-        warn(fmt::format("TRIAL:ACTUAL_END_FIELD ({}) is before TRIAL:ACTUAL_START_FIELD ({}); ignored", e, s));
-      }
+  const Parameter* ps_start = st.ps.find("TRIAL", "ACTUAL_START_FIELD");
+  const Parameter* ps_end = st.ps.find("TRIAL", "ACTUAL_END_FIELD");
+  if (ps_start && ps_end && ps_start->type == 2 && ps_end->type == 2 && ps_start->count >= 2 && ps_end->count >= 2) {
+    const std::uint64_t s = static_cast<std::uint64_t>(r.u16(ps_start->data_offset)) |
+                            static_cast<std::uint64_t>(r.u16(ps_start->data_offset + 2)) << 16;
+    const std::uint64_t e = static_cast<std::uint64_t>(r.u16(ps_end->data_offset)) |
+                            static_cast<std::uint64_t>(r.u16(ps_end->data_offset + 2)) << 16;
+    if (e >= s) {
+      l.first = s;
+      frames = e - s + 1;
+    } else {
+      st.warn(fmt::format("TRIAL:ACTUAL_END_FIELD ({}) is before TRIAL:ACTUAL_START_FIELD ({}); ignored", e, s));
     }
-    std::optional<std::uint64_t> point_frames = whole_param("POINT", "LONG_FRAMES");
-    if (!point_frames) point_frames = whole_param("POINT", "FRAMES");
-    if (!frames) {
-      frames = point_frames;
-    } else if (point_frames && *point_frames != *frames && *frames <= 65535) {
-      warn(fmt::format("POINT:FRAMES is {} but TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD give {} frames; the TRIAL "
-                       "fields are used",
-                       *point_frames, *frames));
-    }
-    if (!frames) frames = hdr_last >= hdr_first ? hdr_last - hdr_first + 1 : 0;
   }
+  std::optional<std::uint64_t> point_frames = st.whole_param("POINT", "LONG_FRAMES");
+  if (!point_frames) point_frames = st.whole_param("POINT", "FRAMES");
+  if (!frames) {
+    frames = point_frames;
+  } else if (point_frames && *point_frames != *frames && *frames <= 65535) {
+    st.warn(fmt::format("POINT:FRAMES is {} but TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD give {} frames; the TRIAL "
+                        "fields are used",
+                        *point_frames, *frames));
+  }
+  if (!frames) frames = h.last >= h.first ? h.last - h.first + 1 : 0;
+  l.frames = *frames;
+}
 
-  // Analog samples per point frame: ANALOG:USED x (ANALOG:RATE / POINT:RATE), else header word 3.
-  std::uint64_t analog_total = hdr_analog;
+/// Analog samples per point frame as ANALOG:USED x (ANALOG:RATE / POINT:RATE) give them, when they do.
+std::optional<std::uint64_t> analog_values_from_parameters(ParseState& st, double rate) {
   std::optional<std::uint64_t> analog_from_params;
-  const auto analog_used = whole_param("ANALOG", "USED");
-  const auto analog_rate = real_param("ANALOG", "RATE");
+  const auto analog_used = st.whole_param("ANALOG", "USED");
+  const auto analog_rate = st.real_param("ANALOG", "RATE");
   if (analog_used && *analog_used > 65535) {
-    warn(fmt::format("ANALOG:USED is {}, more than C3D's 65535 channels; the header's analog count is used",
-                     *analog_used));
+    st.warn(fmt::format("ANALOG:USED is {}, more than C3D's 65535 channels; the header's analog count is used",
+                        *analog_used));
   } else if (analog_used) {
-    out.layout.analog_channels = static_cast<std::size_t>(*analog_used);
+    st.out.layout.analog_channels = static_cast<std::size_t>(*analog_used);
     if (*analog_used == 0) {
       analog_from_params = 0;
     } else if (analog_rate && std::isfinite(*analog_rate) && *analog_rate > 0.0) {
@@ -478,21 +510,27 @@ C3dContents parse(const Reader& r0, const C3dReadOptions& opt, const std::string
       if (rounded >= 1.0 && std::abs(ratio - rounded) < 1e-3 * rounded && rounded < 65536.0)
         analog_from_params = *analog_used * static_cast<std::uint64_t>(rounded);
       else
-        warn(fmt::format("ANALOG:RATE / POINT:RATE = {} is not a whole number of samples per frame; the header's "
-                         "analog count is used",
-                         format_value(ratio)));
+        st.warn(fmt::format("ANALOG:RATE / POINT:RATE = {} is not a whole number of samples per frame; the header's "
+                            "analog count is used",
+                            format_value(ratio)));
     }
   }
-  if (analog_rate && std::isfinite(*analog_rate)) out.layout.analog_rate_hz = *analog_rate;
+  if (analog_rate && std::isfinite(*analog_rate)) st.out.layout.analog_rate_hz = *analog_rate;
+  return analog_from_params;
+}
 
-  // Data section.
-  std::uint64_t data_block = hdr_data_block;
-  if (const auto ds = whole_param("POINT", "DATA_START")) {
+/// The data section: where it starts, the bytes of a frame (analog samples per frame from the
+/// parameters, else header word 3), and whether the frames fit the file.
+void data_section(ParseState& st, const Header& h, std::optional<std::uint64_t> analog_from_params, PointLayout& l) {
+  const Reader& r = st.r;
+  std::uint64_t analog_total = h.analog;
+  std::uint64_t data_block = h.data_block;
+  if (const auto ds = st.whole_param("POINT", "DATA_START")) {
     if (data_block == 0) {
       data_block = *ds;
     } else if (*ds != data_block) {
-      warn(fmt::format("POINT:DATA_START is block {} but the header says block {}; the header is used", *ds,
-                       data_block));
+      st.warn(fmt::format("POINT:DATA_START is block {} but the header says block {}; the header is used", *ds,
+                          data_block));
     }
   }
   if (data_block < 2)
@@ -500,58 +538,83 @@ C3dContents parse(const Reader& r0, const C3dReadOptions& opt, const std::string
                                               "(block 2 or later)",
                                               data_block)};
   const std::uint64_t data_offset = (data_block - 1) * kBlock;
-  if (data_offset <= section)
+  if (data_offset <= h.section)
     throw Failure{word_offset(9), fmt::format("the data section (byte {}) starts before the parameter section "
                                               "(byte {})",
-                                              data_offset, section)};
+                                              data_offset, h.section)};
   if (data_offset > r.size())
     throw Failure{word_offset(9), fmt::format("the data section starts at byte {}, past the end of the {}-byte file",
                                               data_offset, r.size())};
-  const std::uint64_t word = is_float ? 4 : 2;
   const std::uint64_t available = r.size() - data_offset;
-  auto frame_bytes_for = [&](std::uint64_t analog) { return (4 * points + analog) * word; };
+  auto frame_bytes_for = [&](std::uint64_t analog) { return (4 * l.points + analog) * l.word(); };
   if (analog_from_params && *analog_from_params != analog_total) {
     // Two readings of the layout: keep the one whose data fits the file, preferring the parameters.
     const std::uint64_t fb_param = frame_bytes_for(*analog_from_params), fb_header = frame_bytes_for(analog_total);
-    const bool param_fits = fb_param == 0 || *frames <= available / fb_param;
-    const bool header_fits = fb_header == 0 || *frames <= available / fb_header;
+    const bool param_fits = fb_param == 0 || l.frames <= available / fb_param;
+    const bool header_fits = fb_header == 0 || l.frames <= available / fb_header;
     if (param_fits || !header_fits) {
-      warn(fmt::format("the header gives {} analog values per frame, ANALOG:USED and ANALOG:RATE give {}; the "
-                       "parameters are used",
-                       analog_total, *analog_from_params));
+      st.warn(fmt::format("the header gives {} analog values per frame, ANALOG:USED and ANALOG:RATE give {}; the "
+                          "parameters are used",
+                          analog_total, *analog_from_params));
       analog_total = *analog_from_params;
     } else {
-      warn(fmt::format("ANALOG:USED and ANALOG:RATE give {} analog values per frame, which do not fit the file; the "
-                       "header's {} is used",
-                       *analog_from_params, analog_total));
+      st.warn(fmt::format("ANALOG:USED and ANALOG:RATE give {} analog values per frame, which do not fit the file; "
+                          "the header's {} is used",
+                          *analog_from_params, analog_total));
     }
   } else if (analog_from_params) {
     analog_total = *analog_from_params;
   }
   const std::uint64_t frame_bytes = frame_bytes_for(analog_total);
-  out.layout.analog_values_per_frame = static_cast<std::size_t>(analog_total);
-  out.layout.data_offset = data_offset;
-  out.layout.frame_bytes = frame_bytes;
-  if (frame_bytes == 0 && *frames > 0) {
-    warn(fmt::format("the file announces {} frames but no points and no analog channels; no frames are read", *frames));
-    frames = 0;
+  st.out.layout.analog_values_per_frame = static_cast<std::size_t>(analog_total);
+  st.out.layout.data_offset = data_offset;
+  st.out.layout.frame_bytes = frame_bytes;
+  if (frame_bytes == 0 && l.frames > 0) {
+    st.warn(fmt::format("the file announces {} frames but no points and no analog channels; no frames are read",
+                        l.frames));
+    l.frames = 0;
   }
-  if (frame_bytes > 0 && *frames > available / frame_bytes)
+  if (frame_bytes > 0 && l.frames > available / frame_bytes)
     throw Failure{r.size(), fmt::format("the data section needs {} frames x {} bytes from byte {}, but the file ends "
                                         "at byte {} (truncated, or the frame count is wrong)",
-                                        *frames, frame_bytes, data_offset, r.size())};
-  if (first + *frames > (std::uint64_t{1} << 53))
-    throw Failure{word_offset(4), "frame numbers beyond 2^53"};
+                                        l.frames, frame_bytes, data_offset, r.size())};
+  if (l.first + l.frames > (std::uint64_t{1} << 53)) throw Failure{word_offset(4), "frame numbers beyond 2^53"};
+  l.data_offset = data_offset;
+  l.frame_bytes = frame_bytes;
+}
 
-  // --- labels, descriptions -----------------------------------------------------------------
-  const std::size_t m = static_cast<std::size_t>(points);
-  std::vector<std::string> labels = string_series(r, ps, "POINT", "LABELS", m);
+/// The point data's layout: the parameters where present, the header otherwise, warning where the
+/// two disagree.
+PointLayout point_layout(ParseState& st, const Header& h) {
+  PointLayout l;
+  l.points = point_count(st, h);
+  l.scale = point_scale(st, h);
+  l.is_float = l.scale < 0.0;
+  st.out.layout.float_storage = l.is_float;
+  st.out.layout.point_scale = l.scale;
+
+  // Frame rate.
+  l.rate = h.rate;
+  if (const auto pr = st.real_param("POINT", "RATE")) l.rate = *pr;
+  if (!std::isfinite(l.rate) || l.rate <= 0.0)
+    throw Failure{word_offset(11), fmt::format("the point frame rate (POINT:RATE) is {}; it must be positive",
+                                               format_value(l.rate))};
+  point_units(st, l);
+  frame_range(st, h, l);
+  const std::optional<std::uint64_t> analog_from_params = analog_values_from_parameters(st, l.rate);
+  data_section(st, h, analog_from_params, l);
+  return l;
+}
+
+/// POINT:LABELS (+ LABELS2…), point_<n> for a missing one, prefixes stripped if asked.
+std::vector<std::string> marker_labels(ParseState& st, std::size_t m) {
+  std::vector<std::string> labels = string_series(st.r, st.ps, "POINT", "LABELS", m);
   if (labels.size() < m)
-    warn(fmt::format("POINT:LABELS names {} of the {} points; the others are called point_<n>", labels.size(), m));
+    st.warn(fmt::format("POINT:LABELS names {} of the {} points; the others are called point_<n>", labels.size(), m));
   labels.resize(m);
   for (std::size_t i = 0; i < m; ++i)
     if (labels[i].empty()) labels[i] = fmt::format("point_{}", i + 1);
-  if (opt.strip_prefix) {
+  if (st.opt.strip_prefix) {
     std::vector<std::string> stripped(m);
     std::map<std::string, int> uses;
     for (std::size_t i = 0; i < m; ++i) {
@@ -561,98 +624,134 @@ C3dContents parse(const Reader& r0, const C3dReadOptions& opt, const std::string
     }
     for (std::size_t i = 0; i < m; ++i) {
       if (uses[stripped[i]] > 1 && stripped[i] != labels[i]) {
-        warn(fmt::format("stripping the prefix of \"{}\" would give a second marker \"{}\"; its full label is kept",
-                         labels[i], stripped[i]));
+        st.warn(fmt::format("stripping the prefix of \"{}\" would give a second marker \"{}\"; its full label is kept",
+                            labels[i], stripped[i]));
       } else {
         labels[i] = stripped[i];
       }
     }
   }
-  {
-    std::set<std::string> names;
-    for (const auto& l : labels)
-      if (!names.insert(l).second) warn(fmt::format("two markers are labelled \"{}\"", l));
-  }
-  out.descriptions = string_series(r, ps, "POINT", "DESCRIPTIONS", m);
-  out.descriptions.resize(m);
+  std::set<std::string> names;
+  for (const auto& l : labels)
+    if (!names.insert(l).second) st.warn(fmt::format("two markers are labelled \"{}\"", l));
+  return labels;
+}
 
-  // --- data ---------------------------------------------------------------------------------
-  mocap::MarkerTrial& t = out.trial;
+/// The marker trial: frame numbers, times and the points of every frame, in metres and model axes.
+void read_frames(ParseState& st, const PointLayout& l, std::vector<std::string> labels) {
+  const Reader& r = st.r;
+  mocap::MarkerTrial& t = st.out.trial;
   t.format = "c3d";
-  t.source_path = name;
+  t.source_path = st.name;
   t.marker_names = std::move(labels);
-  t.rate_hz = rate;
-  t.lab_axes = opt.lab_axes;
-  t.source_units = units;
-  const std::size_t nf = static_cast<std::size_t>(*frames);
+  t.rate_hz = l.rate;
+  t.lab_axes = st.opt.lab_axes;
+  t.source_units = l.units;
+  const std::size_t m = static_cast<std::size_t>(l.points);
+  const std::size_t nf = static_cast<std::size_t>(l.frames);
   t.frame_numbers.resize(nf);
   t.times.resize(nf);
   for (std::size_t f = 0; f < nf; ++f) {
-    t.frame_numbers[f] = static_cast<std::int64_t>(first + f);
-    t.times[f] = static_cast<double>(t.frame_numbers[f] - 1) / rate;
+    t.frame_numbers[f] = static_cast<std::int64_t>(l.first + f);
+    t.times[f] = static_cast<double>(t.frame_numbers[f] - 1) / l.rate;
   }
   t.positions.assign(nf * m, mocap::MarkerTrial::gap());
-  const Eigen::Matrix3d& rot = opt.lab_axes.lab_to_model();
+  const Eigen::Matrix3d& rot = st.opt.lab_axes.lab_to_model();
   for (std::size_t f = 0; f < nf; ++f) {
-    std::uint64_t off = data_offset + f * frame_bytes;
-    for (std::size_t i = 0; i < m; ++i, off += 4 * word) {
+    std::uint64_t off = l.data_offset + f * l.frame_bytes;
+    for (std::size_t i = 0; i < m; ++i, off += 4 * l.word()) {
       Eigen::Vector3d lab;
       bool valid;
-      if (is_float) {
+      if (l.is_float) {
         lab = {r.real(off), r.real(off + 4), r.real(off + 8)};
         valid = r.real(off + 12) >= 0.0;  // false for a negative or NaN residual
       } else {
-        lab = Eigen::Vector3d(r.i16(off), r.i16(off + 2), r.i16(off + 4)) * scale;
+        lab = Eigen::Vector3d(r.i16(off), r.i16(off + 2), r.i16(off + 4)) * l.scale;
         valid = r.i16(off + 6) >= 0;
       }
       if (!valid || !lab.allFinite()) continue;
-      if (opt.zero_is_gap && lab.x() == 0.0 && lab.y() == 0.0 && lab.z() == 0.0) continue;
+      if (st.opt.zero_is_gap && lab.x() == 0.0 && lab.y() == 0.0 && lab.z() == 0.0) continue;
       // Dividing by the per-metre factor (not multiplying by its inverse) keeps values that were
       // float32 in the file exactly recoverable by a writer multiplying back.
-      t.positions[f * m + i] = rot * (*per_metre == 1.0 ? lab : Eigen::Vector3d(lab / *per_metre));
+      t.positions[f * m + i] = rot * (l.per_metre == 1.0 ? lab : Eigen::Vector3d(lab / l.per_metre));
     }
   }
+}
+
+/// The header's event block, present when word 150 holds the event label key: up to 18 times
+/// (words 153-188) and their 4-character labels (words 199-234).
+void read_header_events(ParseState& st) {
+  const Reader& r = st.r;
+  if (r.u16(word_offset(150)) != kEventLabelKey) return;
+  const std::size_t n = r.u16(word_offset(151));
+  if (n > kMaxHeaderEvents) {
+    st.warn(fmt::format("the header announces {} events; it holds at most 18, so none are read", n));
+    return;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    C3dEvent e;
+    e.time_s = r.real(word_offset(153) + 4 * k);
+    e.label = trim(r.chars(word_offset(199) + 4 * k, 4));
+    e.from_header = true;
+    if (std::isfinite(e.time_s)) st.out.events.push_back(std::move(e));
+    else st.warn(fmt::format("header event {} has no valid time; skipped", k + 1));
+  }
+}
+
+/// The EVENT group: TIMES as (minutes, seconds) pairs, with LABELS, CONTEXTS and DESCRIPTIONS.
+void read_parameter_events(ParseState& st) {
+  const Reader& r = st.r;
+  const Parameter* pt = st.ps.find("EVENT", "TIMES");
+  if (!pt || pt->type != 4 || pt->dims.size() != 2 || pt->dims[0] != 2) return;
+  std::uint64_t n = pt->dims[1];
+  if (const auto used = st.whole_param("EVENT", "USED")) n = std::min(n, *used);
+  const std::size_t count = static_cast<std::size_t>(n);
+  std::vector<std::string> labels_e, contexts, descs;
+  if (const Parameter* p = st.ps.find("EVENT", "LABELS")) labels_e = strings(r, *p, count);
+  if (const Parameter* p = st.ps.find("EVENT", "CONTEXTS")) contexts = strings(r, *p, count);
+  if (const Parameter* p = st.ps.find("EVENT", "DESCRIPTIONS")) descs = strings(r, *p, count);
+  for (std::size_t k = 0; k < count; ++k) {
+    C3dEvent e;
+    e.time_s = 60.0 * number(r, *pt, 2 * k) + number(r, *pt, 2 * k + 1);  // (minutes, seconds)
+    if (k < labels_e.size()) e.label = labels_e[k];
+    if (k < contexts.size()) e.context = contexts[k];
+    if (k < descs.size()) e.description = descs[k];
+    if (std::isfinite(e.time_s)) st.out.events.push_back(std::move(e));
+    else st.warn(fmt::format("EVENT:TIMES entry {} is not a number; skipped", k + 1));
+  }
+}
+
+C3dContents parse(const Reader& r0, const C3dReadOptions& opt, const std::string& name) {
+  ParseState st{r0, opt, name, {}, {}};
+
+  // --- header -----------------------------------------------------------------------------
+  const Header h = read_header(st);
+
+  // --- parameters ---------------------------------------------------------------------------
+  std::vector<std::string> notes;
+  st.ps = read_parameters(st.r, h.section, notes);
+  for (auto& n : notes) st.warn(std::move(n));
+  const PointLayout l = point_layout(st, h);
+
+  // --- labels, descriptions -----------------------------------------------------------------
+  const std::size_t m = static_cast<std::size_t>(l.points);
+  std::vector<std::string> labels = marker_labels(st, m);
+  st.out.descriptions = string_series(st.r, st.ps, "POINT", "DESCRIPTIONS", m);
+  st.out.descriptions.resize(m);
+
+  // --- data ---------------------------------------------------------------------------------
+  read_frames(st, l, std::move(labels));
 
   // --- events -------------------------------------------------------------------------------
-  if (r.u16(word_offset(150)) == kEventLabelKey) {
-    const std::size_t n = r.u16(word_offset(151));
-    if (n > kMaxHeaderEvents) {
-      warn(fmt::format("the header announces {} events; it holds at most 18, so none are read", n));
-    } else {
-      for (std::size_t k = 0; k < n; ++k) {
-        C3dEvent e;
-        e.time_s = r.real(word_offset(153) + 4 * k);
-        e.label = trim(r.chars(word_offset(199) + 4 * k, 4));
-        e.from_header = true;
-        if (std::isfinite(e.time_s)) out.events.push_back(std::move(e));
-        else warn(fmt::format("header event {} has no valid time; skipped", k + 1));
-      }
-    }
-  }
-  if (const Parameter* pt = ps.find("EVENT", "TIMES"); pt && pt->type == 4 && pt->dims.size() == 2 && pt->dims[0] == 2) {
-    std::uint64_t n = pt->dims[1];
-    if (const auto used = whole_param("EVENT", "USED")) n = std::min(n, *used);
-    const std::size_t count = static_cast<std::size_t>(n);
-    std::vector<std::string> labels_e, contexts, descs;
-    if (const Parameter* p = ps.find("EVENT", "LABELS")) labels_e = strings(r, *p, count);
-    if (const Parameter* p = ps.find("EVENT", "CONTEXTS")) contexts = strings(r, *p, count);
-    if (const Parameter* p = ps.find("EVENT", "DESCRIPTIONS")) descs = strings(r, *p, count);
-    for (std::size_t k = 0; k < count; ++k) {
-      C3dEvent e;
-      e.time_s = 60.0 * number(r, *pt, 2 * k) + number(r, *pt, 2 * k + 1);  // (minutes, seconds)
-      if (k < labels_e.size()) e.label = labels_e[k];
-      if (k < contexts.size()) e.context = contexts[k];
-      if (k < descs.size()) e.description = descs[k];
-      if (std::isfinite(e.time_s)) out.events.push_back(std::move(e));
-      else warn(fmt::format("EVENT:TIMES entry {} is not a number; skipped", k + 1));
-    }
-  }
+  read_header_events(st);
+  read_parameter_events(st);
 
   // --- metadata -----------------------------------------------------------------------------
-  collect_metadata(r, ps, t.metadata);
-  t.metadata["C3D:PROCESSOR"] = processor_name(r.processor());
-  t.metadata["C3D:STORAGE"] = is_float ? "float" : "integer";
-  return out;
+  mocap::MarkerTrial& t = st.out.trial;
+  collect_metadata(st.r, st.ps, t.metadata);
+  t.metadata["C3D:PROCESSOR"] = processor_name(st.r.processor());
+  t.metadata["C3D:STORAGE"] = l.is_float ? "float" : "integer";
+  return std::move(st.out);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -741,6 +840,47 @@ class ParameterWriter {
   int id_ = 0;
 };
 
+/// The parameter records encode_c3d writes for a trial stored with `scale` from block `data_start`.
+std::string parameter_records(const mocap::MarkerTrial& trial, const C3dWriteOptions& options, float scale,
+                              std::int64_t first, std::int64_t last, std::uint16_t data_start) {
+  const std::size_t m = trial.marker_count(), nf = trial.frame_count();
+  const auto chunked = [&](const std::vector<std::string>& all, std::size_t k) {
+    return std::vector<std::string>(all.begin() + static_cast<std::ptrdiff_t>(std::min(all.size(), 255 * k)),
+                                    all.begin() + static_cast<std::ptrdiff_t>(std::min(all.size(), 255 * (k + 1))));
+  };
+  const std::vector<std::string> descriptions(m, std::string());
+  ParameterWriter w;
+  w.group(1, "POINT", "3-D point parameters");
+  w.ints(1, "USED", {static_cast<std::int16_t>(m)}, true);
+  if (nf <= 65535) {
+    w.ints(1, "FRAMES", {static_cast<std::int16_t>(static_cast<std::uint16_t>(nf))}, true);
+  } else {
+    w.real(1, "FRAMES", static_cast<float>(nf));  // C3D User Guide: counts above 65535 as a real
+  }
+  w.ints(1, "DATA_START", {static_cast<std::int16_t>(data_start)}, true);
+  w.real(1, "SCALE", scale);
+  w.real(1, "RATE", static_cast<float>(trial.rate_hz));
+  w.text(1, "UNITS", {options.units}, true);
+  const std::size_t chunks = std::max<std::size_t>(1, (m + 254) / 255);
+  for (std::size_t k = 0; k < chunks; ++k) {
+    const std::string suffix = k == 0 ? "" : std::to_string(k + 1);
+    w.text(1, "LABELS" + suffix, chunked(trial.marker_names, k), false);
+    w.text(1, "DESCRIPTIONS" + suffix, chunked(descriptions, k), false);
+  }
+  w.group(2, "ANALOG", "Analog data parameters");
+  w.ints(2, "USED", {0}, true);
+  w.real(2, "RATE", static_cast<float>(trial.rate_hz));
+  // 32-bit first and last frame numbers as (low word, high word).
+  w.group(3, "TRIAL", "Frame range");
+  const auto lo = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>(v & 0xFFFF)); };
+  const auto hi = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>((v >> 16) & 0xFFFF)); };
+  w.ints(3, "ACTUAL_START_FIELD", {lo(first), hi(first)}, false);
+  w.ints(3, "ACTUAL_END_FIELD", {lo(std::max(first, last)), hi(std::max(first, last))}, false);
+  w.group(4, "MANUFACTURER", "Software that wrote the file");
+  w.text(4, "SOFTWARE", {"rameno"}, true);
+  return w.finish();
+}
+
 }  // namespace
 
 Result<C3dContents> parse_c3d(std::string_view bytes, const C3dReadOptions& options, const std::string& name) {
@@ -805,48 +945,12 @@ std::optional<std::string> encode_c3d(const mocap::MarkerTrial& trial, const C3d
   float scale = -static_cast<float>(max_abs / 32000.0);
   if (!(scale < 0.0f)) scale = -1.0f;
 
-  const auto chunked = [&](const std::vector<std::string>& all, std::size_t k) {
-    return std::vector<std::string>(all.begin() + static_cast<std::ptrdiff_t>(std::min(all.size(), 255 * k)),
-                                    all.begin() + static_cast<std::ptrdiff_t>(std::min(all.size(), 255 * (k + 1))));
-  };
-  const std::vector<std::string> descriptions(m, std::string());
-  auto parameters = [&](std::uint16_t data_start) {
-    ParameterWriter w;
-    w.group(1, "POINT", "3-D point parameters");
-    w.ints(1, "USED", {static_cast<std::int16_t>(m)}, true);
-    if (nf <= 65535) {
-      w.ints(1, "FRAMES", {static_cast<std::int16_t>(static_cast<std::uint16_t>(nf))}, true);
-    } else {
-      w.real(1, "FRAMES", static_cast<float>(nf));  // C3D User Guide: counts above 65535 as a real
-    }
-    w.ints(1, "DATA_START", {static_cast<std::int16_t>(data_start)}, true);
-    w.real(1, "SCALE", scale);
-    w.real(1, "RATE", static_cast<float>(trial.rate_hz));
-    w.text(1, "UNITS", {options.units}, true);
-    const std::size_t chunks = std::max<std::size_t>(1, (m + 254) / 255);
-    for (std::size_t k = 0; k < chunks; ++k) {
-      const std::string suffix = k == 0 ? "" : std::to_string(k + 1);
-      w.text(1, "LABELS" + suffix, chunked(trial.marker_names, k), false);
-      w.text(1, "DESCRIPTIONS" + suffix, chunked(descriptions, k), false);
-    }
-    w.group(2, "ANALOG", "Analog data parameters");
-    w.ints(2, "USED", {0}, true);
-    w.real(2, "RATE", static_cast<float>(trial.rate_hz));
-    // 32-bit first and last frame numbers as (low word, high word).
-    w.group(3, "TRIAL", "Frame range");
-    const auto lo = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>(v & 0xFFFF)); };
-    const auto hi = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>((v >> 16) & 0xFFFF)); };
-    w.ints(3, "ACTUAL_START_FIELD", {lo(first), hi(first)}, false);
-    w.ints(3, "ACTUAL_END_FIELD", {lo(std::max(first, last)), hi(std::max(first, last))}, false);
-    w.group(4, "MANUFACTURER", "Software that wrote the file");
-    w.text(4, "SOFTWARE", {"rameno"}, true);
-    return w.finish();
-  };
-  std::string records = parameters(0);
+  std::string records = parameter_records(trial, options, scale, first, last, 0);
   const std::size_t blocks = (4 + records.size() + kBlock - 1) / kBlock;
   if (blocks > 255) return fmt::format("the parameters need {} blocks; C3D allows at most 255", blocks);
   const auto data_start = static_cast<std::uint16_t>(2 + blocks);
-  records = parameters(data_start);  // same length: only DATA_START's value changed
+  // Same length: only DATA_START's value changed.
+  records = parameter_records(trial, options, scale, first, last, data_start);
 
   out.assign(kBlock, '\0');
   out[0] = 2;

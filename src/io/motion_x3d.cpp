@@ -267,271 +267,8 @@ Node sphere(double r) { return std::move(node("Sphere").sf("radius", num(r, 4)))
 const Eigen::Vector3d kBone(0.86, 0.83, 0.74), kJoint(0.35, 0.37, 0.42), kSite(0.15, 0.42, 0.95),
     kHighlight(0.92, 0.12, 0.08), kMarker(1.0, 0.78, 0.0);
 
-std::string build(const model::Skeleton& s, const model::Motion& m, const MotionSceneOptions& o, Encoding enc,
-                  MotionSceneReport* report_out) {
-  if (const auto why = hanim_unwritable_reason(s)) throw std::invalid_argument("format_motion: " + *why);
-  if (m.joint_count != s.joint_count())
-    throw std::invalid_argument("format_motion: the motion is for " + std::to_string(m.joint_count) +
-                                " joints, the skeleton has " + std::to_string(s.joint_count()));
-  const bool x3d = enc == Encoding::x3d;
-  const bool hanim_motion = x3d && o.animation == X3dAnimation::hanim_motion;
-  const Keyframes kf = make_keyframes(s, m, hanim_motion ? KeyReduction{} : o.reduction);
-  MotionSceneReport report;
-  report.position = kf.position_stats;
-  report.rotation = kf.rotation_stats;
-
-  const auto& joints = s.joints();
-  const auto& segs = s.segments();
-  const auto& sites = s.sites();
-  // HAnimMotion finds joints by name, and X3D 4 browsers look the root up as humanoid_root (X_ITE
-  // maps HumanoidRoot to it and no other way round): with it, joints get their ISO 19774 names.
-  const auto written_name = [&](const model::Joint& j) {
-    if (!hanim_motion) return j.name;
-    const auto iso = model::joint_alias(j.name);
-    const bool is_hanim1 = iso && std::any_of(model::joint_aliases().begin(), model::joint_aliases().end(),
-                                              [&](const model::JointAlias& a) { return a.hanim1 == j.name; });
-    return is_hanim1 ? std::string(*iso) : j.name;
-  };
-  DefNames defs(x3d);
-  std::vector<std::string> joint_def, seg_def, site_def;
-  for (const auto& j : joints) joint_def.push_back(defs.make(o.def_prefix + j.name));
-  for (std::size_t i = 0; i < segs.size(); ++i)
-    seg_def.push_back(defs.make(o.def_prefix + (segs[i].name.empty() ? "segment_" + std::to_string(i) : segs[i].name)));
-  for (const auto& site : sites) site_def.push_back(defs.make(o.def_prefix + site.name));
-  const std::string humanoid_def = defs.make(o.def_prefix + (s.info().name.empty() ? std::string("humanoid") : s.info().name));
-  Looks looks{defs.make("rameno_bone_look"), defs.make("rameno_joint_look"), defs.make("rameno_site_look"),
-              defs.make("rameno_landmark_look"), defs.make("rameno_marker_look"), {}};
-
-  const std::string T_humanoid = x3d ? "HAnimHumanoid" : "Humanoid";
-  const std::string T_joint = x3d ? "HAnimJoint" : "Joint";
-  const std::string T_segment = x3d ? "HAnimSegment" : "Segment";
-  const std::string T_site = x3d ? "HAnimSite" : "Site";
-
-  std::vector<std::vector<std::size_t>> segs_of(joints.size()), direct_sites(joints.size()), sites_of_seg(segs.size());
-  for (std::size_t i = 0; i < segs.size(); ++i) segs_of[static_cast<std::size_t>(segs[i].joint.value)].push_back(i);
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    if (sites[i].segment)
-      sites_of_seg[static_cast<std::size_t>(sites[i].segment->value)].push_back(i);
-    else
-      direct_sites[static_cast<std::size_t>(sites[i].joint.value)].push_back(i);
-  }
-  const auto listed = [](const std::vector<std::string>& v, const std::string& name) {
-    return std::find(v.begin(), v.end(), name) != v.end();
-  };
-
-  const auto site_node = [&](std::size_t i) {
-    Node n = node(T_site, site_def[i]);
-    n.str("name", sites[i].name).sf("translation", vec3(sites[i].position));
-    if (listed(o.highlighted_sites, sites[i].name))
-      n.add(shape(looks, looks.highlight, kHighlight, sphere(o.highlight_radius_m)));
-    else if (listed(o.site_spheres, sites[i].name))
-      n.add(shape(looks, looks.site, kSite, sphere(o.site_radius_m)));
-    return n;
-  };
-
-  // Stick-figure geometry carried by joint j: its sphere and the bones to its children.
-  const auto geometry_of = [&](std::size_t j) {
-    std::vector<Node> out;
-    if (!o.stick_figure) return out;
-    const Eigen::Vector3d c = joints[j].center;
-    Node ball = node("Transform");
-    ball.sf("translation", vec3(c)).add(shape(looks, looks.joint, kJoint, sphere(o.joint_radius_m)));
-    out.push_back(std::move(ball));
-    for (const auto& child : joints[j].children) {
-      const Eigen::Vector3d d = s.joint(child).center - c;
-      const double len = d.norm();
-      if (len < 1e-3) continue;  // coincident centres (HumanoidRoot and sacroiliac): no bone
-      Node bone = node("Transform");
-      bone.sf("translation", vec3(c + 0.5 * d))
-          .sf("rotation", rotation(math::quat_from_two_vectors(Eigen::Vector3d::UnitY(), d)))
-          .add(shape(looks, looks.bone, kBone,
-                     std::move(node("Cylinder").sf("radius", num(o.bone_radius_m, 4)).sf("height", num(len, 6)))));
-      out.push_back(std::move(bone));
-    }
-    return out;
-  };
-
-  const auto joint_node = [&](auto&& self, std::size_t j) -> Node {
-    const auto& jt = joints[j];
-    Node n = node(T_joint, joint_def[j]);
-    n.str("name", written_name(jt)).sf("center", vec3(jt.center));
-    if (!jt.llimit.empty()) n.mf("llimit", numbers(jt.llimit, 9));
-    if (!jt.ulimit.empty()) n.mf("ulimit", numbers(jt.ulimit, 9));
-    if (math::rotation_angle(jt.limit_orientation) > 0.0)
-      n.sf("limitOrientation", rotation(jt.limit_orientation));
-    if (jt.stiffness[0] != 0.0 || jt.stiffness[1] != 0.0 || jt.stiffness[2] != 0.0)
-      n.mf("stiffness", numbers({jt.stiffness[0], jt.stiffness[1], jt.stiffness[2]}, 9));
-    std::vector<Node> geometry = geometry_of(j);
-    bool placed = geometry.empty();
-    for (const std::size_t g : segs_of[j]) {
-      Node seg = node(T_segment, seg_def[g]);
-      if (!segs[g].name.empty()) seg.str("name", segs[g].name);
-      if (segs[g].mass != 0.0) seg.sf("mass", num(segs[g].mass, 6));
-      if (segs[g].center_of_mass != Eigen::Vector3d::Zero()) seg.sf("centerOfMass", vec3(segs[g].center_of_mass));
-      if (!placed) {
-        for (auto& gn : geometry) seg.add(std::move(gn));
-        placed = true;
-      }
-      for (const std::size_t i : sites_of_seg[g]) seg.add(site_node(i));
-      n.add(std::move(seg));
-    }
-    if (!placed) {
-      Node seg = node(T_segment);
-      for (auto& gn : geometry) seg.add(std::move(gn));
-      n.add(std::move(seg));
-    }
-    for (const std::size_t i : direct_sites[j]) n.add(site_node(i));
-    for (const auto& c : jt.children) n.add(self(self, static_cast<std::size_t>(c.value)));
-    return n;
-  };
-
-  // The humanoid, at rest: its own placement is folded into the root joint's curves.
-  const auto& info = s.info();
-  Node humanoid = node(T_humanoid, humanoid_def);
-  if (!info.name.empty()) humanoid.str("name", info.name);
-  humanoid.str("version", x3d ? "2.0" : "1.1");
-  if (x3d && info.loa >= 0) humanoid.sf("loa", std::to_string(info.loa));
-  if (!info.info.empty()) {
-    std::vector<std::string> entries;
-    for (const auto& [k, v] : info.info) entries.push_back(k + "=" + v);
-    humanoid.strs("info", entries);
-  }
-  humanoid.add(joint_node(joint_node, 0), x3d ? "skeleton" : "humanoidBody");
-  for (std::size_t j = 0; j < joints.size(); ++j) humanoid.add(use(T_joint, joint_def[j]), "joints");
-  for (std::size_t g = 0; g < segs.size(); ++g) humanoid.add(use(T_segment, seg_def[g]), "segments");
-  for (std::size_t i = 0; i < sites.size(); ++i) humanoid.add(use(T_site, site_def[i]), "sites");
-
-  std::vector<Node> scene;
-  std::vector<std::array<std::string, 4>> routes;  // from node, from field, to node, to field
-
-  // Viewpoints: from the front and from the right of the subject's mean position and heading.
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const auto& v : kf.root_translation.values) centre += v;
-  centre = centre / static_cast<double>(kf.root_translation.values.size()) + s.joint(s.root()).center;
-  Eigen::Vector3d facing = kf.rotations.front().values.front() * Eigen::Vector3d::UnitZ();
-  facing.y() = 0.0;
-  if (facing.norm() < 1e-6) facing = Eigen::Vector3d::UnitZ();
-  facing.normalize();
-  const Eigen::Vector3d right = facing.cross(Eigen::Vector3d::UnitY());  // the subject's right (−X at rest)
-  const auto viewpoint = [&](const std::string& description, const Eigen::Vector3d& from) {
-    // 3.6 m away at the root's height: the default 45° field of view then holds the whole figure.
-    const Eigen::Vector3d eye = centre + 3.6 * from;
-    // A Viewpoint looks along −Z; turn it about +Y to look back along −from.
-    const double yaw = std::atan2(from.x(), from.z());
-    Node v = node("Viewpoint");
-    v.str("description", description).sf("position", vec3(eye, 4)).sf("orientation", "0 1 0 " + num(yaw, 6));
-    if (x3d) v.sf("centerOfRotation", vec3(centre, 4));
-    return v;
-  };
-  scene.push_back(std::move(node("NavigationInfo").strs("type", {"EXAMINE", "ANY"})));
-  scene.push_back(std::move(node("Background").mf("skyColor", color(0.95, 0.95, 0.93))));
-  scene.push_back(viewpoint("Subject front", facing));
-  scene.push_back(viewpoint("Subject right side", right));
-  if (!x3d && !o.title.empty()) scene.push_back(std::move(node("WorldInfo").str("title", o.title)));
-
-  const std::string clock = defs.make("rameno_clock");
-  const std::string root_def = joint_def[0];
-  if (hanim_motion) {
-    // One value row per frame: the root's translation and ZXY angles, then every moving joint's.
-    std::string channels, joint_names;
-    std::vector<std::vector<Eigen::Vector3d>> euler;
-    for (const auto& rk : kf.rotations) {
-      const std::string name = written_name(s.joint(rk.joint));
-      if (std::any_of(name.begin(), name.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); }))
-        throw std::invalid_argument("format_motion_x3d: HAnimMotion cannot name the joint \"" + name +
-                                    "\" (its joints field is a space-separated list)");
-      joint_names += (joint_names.empty() ? "" : " ") + name;
-      channels += (channels.empty() ? "" : " ");
-      channels += rk.joint == s.root() ? "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
-                                       : "3 Zrotation Xrotation Yrotation";
-      euler.push_back(continuous_euler(rk.values, math::kZXY));
-    }
-    std::string values;
-    const std::size_t n = kf.root_translation.values.size();
-    values.reserve(n * euler.size() * 30);
-    for (std::size_t f = 0; f < n; ++f) {
-      for (std::size_t r = 0; r < euler.size(); ++r) {
-        if (kf.rotations[r].joint == s.root()) values += vec3(kf.root_translation.values[f]) + ' ';
-        values += num(euler[r][f].x() * kDeg, 5) + ' ' + num(euler[r][f].y() * kDeg, 5) + ' ' +
-                  num(euler[r][f].z() * kDeg, 5) + (f + 1 == n && r + 1 == euler.size() ? "" : " ");
-      }
-    }
-    Node motion = node("HAnimMotion", defs.make("rameno_motion"));
-    motion.str("description", o.title.empty() ? std::string("rameno solve") : o.title)
-        .str("joints", joint_names)
-        .str("channels", channels)
-        .mf("values", values)
-        .sf("frameDuration", num(n > 1 ? m.duration() / static_cast<double>(n - 1) : 1.0, 9))
-        .sf("loop", "true")
-        .sf("enabled", "true");
-    humanoid.add(std::move(motion), "motions");
-    humanoid.sf("motionsEnabled", "true");
-  } else {
-    scene.push_back(std::move(node("TimeSensor", clock).sf("cycleInterval", num(kf.cycle_interval_s, 9)).sf("loop", x3d ? "true" : "TRUE")));
-    const auto fractions = [](const std::vector<double>& k) { return numbers(k, 7); };
-    Node path = node("PositionInterpolator", defs.make("rameno_root_path"));
-    std::string kv;
-    for (const auto& v : kf.root_translation.values) kv += (kv.empty() ? "" : ", ") + vec3(v);
-    path.mf("key", fractions(kf.root_translation.keys)).mf("keyValue", kv);
-    routes.push_back({clock, "fraction_changed", path.def, "set_fraction"});
-    routes.push_back({path.def, "value_changed", root_def, "set_translation"});
-    scene.push_back(std::move(path));
-    for (const auto& rk : kf.rotations) {
-      Node oi = node("OrientationInterpolator", defs.make("rameno_turn_" + s.joint(rk.joint).name));
-      std::string values;
-      for (const auto& q : rk.values) values += (values.empty() ? "" : ", ") + rotation(q);
-      oi.mf("key", fractions(rk.keys)).mf("keyValue", values);
-      routes.push_back({clock, "fraction_changed", oi.def, "set_fraction"});
-      routes.push_back({oi.def, "value_changed", joint_def[static_cast<std::size_t>(rk.joint.value)], "set_rotation"});
-      scene.push_back(std::move(oi));
-    }
-  }
-
-  if (o.measured_markers) {
-    // Measured markers move by their own interpolators, even with HAnimMotion (which animates
-    // joints only), so they need the clock too.
-    if (hanim_motion)
-      scene.push_back(std::move(node("TimeSensor", clock).sf("cycleInterval", num(kf.cycle_interval_s, 9)).sf("loop", "true")));
-    for (const auto& [name, pk] : kf.markers) {
-      Node t = node("Transform", defs.make("rameno_marker_" + name));
-      t.sf("translation", vec3(pk.values.front())).add(shape(looks, looks.marker, kMarker, sphere(o.marker_radius_m)));
-      Node pi = node("PositionInterpolator", defs.make("rameno_marker_path_" + name));
-      std::string kv;
-      for (const auto& v : pk.values) kv += (kv.empty() ? "" : ", ") + vec3(v);
-      pi.mf("key", numbers(pk.keys, 7)).mf("keyValue", kv);
-      routes.push_back({clock, "fraction_changed", pi.def, "set_fraction"});
-      routes.push_back({pi.def, "value_changed", t.def, "set_translation"});
-      scene.push_back(std::move(t));
-      scene.push_back(std::move(pi));
-    }
-  }
-  for (const auto& n : scene)
-    if (n.type.ends_with("Interpolator")) ++report.interpolators;
-  report.routes = routes.size();
-
-  std::string out;
-  out.reserve(1 << 16);
-  if (x3d) {
-    out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    out += "<!DOCTYPE X3D PUBLIC \"ISO//Web3D//DTD X3D 4.0//EN\" \"https://www.web3d.org/specifications/x3d-4.0.dtd\">\n";
-    out += "<X3D profile='Immersive' version='4.0' xmlns:xsd='http://www.w3.org/2001/XMLSchema-instance' "
-           "xsd:noNamespaceSchemaLocation='https://www.web3d.org/specifications/x3d-4.0.xsd'>\n";
-    out += "  <head>\n";
-    out += std::string("    <component level='") + (hanim_motion ? "2" : "1") + "' name='HAnim'/>\n";
-    if (!o.title.empty()) out += "    <meta content='" + xml_escape(o.title) + "' name='title'/>\n";
-    out += "    <meta content='rameno' name='generator'/>\n";
-    out += "  </head>\n";
-    out += "  <Scene>\n";
-    for (const auto& n : scene) write_xml(n, out, 2);
-    write_xml(humanoid, out, 2);
-    for (const auto& r : routes)
-      out += "    <ROUTE fromNode='" + r[0] + "' fromField='" + r[1] + "' toNode='" + r[2] + "' toField='" + r[3] + "'/>\n";
-    out += "  </Scene>\n";
-    out += "</X3D>\n";
-  } else {
-    out += "#VRML V2.0 utf8\n";
-    out += "# rameno: an H-Anim 1.1 humanoid and its solved motion (TimeSensor, interpolators, ROUTEs).\n\n";
-    out += R"(PROTO Humanoid [
+// The H-Anim 1.1 node PROTOs (Humanoid, Joint, Segment, Site) a VRML97 file declares before using them.
+constexpr std::string_view kHanim11Protos = R"(PROTO Humanoid [
   field SFVec3f bboxCenter 0 0 0
   field SFVec3f bboxSize -1 -1 -1
   exposedField SFVec3f center 0 0 0
@@ -636,12 +373,342 @@ PROTO Site [
 }
 
 )";
+
+// HAnimMotion finds joints by name, and X3D 4 browsers look the root up as humanoid_root (X_ITE
+// maps HumanoidRoot to it and no other way round): with it, joints get their ISO 19774 names.
+std::string written_name(const model::Joint& j, bool hanim_motion) {
+  if (!hanim_motion) return j.name;
+  const auto iso = model::joint_alias(j.name);
+  const bool is_hanim1 = iso && std::any_of(model::joint_aliases().begin(), model::joint_aliases().end(),
+                                            [&](const model::JointAlias& a) { return a.hanim1 == j.name; });
+  return is_hanim1 ? std::string(*iso) : j.name;
+}
+
+bool listed(const std::vector<std::string>& v, const std::string& name) {
+  return std::find(v.begin(), v.end(), name) != v.end();
+}
+
+using Route = std::array<std::string, 4>;  // from node, from field, to node, to field
+
+/// One scene under construction: the humanoid's DEF names and node types, the keyframes, and the
+/// nodes and ROUTEs gathered so far. DEF names are handed out in a fixed order (the humanoid's
+/// joints, segments, sites, the humanoid, the looks, then the animation's nodes as they are
+/// built): where two names collide that order decides which one gets the _2 suffix, so changing
+/// it changes the file.
+struct SceneBuilder {
+  SceneBuilder(const model::Skeleton& skeleton, const model::Motion& motion, const MotionSceneOptions& options,
+               Encoding enc)
+      : s(skeleton), m(motion), o(options), x3d(enc == Encoding::x3d),
+        hanim_motion(x3d && o.animation == X3dAnimation::hanim_motion),
+        kf(make_keyframes(s, m, hanim_motion ? KeyReduction{} : o.reduction)), defs(x3d) {
+    const auto& joints = s.joints();
+    const auto& segs = s.segments();
+    const auto& sites = s.sites();
+    for (const auto& j : joints) joint_def.push_back(defs.make(o.def_prefix + j.name));
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const std::string base = segs[i].name.empty() ? "segment_" + std::to_string(i) : segs[i].name;
+      seg_def.push_back(defs.make(o.def_prefix + base));
+    }
+    for (const auto& site : sites) site_def.push_back(defs.make(o.def_prefix + site.name));
+    humanoid_def = defs.make(o.def_prefix + (s.info().name.empty() ? std::string("humanoid") : s.info().name));
+    looks = Looks{defs.make("rameno_bone_look"), defs.make("rameno_joint_look"), defs.make("rameno_site_look"),
+                  defs.make("rameno_landmark_look"), defs.make("rameno_marker_look"), {}};
+
+    segs_of.resize(joints.size());
+    direct_sites.resize(joints.size());
+    sites_of_seg.resize(segs.size());
+    for (std::size_t i = 0; i < segs.size(); ++i) segs_of[static_cast<std::size_t>(segs[i].joint.value)].push_back(i);
+    for (std::size_t i = 0; i < sites.size(); ++i) {
+      if (sites[i].segment)
+        sites_of_seg[static_cast<std::size_t>(sites[i].segment->value)].push_back(i);
+      else
+        direct_sites[static_cast<std::size_t>(sites[i].joint.value)].push_back(i);
+    }
+  }
+
+  std::string build(MotionSceneReport* report_out) {
+    Node humanoid = humanoid_node();
+    add_environment();
+    const std::string clock = defs.make("rameno_clock");
+    if (hanim_motion)
+      add_hanim_motion(humanoid);
+    else
+      add_interpolators(clock);
+    if (o.measured_markers) add_measured_markers(clock);
+
+    MotionSceneReport report;
+    report.position = kf.position_stats;
+    report.rotation = kf.rotation_stats;
+    for (const auto& n : scene)
+      if (n.type.ends_with("Interpolator")) ++report.interpolators;
+    report.routes = routes.size();
+    std::string out = x3d ? x3d_document(humanoid) : vrml_document(humanoid);
+    if (report_out) *report_out = report;
+    return out;
+  }
+
+  Node site_node(std::size_t i) {
+    const auto& site = s.sites()[i];
+    Node n = node(T_site, site_def[i]);
+    n.str("name", site.name).sf("translation", vec3(site.position));
+    if (listed(o.highlighted_sites, site.name))
+      n.add(shape(looks, looks.highlight, kHighlight, sphere(o.highlight_radius_m)));
+    else if (listed(o.site_spheres, site.name))
+      n.add(shape(looks, looks.site, kSite, sphere(o.site_radius_m)));
+    return n;
+  }
+
+  // Stick-figure geometry carried by joint j: its sphere and the bones to its children.
+  std::vector<Node> geometry_of(std::size_t j) {
+    std::vector<Node> out;
+    if (!o.stick_figure) return out;
+    const auto& joint = s.joints()[j];
+    const Eigen::Vector3d c = joint.center;
+    Node ball = node("Transform");
+    ball.sf("translation", vec3(c)).add(shape(looks, looks.joint, kJoint, sphere(o.joint_radius_m)));
+    out.push_back(std::move(ball));
+    for (const auto& child : joint.children) {
+      const Eigen::Vector3d d = s.joint(child).center - c;
+      const double len = d.norm();
+      if (len < 1e-3) continue;  // coincident centres (HumanoidRoot and sacroiliac): no bone
+      Node bone = node("Transform");
+      bone.sf("translation", vec3(c + 0.5 * d))
+          .sf("rotation", rotation(math::quat_from_two_vectors(Eigen::Vector3d::UnitY(), d)))
+          .add(shape(looks, looks.bone, kBone,
+                     std::move(node("Cylinder").sf("radius", num(o.bone_radius_m, 4)).sf("height", num(len, 6)))));
+      out.push_back(std::move(bone));
+    }
+    return out;
+  }
+
+  // Joint j with its segments, sites and, recursively, its children.
+  Node joint_node(std::size_t j) {
+    const auto& jt = s.joints()[j];
+    const auto& segs = s.segments();
+    Node n = node(T_joint, joint_def[j]);
+    n.str("name", written_name(jt, hanim_motion)).sf("center", vec3(jt.center));
+    if (!jt.llimit.empty()) n.mf("llimit", numbers(jt.llimit, 9));
+    if (!jt.ulimit.empty()) n.mf("ulimit", numbers(jt.ulimit, 9));
+    if (math::rotation_angle(jt.limit_orientation) > 0.0)
+      n.sf("limitOrientation", rotation(jt.limit_orientation));
+    if (jt.stiffness[0] != 0.0 || jt.stiffness[1] != 0.0 || jt.stiffness[2] != 0.0)
+      n.mf("stiffness", numbers({jt.stiffness[0], jt.stiffness[1], jt.stiffness[2]}, 9));
+    std::vector<Node> geometry = geometry_of(j);
+    bool placed = geometry.empty();
+    for (const std::size_t g : segs_of[j]) {
+      Node seg = node(T_segment, seg_def[g]);
+      if (!segs[g].name.empty()) seg.str("name", segs[g].name);
+      if (segs[g].mass != 0.0) seg.sf("mass", num(segs[g].mass, 6));
+      if (segs[g].center_of_mass != Eigen::Vector3d::Zero()) seg.sf("centerOfMass", vec3(segs[g].center_of_mass));
+      if (!placed) {
+        for (auto& gn : geometry) seg.add(std::move(gn));
+        placed = true;
+      }
+      for (const std::size_t i : sites_of_seg[g]) seg.add(site_node(i));
+      n.add(std::move(seg));
+    }
+    if (!placed) {
+      Node seg = node(T_segment);
+      for (auto& gn : geometry) seg.add(std::move(gn));
+      n.add(std::move(seg));
+    }
+    for (const std::size_t i : direct_sites[j]) n.add(site_node(i));
+    for (const auto& c : jt.children) n.add(joint_node(static_cast<std::size_t>(c.value)));
+    return n;
+  }
+
+  // The humanoid, at rest: its own placement is folded into the root joint's curves.
+  Node humanoid_node() {
+    const auto& info = s.info();
+    Node humanoid = node(T_humanoid, humanoid_def);
+    if (!info.name.empty()) humanoid.str("name", info.name);
+    humanoid.str("version", x3d ? "2.0" : "1.1");
+    if (x3d && info.loa >= 0) humanoid.sf("loa", std::to_string(info.loa));
+    if (!info.info.empty()) {
+      std::vector<std::string> entries;
+      for (const auto& [k, v] : info.info) entries.push_back(k + "=" + v);
+      humanoid.strs("info", entries);
+    }
+    humanoid.add(joint_node(0), x3d ? "skeleton" : "humanoidBody");
+    for (std::size_t j = 0; j < s.joints().size(); ++j) humanoid.add(use(T_joint, joint_def[j]), "joints");
+    for (std::size_t g = 0; g < s.segments().size(); ++g) humanoid.add(use(T_segment, seg_def[g]), "segments");
+    for (std::size_t i = 0; i < s.sites().size(); ++i) humanoid.add(use(T_site, site_def[i]), "sites");
+    return humanoid;
+  }
+
+  // Navigation, background, the title (VRML97), and viewpoints from the front and from the right
+  // of the subject's mean position and heading.
+  void add_environment() {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& v : kf.root_translation.values) centre += v;
+    centre = centre / static_cast<double>(kf.root_translation.values.size()) + s.joint(s.root()).center;
+    Eigen::Vector3d facing = kf.rotations.front().values.front() * Eigen::Vector3d::UnitZ();
+    facing.y() = 0.0;
+    if (facing.norm() < 1e-6) facing = Eigen::Vector3d::UnitZ();
+    facing.normalize();
+    const Eigen::Vector3d right = facing.cross(Eigen::Vector3d::UnitY());  // the subject's right (−X at rest)
+    const auto viewpoint = [&](const std::string& description, const Eigen::Vector3d& from) {
+      // 3.6 m away at the root's height: the default 45° field of view then holds the whole figure.
+      const Eigen::Vector3d eye = centre + 3.6 * from;
+      // A Viewpoint looks along −Z; turn it about +Y to look back along −from.
+      const double yaw = std::atan2(from.x(), from.z());
+      Node v = node("Viewpoint");
+      v.str("description", description).sf("position", vec3(eye, 4)).sf("orientation", "0 1 0 " + num(yaw, 6));
+      if (x3d) v.sf("centerOfRotation", vec3(centre, 4));
+      return v;
+    };
+    scene.push_back(std::move(node("NavigationInfo").strs("type", {"EXAMINE", "ANY"})));
+    scene.push_back(std::move(node("Background").mf("skyColor", color(0.95, 0.95, 0.93))));
+    scene.push_back(viewpoint("Subject front", facing));
+    scene.push_back(viewpoint("Subject right side", right));
+    if (!x3d && !o.title.empty()) scene.push_back(std::move(node("WorldInfo").str("title", o.title)));
+  }
+
+  // One value row per frame: the root's translation and ZXY angles, then every moving joint's.
+  void add_hanim_motion(Node& humanoid) {
+    std::string channels, joint_names;
+    std::vector<std::vector<Eigen::Vector3d>> euler;
+    for (const auto& rk : kf.rotations) {
+      const std::string name = written_name(s.joint(rk.joint), hanim_motion);
+      if (std::any_of(name.begin(), name.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); }))
+        throw std::invalid_argument("format_motion_x3d: HAnimMotion cannot name the joint \"" + name +
+                                    "\" (its joints field is a space-separated list)");
+      joint_names += (joint_names.empty() ? "" : " ") + name;
+      channels += (channels.empty() ? "" : " ");
+      channels += rk.joint == s.root() ? "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+                                       : "3 Zrotation Xrotation Yrotation";
+      euler.push_back(continuous_euler(rk.values, math::kZXY));
+    }
+    std::string values;
+    const std::size_t n = kf.root_translation.values.size();
+    values.reserve(n * euler.size() * 30);
+    for (std::size_t f = 0; f < n; ++f) {
+      for (std::size_t r = 0; r < euler.size(); ++r) {
+        if (kf.rotations[r].joint == s.root()) values += vec3(kf.root_translation.values[f]) + ' ';
+        values += num(euler[r][f].x() * kDeg, 5) + ' ' + num(euler[r][f].y() * kDeg, 5) + ' ' +
+                  num(euler[r][f].z() * kDeg, 5) + (f + 1 == n && r + 1 == euler.size() ? "" : " ");
+      }
+    }
+    Node motion = node("HAnimMotion", defs.make("rameno_motion"));
+    motion.str("description", o.title.empty() ? std::string("rameno solve") : o.title)
+        .str("joints", joint_names)
+        .str("channels", channels)
+        .mf("values", values)
+        .sf("frameDuration", num(n > 1 ? m.duration() / static_cast<double>(n - 1) : 1.0, 9))
+        .sf("loop", "true")
+        .sf("enabled", "true");
+    humanoid.add(std::move(motion), "motions");
+    humanoid.sf("motionsEnabled", "true");
+  }
+
+  // The clock of every interpolator: one cycle plays the whole motion.
+  Node time_sensor(const std::string& clock) const {
+    Node t = node("TimeSensor", clock);
+    t.sf("cycleInterval", num(kf.cycle_interval_s, 9)).sf("loop", x3d ? "true" : "TRUE");
+    return t;
+  }
+
+  // The clock, the root's path, and an OrientationInterpolator per moving joint.
+  void add_interpolators(const std::string& clock) {
+    scene.push_back(time_sensor(clock));
+    const auto fractions = [](const std::vector<double>& k) { return numbers(k, 7); };
+    Node path = node("PositionInterpolator", defs.make("rameno_root_path"));
+    std::string kv;
+    for (const auto& v : kf.root_translation.values) kv += (kv.empty() ? "" : ", ") + vec3(v);
+    path.mf("key", fractions(kf.root_translation.keys)).mf("keyValue", kv);
+    routes.push_back({clock, "fraction_changed", path.def, "set_fraction"});
+    routes.push_back({path.def, "value_changed", joint_def[0], "set_translation"});
+    scene.push_back(std::move(path));
+    for (const auto& rk : kf.rotations) {
+      Node oi = node("OrientationInterpolator", defs.make("rameno_turn_" + s.joint(rk.joint).name));
+      std::string values;
+      for (const auto& q : rk.values) values += (values.empty() ? "" : ", ") + rotation(q);
+      oi.mf("key", fractions(rk.keys)).mf("keyValue", values);
+      routes.push_back({clock, "fraction_changed", oi.def, "set_fraction"});
+      routes.push_back({oi.def, "value_changed", joint_def[static_cast<std::size_t>(rk.joint.value)], "set_rotation"});
+      scene.push_back(std::move(oi));
+    }
+  }
+
+  void add_measured_markers(const std::string& clock) {
+    // Measured markers move by their own interpolators, even with HAnimMotion (which animates
+    // joints only), so they need the clock too.
+    if (hanim_motion) scene.push_back(time_sensor(clock));
+    for (const auto& [name, pk] : kf.markers) {
+      Node t = node("Transform", defs.make("rameno_marker_" + name));
+      t.sf("translation", vec3(pk.values.front())).add(shape(looks, looks.marker, kMarker, sphere(o.marker_radius_m)));
+      Node pi = node("PositionInterpolator", defs.make("rameno_marker_path_" + name));
+      std::string kv;
+      for (const auto& v : pk.values) kv += (kv.empty() ? "" : ", ") + vec3(v);
+      pi.mf("key", numbers(pk.keys, 7)).mf("keyValue", kv);
+      routes.push_back({clock, "fraction_changed", pi.def, "set_fraction"});
+      routes.push_back({pi.def, "value_changed", t.def, "set_translation"});
+      scene.push_back(std::move(t));
+      scene.push_back(std::move(pi));
+    }
+  }
+
+  std::string x3d_document(const Node& humanoid) const {
+    std::string out;
+    out.reserve(1 << 16);
+    out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    out += "<!DOCTYPE X3D PUBLIC \"ISO//Web3D//DTD X3D 4.0//EN\" \"https://www.web3d.org/specifications/x3d-4.0.dtd\">\n";
+    out += "<X3D profile='Immersive' version='4.0' xmlns:xsd='http://www.w3.org/2001/XMLSchema-instance' "
+           "xsd:noNamespaceSchemaLocation='https://www.web3d.org/specifications/x3d-4.0.xsd'>\n";
+    out += "  <head>\n";
+    out += std::string("    <component level='") + (hanim_motion ? "2" : "1") + "' name='HAnim'/>\n";
+    if (!o.title.empty()) out += "    <meta content='" + xml_escape(o.title) + "' name='title'/>\n";
+    out += "    <meta content='rameno' name='generator'/>\n";
+    out += "  </head>\n";
+    out += "  <Scene>\n";
+    for (const auto& n : scene) write_xml(n, out, 2);
+    write_xml(humanoid, out, 2);
+    for (const auto& r : routes)
+      out += "    <ROUTE fromNode='" + r[0] + "' fromField='" + r[1] + "' toNode='" + r[2] + "' toField='" + r[3] + "'/>\n";
+    out += "  </Scene>\n";
+    out += "</X3D>\n";
+    return out;
+  }
+
+  std::string vrml_document(const Node& humanoid) const {
+    std::string out;
+    out.reserve(1 << 16);
+    out += "#VRML V2.0 utf8\n";
+    out += "# rameno: an H-Anim 1.1 humanoid and its solved motion (TimeSensor, interpolators, ROUTEs).\n\n";
+    out += kHanim11Protos;
     for (const auto& n : scene) write_vrml(n, out, 0);
     write_vrml(humanoid, out, 0);
     for (const auto& r : routes) out += "ROUTE " + r[0] + '.' + r[1] + " TO " + r[2] + '.' + r[3] + '\n';
+    return out;
   }
-  if (report_out) *report_out = report;
-  return out;
+
+  const model::Skeleton& s;
+  const model::Motion& m;
+  const MotionSceneOptions& o;
+  const bool x3d, hanim_motion;
+  const Keyframes kf;
+  DefNames defs;
+  std::vector<std::string> joint_def, seg_def, site_def;
+  std::string humanoid_def;
+  Looks looks;
+  // Node types: X3D's HAnim component, or the H-Anim 1.1 PROTOs declared in the VRML97 file.
+  const std::string T_humanoid = x3d ? "HAnimHumanoid" : "Humanoid";
+  const std::string T_joint = x3d ? "HAnimJoint" : "Joint";
+  const std::string T_segment = x3d ? "HAnimSegment" : "Segment";
+  const std::string T_site = x3d ? "HAnimSite" : "Site";
+  // Per joint its segments and the sites it carries directly; per segment its sites.
+  std::vector<std::vector<std::size_t>> segs_of, direct_sites, sites_of_seg;
+  std::vector<Node> scene;  // written before the humanoid
+  std::vector<Route> routes;
+};
+
+std::string build(const model::Skeleton& s, const model::Motion& m, const MotionSceneOptions& o, Encoding enc,
+                  MotionSceneReport* report_out) {
+  if (const auto why = hanim_unwritable_reason(s)) throw std::invalid_argument("format_motion: " + *why);
+  if (m.joint_count != s.joint_count())
+    throw std::invalid_argument("format_motion: the motion is for " + std::to_string(m.joint_count) +
+                                " joints, the skeleton has " + std::to_string(s.joint_count()));
+  return SceneBuilder(s, m, o, enc).build(report_out);
 }
 
 }  // namespace
