@@ -15,30 +15,9 @@ double ChainReport::max_residual_m() const {
 }
 
 void CcdWorkspace::resize(const model::Skeleton& s, const anatomy::DofModel& dm) {
-  joint_rotation.assign(s.joint_count(), Eigen::Matrix3d::Identity());
-  joint_position.assign(s.joint_count(), Eigen::Vector3d::Zero());
-  axis.assign(dm.size(), Eigen::Vector3d::Zero());
-  pivot.assign(dm.size(), Eigen::Vector3d::Zero());
+  frames.resize(s, dm);
   q_start.assign(dm.size(), 0.0);
   q_sum.assign(dm.size(), 0.0);
-}
-
-ParentFrame parent_frame(const model::Skeleton& s, const model::Pose& pose, const model::KinematicsWorkspace& fk,
-                         model::JointId top) {
-  ParentFrame f;
-  const auto& parent = s.joint(top).parent;
-  if (parent) {
-    const auto p = static_cast<std::size_t>(parent->value);
-    f.rotation = fk.joint_rotation[p];
-    f.position = fk.joint_position[p];
-    f.center = s.joints()[p].center;
-  } else {
-    // The root's "parent" is the humanoid placement: world = t + G x.
-    f.rotation = pose.root_rotation.toRotationMatrix();
-    f.position = pose.root_translation;
-    f.center = Eigen::Vector3d::Zero();
-  }
-  return f;
 }
 
 namespace {
@@ -55,58 +34,14 @@ struct Solver {
   std::size_t n_ee;
   double tol2;
 
-  // World frames of the chain's joints, DOF axes and pivots, effector positions from q.
-  void update_frames() {
-    for (const auto j : chain.joints) {
-      const auto i = static_cast<std::size_t>(j.value);
-      const model::Joint& joint = s.joints()[i];
-      const Eigen::Matrix3d* rp;
-      const Eigen::Vector3d* pp;
-      const Eigen::Vector3d* cp;
-      if (j == chain.top || !joint.parent) {
-        rp = &parent.rotation;
-        pp = &parent.position;
-        cp = &parent.center;
-      } else {
-        const auto p = static_cast<std::size_t>(joint.parent->value);
-        rp = &ws.joint_rotation[p];
-        pp = &ws.joint_position[p];
-        cp = &s.joints()[p].center;
-      }
-      ws.joint_position[i] = *pp + *rp * (joint.center - *cp);
-      ws.joint_rotation[i] = *rp * dm.joint_rotation(j, q).toRotationMatrix();
-    }
-    // DOF axes: an axis is turned by the parent's frame and by the joint's outer DOFs.
-    for (std::size_t k = 0; k < chain.dofs.size();) {
-      const auto slot = static_cast<std::size_t>(chain.dof_joint_slot[k]);
-      const model::JointId j = chain.joints[slot];
-      const auto ji = static_cast<std::size_t>(j.value);
-      const model::Joint& joint = s.joints()[ji];
-      const Eigen::Matrix3d& rp = (j == chain.top || !joint.parent) ? parent.rotation
-                                                                    : ws.joint_rotation[static_cast<std::size_t>(joint.parent->value)];
-      const auto& jd = dm.joint(j);
-      // chain.dofs lists this joint's DOFs innermost first: k .. k + count - 1.
-      Eigen::Matrix3d running = rp;
-      for (std::int32_t m = jd.count; m-- > 0;) {
-        const auto d = static_cast<std::size_t>(jd.first + m);
-        ws.axis[k + static_cast<std::size_t>(m)] = running * dm.dofs()[d].axis;
-        ws.pivot[k + static_cast<std::size_t>(m)] = ws.joint_position[ji];
-        running = running * Eigen::AngleAxisd(q[d], dm.dofs()[d].axis).toRotationMatrix();
-      }
-      k += static_cast<std::size_t>(jd.count);
-    }
-    for (std::size_t e = 0; e < n_ee; ++e) {
-      const model::Site& site = s.site(chain.effectors[e].site);
-      const auto ji = static_cast<std::size_t>(site.joint.value);
-      ws.ee_position[e] = ws.joint_position[ji] + ws.joint_rotation[ji] * (site.position - s.joints()[ji].center);
-      ws.ee_rotation[e] = ws.joint_rotation[ji];
-    }
-  }
+  // World frames of the chain's joints, DOF axes and pivots, effector positions from q: the
+  // Jacobian solvers' routine, so every solver starts a pass from the same kinematics.
+  void update_frames() { update_chain_frames(s, dm, chain, parent, q, ws.frames); }
 
   [[nodiscard]] bool within_tolerance() const {
     for (std::size_t e = 0; e < n_ee; ++e) {
       if (!targets[e].active()) continue;
-      if ((ws.ee_position[e] - targets[e].position).squaredNorm() > tol2) return false;
+      if ((ws.frames.ee_position[e] - targets[e].position).squaredNorm() > tol2) return false;
     }
     return true;
   }
@@ -128,9 +63,9 @@ struct Solver {
   }
 
   [[nodiscard]] Terms terms(std::size_t k, std::size_t e) const {
-    const Eigen::Vector3d& a = ws.axis[k];
-    const Eigen::Vector3d pc = ws.ee_position[e] - ws.pivot[k];
-    const Eigen::Vector3d pd = targets[e].position - ws.pivot[k];
+    const Eigen::Vector3d& a = ws.frames.axis[k];
+    const Eigen::Vector3d pc = ws.frames.ee_position[e] - ws.frames.pivot[k];
+    const Eigen::Vector3d pd = targets[e].position - ws.frames.pivot[k];
     const double wp = opt.position_weight;
     double k1 = wp * pd.dot(a) * pc.dot(a);
     double k2 = wp * pd.dot(pc);
@@ -138,7 +73,7 @@ struct Solver {
     if (opt.orientation_weight > 0.0 && targets[e].orientation) {
       const double wo = opt.orientation_weight;
       const Eigen::Matrix3d& od = *targets[e].orientation;
-      const Eigen::Matrix3d& oc = ws.ee_rotation[e];
+      const Eigen::Matrix3d& oc = ws.frames.ee_rotation[e];
       for (int j = 0; j < 3; ++j) {
         k1 += wo * od.col(j).dot(a) * oc.col(j).dot(a);
         k2 += wo * od.col(j).dot(oc.col(j));
@@ -151,12 +86,13 @@ struct Solver {
   // Rotates every effector that DOF k moves by phi about its axis and pivot.
   void rotate_effectors(std::size_t k, double phi) {
     if (phi == 0.0) return;
-    const Eigen::Matrix3d r = Eigen::AngleAxisd(phi, ws.axis[k]).toRotationMatrix();
+    ChainFrames& f = ws.frames;
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(phi, f.axis[k]).toRotationMatrix();
     const std::uint32_t mask = chain.moves[k];
     for (std::size_t e = 0; e < n_ee; ++e) {
       if (!(mask & (1u << e))) continue;
-      ws.ee_position[e] = ws.pivot[k] + r * (ws.ee_position[e] - ws.pivot[k]);
-      ws.ee_rotation[e] = r * ws.ee_rotation[e];
+      f.ee_position[e] = f.pivot[k] + r * (f.ee_position[e] - f.pivot[k]);
+      f.ee_rotation[e] = r * f.ee_rotation[e];
     }
   }
 
@@ -225,7 +161,7 @@ struct Solver {
   void fill_report(ChainReport& r) const {
     r.effector_count = n_ee;
     for (std::size_t e = 0; e < n_ee; ++e)
-      r.residual_m[e] = targets[e].active() ? (ws.ee_position[e] - targets[e].position).norm()
+      r.residual_m[e] = targets[e].active() ? (ws.frames.ee_position[e] - targets[e].position).norm()
                                             : std::numeric_limits<double>::quiet_NaN();
   }
 
@@ -313,7 +249,7 @@ ChainReport solve_ccd(const model::Skeleton& s, const anatomy::DofModel& dm, con
     throw std::invalid_argument("solve_ccd: " + std::to_string(targets.size()) + " targets for " +
                                 std::to_string(chain.effectors.size()) + " end effectors");
   if (q.size() != dm.size()) throw std::invalid_argument("solve_ccd: q has the wrong size");
-  if (ws.joint_rotation.size() != s.joint_count() || ws.axis.size() != dm.size())
+  if (ws.frames.joint_rotation.size() != s.joint_count() || ws.frames.axis.size() != dm.size())
     throw std::invalid_argument("solve_ccd: workspace was sized for another model");
   Solver solver{s, dm, chain, targets, parent, q, options, ws, chain.effectors.size(),
                 options.tolerance_m * options.tolerance_m};

@@ -19,6 +19,7 @@
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/ik/chain.hpp"
+#include "rameno/ik/frames.hpp"
 #include "rameno/model/pose.hpp"
 
 namespace rameno::ik {
@@ -63,25 +64,13 @@ struct ChainReport {
 /// Per-thread scratch of the CCD solver. Size it once for a skeleton and a DOF model; a solve then
 /// allocates nothing.
 struct CcdWorkspace {
-  std::vector<Eigen::Matrix3d> joint_rotation;   ///< world, by joint id
-  std::vector<Eigen::Vector3d> joint_position;   ///< world, by joint id
-  std::vector<Eigen::Vector3d> axis;             ///< world axis of each chain DOF (chain order)
-  std::vector<Eigen::Vector3d> pivot;            ///< world pivot of each chain DOF
-  std::array<Eigen::Vector3d, kMaxEffectors> ee_position{};
-  std::array<Eigen::Matrix3d, kMaxEffectors> ee_rotation{};
+  /// The chain's world frames, from update_chain_frames (the same routine the Jacobian solvers use)
+  /// before each pass. Within a pass a step turns only the effectors: no DOF still to visit lies
+  /// inside one already turned (distal first, §7.3.3), so their axes and pivots have not moved.
+  ChainFrames frames;
   std::vector<double> q_start, q_sum;            ///< state averaging
   void resize(const model::Skeleton& s, const anatomy::DofModel& dm);
 };
-
-/// The fixed frame of the chain's top joint's parent, taken from a full forward-kinematics pass of
-/// the current posture (or the root placement when the top joint is the root).
-struct ParentFrame {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< world rotation of the parent's frame
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();      ///< world position of the parent's center
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();        ///< the parent's rest center (model space)
-};
-ParentFrame parent_frame(const model::Skeleton& s, const model::Pose& pose, const model::KinematicsWorkspace& fk,
-                         model::JointId top);
 
 /// Solves one chain in place: q holds every DOF angle of the skeleton (radians) and is updated for
 /// the chain's DOFs only. targets[e] belongs to chain.effectors[e].

@@ -4,8 +4,9 @@
 /// stacked for several end effectors (eq. 6.2).
 ///
 /// Every DOF of the chain is a rotation about a world axis a_k through a world pivot c_k (the
-/// joint's centre; a_k turned by the parent's frame and by the joint's outer DOFs, §8.1.1). For an
-/// effector at world position p that DOF k moves:
+/// joint's centre; a_k turned by the parent's frame and by the joint's outer DOFs, §8.1.1), both
+/// from ik/frames.hpp, the frames CCD turns about too. For an effector at world position p that
+/// DOF k moves:
 ///   ∂p/∂q_k = a_k × (p − c_k)      (position rows, metres per radian)
 ///   ∂ω/∂q_k = a_k                  (orientation rows, the effector's joint frame)
 /// and 0 for a DOF that does not move the effector. Columns follow Chain::dofs; rows are, for each
@@ -18,26 +19,10 @@
 #include <vector>
 
 #include "rameno/anatomy/dof_model.hpp"
-#include "rameno/ik/ccd.hpp"
 #include "rameno/ik/chain.hpp"
+#include "rameno/ik/frames.hpp"
 
 namespace rameno::ik {
-
-/// World frames of one chain in one posture. Size once (resize); update allocates nothing.
-struct ChainFrames {
-  std::vector<Eigen::Matrix3d> joint_rotation;   ///< world, by joint id (chain joints only are valid)
-  std::vector<Eigen::Vector3d> joint_position;   ///< world, by joint id
-  std::vector<Eigen::Vector3d> axis;             ///< world axis of each chain DOF (chain order)
-  std::vector<Eigen::Vector3d> pivot;            ///< world pivot of each chain DOF (chain order)
-  std::array<Eigen::Vector3d, kMaxEffectors> ee_position{};  ///< world, metres
-  std::array<Eigen::Matrix3d, kMaxEffectors> ee_rotation{};  ///< world rotation of the site's joint frame
-  void resize(const model::Skeleton& s, const anatomy::DofModel& dm);
-};
-
-/// World frames of the chain's joints, DOF axes and pivots, and effectors for angles q (radians),
-/// the chain's top joint hanging from `parent`. Requires `f` sized for s and dm.
-void update_chain_frames(const model::Skeleton& s, const anatomy::DofModel& dm, const Chain& chain,
-                         const ParentFrame& parent, std::span<const double> q, ChainFrames& f);
 
 /// Where each target's rows start in the stacked Jacobian (−1: none).
 struct JacobianRows {
