@@ -156,7 +156,7 @@ Result<void> write_exports(const std::string& outdir, const SolveRecord& r, cons
     try {
       report.smoothing = model::smooth_motion(motion, *o.smooth_hz);
     } catch (const std::invalid_argument& e) {
-      return argument_error(std::string("--smooth: ") + e.what());
+      return ParseError{{}, 0, 0, {}, std::string("--smooth: ") + e.what()};
     }
     if (report.smoothing->applied) q = anatomy::dof_angles_from_motion(r.skeleton, r.dofs, motion, r.solution.q);
   }
