@@ -87,6 +87,14 @@ if(RAMENO_BUILD_APPS)
   target_compile_definitions(rameno_cli PRIVATE RAMENO_VERSION="${PROJECT_VERSION}"
                              RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   target_link_libraries(rameno_cli PRIVATE rameno fmt::fmt rameno_warnings)
+  # Every subcommand file parses CLI11 (header-only, ~6 s of CPU a file) and the pipeline's headers
+  # (Eigen); one precompiled header for the CLI halves the compile time of each (measured: 16.8 s ->
+  # 8.7 s for solve_options.cpp), which is most of what `make demo` compiles after the library.
+  option(RAMENO_CLI_PCH "Precompile CLI11, fmt and Eigen for the command-line tool" ON)
+  if(RAMENO_CLI_PCH)
+    target_precompile_headers(rameno_cli PRIVATE <CLI/CLI.hpp> <fmt/format.h> <Eigen/Dense> <Eigen/Geometry>
+                              <filesystem> <optional> <string> <vector>)
+  endif()
   install(TARGETS rameno_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -87,18 +87,20 @@ std::vector<Series> make_series() {
   const auto sequential = configs({"ELEMD", "EMELD", "DELEM", "DEMEL", "EMDEL", "ELDEM", "EMEL", "ELEM", "DEM", "EMD",
                                    "DEL", "ELD"});
   std::vector<Series> out;
-  auto add = [&](std::string id, std::string title, ik::MultiEffector mode, std::string method, std::string stiffness,
-                 std::string limits, const std::vector<Configuration>& rows, std::string thesis, std::string note) {
-    out.push_back(Series{std::move(id), std::move(title), mode, std::move(method), std::move(stiffness),
-                         std::move(limits), rows, std::move(thesis), std::move(note)});
+  auto add = [&](std::string id, std::string title, ik::MultiEffector mode, std::string method,
+                 anatomy::ShoulderModel stiffness, std::optional<bool> limits, const std::vector<Configuration>& rows,
+                 std::string thesis, std::string note) {
+    out.push_back(Series{std::move(id), std::move(title), mode, std::move(method), stiffness, limits, rows,
+                         std::move(thesis), std::move(note)});
   };
   using M = ik::MultiEffector;
-  add("9.1", "single end effector, no limits", M::sequential, "single", "none", "off", single, "9.1", "");
-  add("9.2", "averaging, no limits", M::averaging, "averaging", "none", "off", averaging, "9.2", "");
-  add("9.3", "sequential, no limits", M::sequential, "sequential", "none", "off", sequential, "9.3", "");
-  add("9.4", "single end effector, rotation limits", M::sequential, "single", "none", "on", single, "9.4", "");
-  add("9.5", "averaging, rotation limits", M::averaging, "averaging", "none", "on", averaging, "9.5", "");
-  add("9.6", "sequential, rotation limits", M::sequential, "sequential", "none", "on", sequential, "9.6", "");
+  using S = anatomy::ShoulderModel;
+  add("9.1", "single end effector, no limits", M::sequential, "single", S::none, false, single, "9.1", "");
+  add("9.2", "averaging, no limits", M::averaging, "averaging", S::none, false, averaging, "9.2", "");
+  add("9.3", "sequential, no limits", M::sequential, "sequential", S::none, false, sequential, "9.3", "");
+  add("9.4", "single end effector, rotation limits", M::sequential, "single", S::none, true, single, "9.4", "");
+  add("9.5", "averaging, rotation limits", M::averaging, "averaging", S::none, true, averaging, "9.5", "");
+  add("9.6", "sequential, rotation limits", M::sequential, "sequential", S::none, true, sequential, "9.6", "");
   const std::string m1 =
       "The thesis prints no table (§9.3.2): with one EE \"very similar to table 9.4\", with several \"similar to "
       "tables 9.5 and 9.6, slightly worse\".";
@@ -106,13 +108,13 @@ std::vector<Series> make_series() {
       "The thesis prints no table (§9.3.2): with one EE \"would correspond to table 9.1\", failures only in EX and IN; "
       "with several EEs \"noticeably worse\", closer to tables 9.5 and 9.6, pairs much better than triples.";
   add("model1-9.1", "shoulder model 1 (limits + every dependency), single end effector", M::sequential, "single",
-      "model1", "auto", single, "", m1);
-  add("model1-9.2", "shoulder model 1, averaging", M::averaging, "averaging", "model1", "auto", averaging, "", m1);
-  add("model1-9.3", "shoulder model 1, sequential", M::sequential, "sequential", "model1", "auto", sequential, "", m1);
+      S::model1, std::nullopt, single, "", m1);
+  add("model1-9.2", "shoulder model 1, averaging", M::averaging, "averaging", S::model1, std::nullopt, averaging, "", m1);
+  add("model1-9.3", "shoulder model 1, sequential", M::sequential, "sequential", S::model1, std::nullopt, sequential, "", m1);
   add("model2-9.1", "shoulder model 2 (GH-driven dependencies, no limits), single end effector", M::sequential, "single",
-      "model2", "auto", single, "", m2);
-  add("model2-9.2", "shoulder model 2, averaging", M::averaging, "averaging", "model2", "auto", averaging, "", m2);
-  add("model2-9.3", "shoulder model 2, sequential", M::sequential, "sequential", "model2", "auto", sequential, "", m2);
+      S::model2, std::nullopt, single, "", m2);
+  add("model2-9.2", "shoulder model 2, averaging", M::averaging, "averaging", S::model2, std::nullopt, averaging, "", m2);
+  add("model2-9.3", "shoulder model 2, sequential", M::sequential, "sequential", S::model2, std::nullopt, sequential, "", m2);
   return out;
 }
 
@@ -221,5 +223,7 @@ std::string format_cell(const Cell& c) {
   if (c.failed > 0) return head + "N) " + std::to_string(c.failed);
   return head + std::to_string(c.max) + ")";
 }
+
+std::string_view limits_name(std::optional<bool> limits) { return !limits ? "auto" : *limits ? "on" : "off"; }
 
 }  // namespace rameno::eval

@@ -63,17 +63,18 @@ Result<TrialData> load_trial_data(const ExperimentJob& job, const std::string& p
 
 // The series' joint model for a trial's skeleton (as `rameno solve --stiffness S --limits L`).
 Result<const anatomy::JointModelSet*> joints_for(const ExperimentJob& job, TrialData& td, const eval::Series& s) {
-  auto it = td.joints.find(s.stiffness);
+  const std::string name(anatomy::to_string(s.stiffness));
+  auto it = td.joints.find(name);
   if (it == td.joints.end()) {
     anatomy::JointModelSet set;
-    if (s.stiffness == "none") {
+    if (s.stiffness == anatomy::ShoulderModel::none) {
       set = anatomy::default_joint_model_set(td.skeleton);
     } else {
-      auto r = io::read_joint_description((fs::path(job.joints_dir) / ("shoulder-" + s.stiffness + ".xml")).string());
+      auto r = io::read_joint_description((fs::path(job.joints_dir) / ("shoulder-" + name + ".xml")).string());
       if (!r.ok()) return r.error();
       set = std::move(r).value();
     }
-    it = td.joints.emplace(s.stiffness, std::move(set)).first;
+    it = td.joints.emplace(name, std::move(set)).first;
   }
   return &it->second;
 }
@@ -88,7 +89,7 @@ Result<report::ExperimentRun> run_configuration(const ExperimentJob& job, TrialD
   for (auto j : eval::kThesisChainJoints) spec.joints.emplace_back(j);
   spec.effectors = conf.effectors;
   po.chains = {spec};
-  if (s.limits != "auto") po.joints.limits = s.limits == "on";
+  po.joints.limits = s.limits;
   po.model_name = td.info.model_path;
   po.set_name = set.source_path;
   auto problem = ik::make_solve_problem(td.skeleton, set, td.trial, **joints, po);

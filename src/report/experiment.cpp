@@ -107,7 +107,8 @@ std::string frames_csv(const ExperimentResults& res, std::size_t s, std::size_t 
 
 json series_json(const ExperimentResults& res, std::size_t si) {
   const eval::Series& s = *res.series[si];
-  json js = {{"id", s.id}, {"title", s.title}, {"method", s.method}, {"stiffness", s.stiffness}, {"limits", s.limits},
+  json js = {{"id", s.id}, {"title", s.title}, {"method", s.method}, {"stiffness", std::string(anatomy::to_string(s.stiffness))},
+             {"limits", std::string(eval::limits_name(s.limits))},
              {"thesis_table", s.thesis_table.empty() ? json(nullptr) : json(s.thesis_table)}, {"note", s.note}};
   json jconfigs = json::array();
   for (std::size_t c = 0; c < s.configurations.size(); ++c) {

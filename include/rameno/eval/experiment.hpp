@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rameno/anatomy/shoulder.hpp"
 #include "rameno/ik/ccd.hpp"
 #include "rameno/ik/trial_solver.hpp"
 
@@ -41,8 +42,10 @@ struct Series {
   std::string title;
   ik::MultiEffector mode = ik::MultiEffector::averaging;
   std::string method;            ///< "single", "averaging", "sequential"
-  std::string stiffness = "none";  ///< joint model: none, model1, model2 (as `rameno solve --stiffness`)
-  std::string limits = "off";    ///< rotation limits: off, on, auto (as `rameno solve --limits`)
+  /// The joint model (as `rameno solve --stiffness`): none is rameno's default joint model.
+  anatomy::ShoulderModel stiffness = anatomy::ShoulderModel::none;
+  /// Rotation limits on or off; nullopt: as the shoulder model says (`rameno solve --limits auto`).
+  std::optional<bool> limits = false;
   std::vector<Configuration> configurations;
   /// The thesis table with the same rows and numbers ("9.1" …), empty when the thesis printed none.
   std::string thesis_table;
@@ -53,6 +56,9 @@ struct Series {
 /// with rotation limits; model1-9.x and model2-9.x the same rows with the two stiffness models of
 /// §9.3.2 (model 1 keeps its limits, model 2 has none but GH's range).
 [[nodiscard]] const std::vector<Series>& thesis_series();
+
+/// "on", "off" or "auto" (nullopt), as results.json and `rameno solve --limits` spell a limits choice.
+[[nodiscard]] std::string_view limits_name(std::optional<bool> limits);
 
 /// Selects series by a comma-separated list of ids or "all"; an id that is a prefix followed by
 /// "-" ("model1") selects every series it starts. nullopt, with *why, for an unknown id.
