@@ -22,6 +22,12 @@ nlohmann::json stats(const std::optional<eval::Summary>& s, double scale) {
 constexpr double kDeg = 180.0 / math::kPi;
 constexpr double kMm = 1000.0;
 
+// One statistic of an optional summary in the unit of its key; null where the model cannot give it.
+template <class S>
+nlohmann::json scaled(const std::optional<S>& s, double S::*field, double scale) {
+  return s ? nlohmann::json((*s).*field * scale) : nlohmann::json(nullptr);
+}
+
 std::string num(double v, double scale) {
   if (!std::isfinite(v)) return "";
   return fmt::format("{:.3f}", v * scale);
@@ -99,30 +105,23 @@ std::string realism_csv_fields(const eval::FrameRealism& f) {
 
 nlohmann::json truth_errors_json(const eval::TruthErrors& e, const std::string& truth_file) {
   nlohmann::json j;
-  auto deg = [](const std::optional<eval::ErrorStats>& s, bool max) -> nlohmann::json {
-    if (!s) return nullptr;
-    return math::rad_to_deg(max ? s->max : s->rms);
-  };
-  auto mm = [](const std::optional<eval::ErrorStats>& s, bool max) -> nlohmann::json {
-    if (!s) return nullptr;
-    return 1000.0 * (max ? s->max : s->rms);
-  };
+  using eval::ErrorStats;
   j["file"] = truth_file;
   j["frames"] = e.frames;
-  j["humerothoracic_rms_deg"] = deg(e.humerothoracic, false);
-  j["humerothoracic_max_deg"] = deg(e.humerothoracic, true);
+  j["humerothoracic_rms_deg"] = scaled(e.humerothoracic, &ErrorStats::rms, kDeg);
+  j["humerothoracic_max_deg"] = scaled(e.humerothoracic, &ErrorStats::max, kDeg);
   const char* names[] = {"sc", "ac", "gh"};
   for (std::size_t k = 0; k < 3; ++k) {
-    j[std::string(names[k]) + "_angle_rms_deg"] = deg(e.joints[k], false);
-    j[std::string(names[k]) + "_angle_max_deg"] = deg(e.joints[k], true);
+    j[std::string(names[k]) + "_angle_rms_deg"] = scaled(e.joints[k], &ErrorStats::rms, kDeg);
+    j[std::string(names[k]) + "_angle_max_deg"] = scaled(e.joints[k], &ErrorStats::max, kDeg);
   }
-  j["ts_error_mm"] = mm(e.ts, false);
-  j["ts_error_max_mm"] = mm(e.ts, true);
-  j["ai_error_mm"] = mm(e.ai, false);
-  j["ai_error_max_mm"] = mm(e.ai, true);
-  j["gh_centre_error_mm"] = mm(e.gh_centre, false);
-  j["scapula_orientation_rms_deg"] = deg(e.scapula_orientation, false);
-  j["clavicle_orientation_rms_deg"] = deg(e.clavicle_orientation, false);
+  j["ts_error_mm"] = scaled(e.ts, &ErrorStats::rms, kMm);
+  j["ts_error_max_mm"] = scaled(e.ts, &ErrorStats::max, kMm);
+  j["ai_error_mm"] = scaled(e.ai, &ErrorStats::rms, kMm);
+  j["ai_error_max_mm"] = scaled(e.ai, &ErrorStats::max, kMm);
+  j["gh_centre_error_mm"] = scaled(e.gh_centre, &ErrorStats::rms, kMm);
+  j["scapula_orientation_rms_deg"] = scaled(e.scapula_orientation, &ErrorStats::rms, kDeg);
+  j["clavicle_orientation_rms_deg"] = scaled(e.clavicle_orientation, &ErrorStats::rms, kDeg);
   j["root_position_rms_mm"] = 1000.0 * e.root_position.rms;
   j["root_rotation_rms_deg"] = math::rad_to_deg(e.root_rotation.rms);
   nlohmann::json dofs = nlohmann::json::object();
