@@ -73,7 +73,7 @@ rameno_add_module(eval    DEPS rameno_ik)
 rameno_add_module(io      DEPS rameno_model rameno_mocap rameno_anatomy PRIVATE_DEPS pugixml::pugixml nlohmann_json::nlohmann_json fmt::fmt)
 # report: summaries, exports, experiment tables and plots; the only module that writes JSON reports.
 rameno_add_module(report  DEPS rameno_io rameno_eval rameno_ik PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
-# pipeline: the jobs from files to files (solve, experiment) that the CLI and other front ends run.
+# pipeline: the jobs from files to files (solve, calibration, experiment) that the CLI and other front ends run.
 rameno_add_module(pipeline DEPS rameno_report rameno_io rameno_ik PRIVATE_DEPS fmt::fmt)
 
 add_library(rameno INTERFACE)

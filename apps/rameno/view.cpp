@@ -11,10 +11,10 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "rameno/io/result.hpp"
+#include "rameno/pipeline/viewer_page.hpp"
 
 namespace rameno::cli {
 namespace {
@@ -22,7 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kTemplate = "view.template.html";
-constexpr const char* kMotionSlot = "<!--RAMENO-MOTION-->";
 
 struct ViewArgs {
   std::string outdir;
@@ -46,43 +45,6 @@ std::string find_template() {
   throw Failure("the viewer page template (" + std::string(kTemplate) +
                 ") was not built: it needs Node.js and npm at build time (see docs/VIEWER.md); "
                 "or point RAMENO_VIEWER_DIR at a folder holding it");
-}
-
-std::string make_page(const std::string& outdir, const std::string& motion_path) {
-  auto motion = io::read_file_bytes(motion_path, std::uint64_t{1} << 30);
-  if (!motion.ok()) {
-    std::error_code ec;
-    if (!fs::exists(motion_path, ec))
-      throw Failure(outdir + " holds no motion.json: write it with rameno solve … --format csv,json -o " + outdir);
-    throw Failure(motion.error().to_string());
-  }
-  // Check it is a motion before embedding it, so a wrong file gives a message, not a blank page.
-  try {
-    const auto j = nlohmann::json::parse(*motion);
-    if (!j.is_object() || j.value("format", "") != "rameno-motion")
-      throw Failure(motion_path + ": not a rameno motion file (its \"format\" is not \"rameno-motion\")");
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Failure(motion_path + ": not valid JSON (" + e.what() + ")");
-  }
-  const std::string tpl_path = find_template();
-  auto tpl = io::read_file_bytes(tpl_path);
-  if (!tpl.ok()) throw Failure(tpl.error().to_string());
-  const std::size_t at = tpl->find(kMotionSlot);
-  if (at == std::string::npos) throw Failure(tpl_path + " is not a rameno viewer template (no <!--RAMENO-MOTION--> slot for the motion)");
-  // Inside <script>, "</" could end the element: in JSON it can only occur inside a string, where
-  // "<\/" means the same.
-  std::string safe;
-  safe.reserve(motion->size() + 64);
-  for (std::size_t i = 0; i < motion->size(); ++i) {
-    safe += (*motion)[i];
-    if ((*motion)[i] == '<' && i + 1 < motion->size() && (*motion)[i + 1] == '/') safe += '\\';
-  }
-  std::string page = tpl->substr(0, at);
-  page += "<script type=\"application/json\" id=\"rameno-motion\">";
-  page += safe;
-  page += "</script>";
-  page += tpl->substr(at + std::strlen(kMotionSlot));
-  return page;
 }
 
 bool send_all(int fd, const std::string& s) {
@@ -150,16 +112,14 @@ bool send_all(int fd, const std::string& s) {
 
 void run(const ViewArgs& a) {
   if (a.port < 0 || a.port > 65535) throw UsageError("--port must be between 0 and 65535");
-  std::error_code ec;
-  if (!fs::is_directory(a.outdir, ec)) throw Failure(a.outdir + " is not a folder (give the -o folder of rameno solve)");
-  const std::string motion = (fs::path(a.outdir) / "motion.json").string();
-  const std::string page = make_page(a.outdir, motion);
+  auto page = pipeline::make_viewer_page(a.outdir, find_template());
+  if (!page.ok()) throw_error(page.error());
   const std::string out = (fs::path(a.outdir) / "view.html").string();
-  if (auto e = io::write_file_atomic(out, page, {motion}); !e) throw_error(e.error());
+  if (auto e = io::write_file_atomic(out, *page, {pipeline::viewer_motion_path(a.outdir)}); !e) throw_error(e.error());
   std::cout << fmt::format("wrote {} ({:.0f} KiB): open it in a web browser; it works offline\n", out,
-                           static_cast<double>(page.size()) / 1024.0);
+                           static_cast<double>(page->size()) / 1024.0);
   std::cout.flush();
-  if (a.serve) serve(page, a.port);
+  if (a.serve) serve(*page, a.port);
 }
 
 const bool registered = register_command(Command{

@@ -29,6 +29,8 @@ std::string num(double v, double scale) {
 
 }  // namespace
 
+nlohmann::json vec3_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
 nlohmann::json realism_json(const eval::RealismReport& r, double slide_tolerance_m) {
   const eval::RealismSummary& s = r.summary;
   nlohmann::json j;

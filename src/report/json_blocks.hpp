@@ -15,6 +15,7 @@
 /// radii_mm, fit_rms_mm, points}; and, with a truth, "truth": {frames, the same five angle errors
 /// against the truth, ts_error_mm, ai_error_mm}.
 
+#include <Eigen/Core>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,9 @@
 #include "rameno/report/solve_report.hpp"
 
 namespace rameno::report {
+
+/// A point or direction as [x, y, z], unrounded (the calibration report, `rameno info --json`).
+[[nodiscard]] nlohmann::json vec3_json(const Eigen::Vector3d& v);
 
 [[nodiscard]] nlohmann::json realism_json(const eval::RealismReport& report, double slide_tolerance_m);
 

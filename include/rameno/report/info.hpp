@@ -1,0 +1,28 @@
+#pragma once
+/// \file
+/// What `rameno info` says of a model or a marker trial: a few lines for people, or one JSON
+/// object (`--json`).
+///
+/// Model JSON: kind "model", file, name, version, loa, joints, sites, segments, root; with the
+/// tree, also tree [{name, parent (null for the root), center_m}] and site_list [{name, joint,
+/// position_m}] (model space at rest, metres).
+/// Trial JSON: kind "trial", file, format, frames, rate_hz, duration_s, first_frame, last_frame,
+/// units_in_file, lab_axes, markers [{name, gap_frames, gaps, longest_gap, percent_missing}].
+
+#include <string>
+
+#include "rameno/mocap/marker_trial.hpp"
+#include "rameno/model/skeleton.hpp"
+
+namespace rameno::report {
+
+/// The model read from `path`: name, H-Anim version, level of articulation, counts, extent; with
+/// `tree`, the joint tree with centres and Sites.
+[[nodiscard]] std::string format_model_info(const model::Skeleton& skeleton, const std::string& path, bool tree);
+[[nodiscard]] std::string format_model_info_json(const model::Skeleton& skeleton, const std::string& path, bool tree);
+
+/// The trial read from `path`: format, frames, rate, units, lab axes, and each marker's gaps.
+[[nodiscard]] std::string format_trial_info(const mocap::MarkerTrial& trial, const std::string& path);
+[[nodiscard]] std::string format_trial_info_json(const mocap::MarkerTrial& trial, const std::string& path);
+
+}  // namespace rameno::report
