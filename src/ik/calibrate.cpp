@@ -965,9 +965,9 @@ FunctionalReport fit_functional(Calibration& c, const FunctionalTrial& ft) {
   const std::string& jname = c.base.joint(fs.joint).name;
   const bool axis = ft.fit == FunctionalFit::axis ||
                     (ft.fit == FunctionalFit::automatic && (jname.ends_with("_elbow") || jname.ends_with("_knee")));
-  rep.fit = axis ? "axis" : "sphere";
+  rep.fit = axis ? FunctionalFit::axis : FunctionalFit::sphere;
   const bool by_cluster = fs.cluster.size() >= 3;
-  rep.frame_method = by_cluster ? "cluster" : "ik";
+  rep.frame_method = by_cluster ? FrameMethod::cluster : FrameMethod::ik;
   std::optional<SphereFit> fit;
   for (int it = 0; it < std::max(1, c.o.functional_iterations); ++it) {
     std::size_t used = 0;
@@ -1120,5 +1120,16 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
   for (auto& w : solver_warnings) res.warnings.push_back(w);
   return res;
 }
+
+std::string_view functional_fit_name(FunctionalFit fit) {
+  switch (fit) {
+    case FunctionalFit::automatic: return "automatic";
+    case FunctionalFit::sphere: return "sphere";
+    case FunctionalFit::axis: return "axis";
+  }
+  return "?";
+}
+
+std::string_view frame_method_name(FrameMethod method) { return method == FrameMethod::cluster ? "cluster" : "ik"; }
 
 }  // namespace rameno::ik

@@ -87,11 +87,11 @@ json functional_json(const std::vector<ik::FunctionalReport>& functional) {
   for (const auto& f : functional) {
     json radii = json::object();
     for (const auto& [m, rad] : f.radii) radii[m] = rad;
-    json e{{"trial", f.trial}, {"joint", f.joint}, {"frame_joint", f.frame_joint}, {"frame_method", f.frame_method},
+    json e{{"trial", f.trial}, {"joint", f.joint}, {"frame_joint", f.frame_joint}, {"frame_method", std::string(ik::frame_method_name(f.frame_method))},
            {"frames", f.frames}, {"points", f.points}, {"fit_rms_m", f.fit_rms_m}, {"center_m", vec3_json(f.center)},
            {"scaled_center_m", vec3_json(f.scaled_center)}, {"moved_m", (f.center - f.scaled_center).norm()},
-           {"radii_m", radii}, {"fit", f.fit}};
-    if (f.fit == "axis") {
+           {"radii_m", radii}, {"fit", std::string(ik::functional_fit_name(f.fit))}};
+    if (f.fit == ik::FunctionalFit::axis) {
       e["axis"] = vec3_json(f.axis);
       e["dof_axis"] = std::string(1, f.dof_axis);
       e["dof_axis_turned_deg"] = f.axis_turned_rad * 180.0 / std::numbers::pi;
@@ -166,8 +166,8 @@ std::string sites_text(const std::vector<ik::SitePlacement>& sites) {
 std::string functional_text(const std::vector<ik::FunctionalReport>& functional) {
   std::string t;
   for (const auto& f : functional) {
-    const char* posed_by = f.frame_method == "cluster" ? "its markers" : "IK";
-    if (f.fit == "axis")
+    const char* posed_by = f.frame_method == ik::FrameMethod::cluster ? "its markers" : "IK";
+    if (f.fit == ik::FunctionalFit::axis)
       t += fmt::format("\nfunctional {} axis from {} ({} frames, in the {} frame posed by {}): direction ({:.3f}, "
                        "{:.3f}, {:.3f}), swept {:.0f} deg; centre moved onto it {} mm, {:.1f} mm from the scaled "
                        "estimate, circle fit RMS {:.2f} mm; the joint's DOF axis {} turned {:.1f} deg onto it (the "

@@ -117,7 +117,7 @@ TEST(Calibrate, CircumductionTrialFindsTheGlenohumeralCentreWithin10mm) {
     const double err = (res.subject.joint(gh).center - subject.joint(gh).center).norm();
     EXPECT_LT(err, 0.010) << "height " << subj.height << ", seed " << subj.seed;
     ASSERT_EQ(res.functional.size(), 1u);
-    EXPECT_EQ(res.functional[0].frame_method, "cluster");
+    EXPECT_EQ(res.functional[0].frame_method, ik::FrameMethod::cluster);
     // The fit's residual is of the order of the 1 mm marker noise.
     EXPECT_LT(res.functional[0].fit_rms_m, 0.003);
     // With the fitted centre the upper arm's length is right too.
@@ -166,8 +166,8 @@ TEST(Calibrate, ElbowFlexionTrialFindsTheFlexionAxisAndTheElbowCentreWithin5mm) 
     const ik::CalibrationResult res = ik::calibrate(base, set, still.markers, {ft});
     ASSERT_EQ(res.functional.size(), 1u);
     const ik::FunctionalReport& f = res.functional[0];
-    EXPECT_EQ(f.fit, "axis");
-    EXPECT_EQ(f.frame_method, "cluster");  // the deltoid and the epicondyle markers pose the humerus
+    EXPECT_EQ(f.fit, ik::FunctionalFit::axis);
+    EXPECT_EQ(f.frame_method, ik::FrameMethod::cluster);  // the deltoid and the epicondyle markers pose the humerus
     const auto el = subject.joint_id("r_elbow");
     const double err = (res.subject.joint(el).center - subject.joint(el).center).norm();
     EXPECT_LT(err, 0.005) << "height " << subj.height << ", seed " << subj.seed;

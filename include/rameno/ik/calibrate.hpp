@@ -25,6 +25,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rameno/anatomy/dof_model.hpp"
@@ -88,6 +89,16 @@ struct AxisFit {
 /// the joint centre moves to the axis point nearest to the scaled estimate). `automatic`: the axis
 /// for joints named *_elbow or *_knee, the sphere otherwise.
 enum class FunctionalFit : std::uint8_t { automatic, sphere, axis };
+/// "automatic", "sphere", "axis" (as the calibration report writes them).
+[[nodiscard]] std::string_view functional_fit_name(FunctionalFit fit);
+
+/// How a functional trial's frame segment was posed in each frame.
+enum class FrameMethod : std::uint8_t {
+  cluster,  ///< rigid registration of its own three or more markers
+  ik,       ///< the IK solution, from the markers outside the joint's subtree
+};
+/// "cluster", "ik" (as the calibration report writes them).
+[[nodiscard]] std::string_view frame_method_name(FrameMethod method);
 
 /// A functional trial for one joint.
 struct FunctionalTrial {
@@ -153,10 +164,8 @@ struct SitePlacement {
 };
 struct FunctionalReport {
   std::string trial, joint, frame_joint;
-  /// How the frame segment was posed: "cluster" (rigid registration of its own three or more
-  /// markers each frame) or "ik" (the IK solution, from the markers outside the joint's subtree).
-  std::string frame_method;
-  std::string fit = "sphere";       ///< "sphere" or "axis"
+  FrameMethod frame_method = FrameMethod::ik;  ///< how the frame segment was posed
+  FunctionalFit fit = FunctionalFit::sphere;  ///< sphere or axis (never automatic)
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();  ///< axis fits: the unit direction, model space at rest
   double swept_rad = 0.0;           ///< axis fits: the rotation the trial swept about the axis
   /// Axis fits: the joint's DOF axis turned onto the fitted one (its limitOrientation in the
