@@ -65,12 +65,16 @@ rameno_add_module(core)
 rameno_add_module(math    DEPS rameno_core Eigen3::Eigen)
 rameno_add_module(model   DEPS rameno_math)
 rameno_add_module(anatomy DEPS rameno_model)
-# mocap synthesises ground-truth trials from a skeleton and the shoulder rhythm (mocap/simulate.hpp).
-rameno_add_module(mocap   DEPS rameno_math rameno_model rameno_anatomy PRIVATE_DEPS fmt::fmt)
+# mocap: marker data and its binding to a model; it needs no DOF model (the simulator is sim's).
+rameno_add_module(mocap   DEPS rameno_math rameno_model PRIVATE_DEPS fmt::fmt)
+# sim synthesises ground-truth trials: a subject posed through its DOF model and the shoulder rhythm.
+rameno_add_module(sim     DEPS rameno_mocap rameno_anatomy rameno_model rameno_math)
 rameno_add_module(ik      DEPS rameno_model rameno_anatomy rameno_mocap TBB::tbb)
-rameno_add_module(eval    DEPS rameno_ik)
+# eval compares solutions with the simulator's ground truth (eval/truth_errors.hpp, eval/realism.hpp).
+rameno_add_module(eval    DEPS rameno_ik rameno_sim)
 # io: file formats only. It reads JSON files (marker sets, chain files) privately; no public header sees JSON.
-rameno_add_module(io      DEPS rameno_model rameno_mocap rameno_anatomy PRIVATE_DEPS pugixml::pugixml nlohmann_json::nlohmann_json fmt::fmt)
+# It reads and writes the simulator's truth and motion curves (io/truth.hpp, io/motion_curves.hpp).
+rameno_add_module(io      DEPS rameno_model rameno_mocap rameno_anatomy rameno_sim PRIVATE_DEPS pugixml::pugixml nlohmann_json::nlohmann_json fmt::fmt)
 # report: summaries, exports, experiment tables and plots; the only module that writes JSON reports.
 rameno_add_module(report  DEPS rameno_io rameno_eval rameno_ik PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
 # pipeline: the jobs from files to files (solve, experiment) that the CLI and other front ends run.

@@ -5,7 +5,7 @@ include(GoogleTest)
 set(RAMENO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 get_filename_component(RAMENO_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
-foreach(module math model anatomy mocap ik eval io report pipeline apps)
+foreach(module math model anatomy mocap sim ik eval io report pipeline apps)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(test_srcs)
     add_executable(rameno_${module}_tests ${test_srcs})

@@ -14,8 +14,8 @@
 #include "rameno/io/qualisys_tsv.hpp"
 #include "rameno/io/truth.hpp"
 #include "rameno/math/angle.hpp"
-#include "rameno/mocap/simulate.hpp"
-#include "rameno/mocap/subject.hpp"
+#include "rameno/sim/simulate.hpp"
+#include "rameno/sim/subject.hpp"
 
 namespace rameno::cli {
 namespace {
@@ -23,7 +23,7 @@ namespace {
 struct SimulateArgs {
   std::string motion, output, model = "default", rhythm = "combined";
   double height = 1.75, noise_mm = 1.0, sta = 1.0, rate = 200.0, sway_deg = 0.0;
-  mocap::ArtefactOptions artefact;  // the amplitudes --sta scales
+  sim::ArtefactOptions artefact;  // the amplitudes --sta scales
   std::uint64_t seed = 1;
   std::size_t frames = 1400, gaps = 0;
   bool no_perturb = false, quiet = false, scapula_markers = false;
@@ -56,16 +56,16 @@ void run(const SimulateArgs& a) {
   if (!rhythm) throw UsageError("--rhythm must be combined, de-groot-brand or ludewig, not \"" + a.rhythm + "\"");
 
   std::vector<std::string> inputs;
-  mocap::MotionSource source;
+  sim::MotionSource source;
   if (a.motion.rfind("curves:", 0) == 0) {
     const std::string file = a.motion.substr(7);
     if (file.empty()) throw UsageError("curves: needs a file, e.g. curves:arm.csv");
     auto curves = io::read_motion_curves(file);
     if (!curves.ok()) throw Failure(curves.error().to_string());
-    source = mocap::MotionSource::from_curves(fs::path(file).filename().string(), std::move(curves).value());
+    source = sim::MotionSource::from_curves(fs::path(file).filename().string(), std::move(curves).value());
     inputs.push_back(file);
-  } else if (const auto m = mocap::parse_motion(a.motion)) {
-    source = mocap::MotionSource::of(*m);
+  } else if (const auto m = sim::parse_motion(a.motion)) {
+    source = sim::MotionSource::of(*m);
   } else {
     throw UsageError("unknown motion \"" + a.motion + "\": use ABD, FLX, EX, IN, SCAPTION, STATIC, CIRCUMDUCTION, ELBOWFLEX or curves:FILE");
   }
@@ -73,19 +73,19 @@ void run(const SimulateArgs& a) {
   const std::string model_path = resolve_model_path(a.model);
   inputs.push_back(model_path);
   const model::Skeleton base = load_model(model_path, a.quiet);
-  mocap::SubjectOptions so;
+  sim::SubjectOptions so;
   so.height_m = a.height;
   so.seed = a.seed;
   so.perturb = !a.no_perturb;
   model::Skeleton subject;
   try {
-    subject = mocap::make_subject(base, so);
+    subject = sim::make_subject(base, so);
   } catch (const std::invalid_argument& e) {
     throw Failure(e.what());
   }
   const anatomy::DofModel dofs = solve_dof_model(subject);
 
-  mocap::SimulationOptions o;
+  sim::SimulationOptions o;
   o.frames = a.frames;
   o.rate_hz = a.rate;
   o.seed = a.seed;
@@ -97,25 +97,25 @@ void run(const SimulateArgs& a) {
   o.rhythm = *rhythm;
   if (a.scapula_markers)
     for (const char* m : {"r_angulus_acromialis", "r_trigonum_spinae", "r_angulus_inferior"}) o.markers.emplace_back(m);
-  mocap::SimulatedTrial sim;
+  sim::SimulatedTrial simulated;
   try {
-    sim = mocap::simulate(subject, dofs, source, o);
+    simulated = sim::simulate(subject, dofs, source, o);
   } catch (const std::invalid_argument& e) {
     throw Failure(std::string(e.what()) + " (model " + model_path + ")");
   }
   const std::string truth_path = io::truth_path_for(a.output), subject_path = io::subject_path_for(a.output);
-  sim.truth.metadata["height_m"] = fmt::format("{}", a.height);
-  sim.truth.metadata["subject"] = fs::path(subject_path).filename().string();
-  sim.truth.metadata["perturbed"] = a.no_perturb ? "no" : "yes";
-  sim.truth.metadata["model"] = a.model == "default" ? "default" : fs::path(model_path).filename().string();
+  simulated.truth.metadata["height_m"] = fmt::format("{}", a.height);
+  simulated.truth.metadata["subject"] = fs::path(subject_path).filename().string();
+  simulated.truth.metadata["perturbed"] = a.no_perturb ? "no" : "yes";
+  simulated.truth.metadata["model"] = a.model == "default" ? "default" : fs::path(model_path).filename().string();
 
   std::error_code ec;
   if (const fs::path dir = fs::path(a.output).parent_path(); !dir.empty()) fs::create_directories(dir, ec);
   if (auto e = io::write_hanim_x3d(subject_path, subject, {}, inputs); !e) throw_error(e.error());
-  if (auto e = io::write_truth_csv(truth_path, sim.truth, inputs); !e) throw_error(e.error());
+  if (auto e = io::write_truth_csv(truth_path, simulated.truth, inputs); !e) throw_error(e.error());
   io::TsvWriteOptions topt;
   topt.layout = io::TsvLayout::qtm_2005;
-  if (auto e = io::write_qualisys_tsv(a.output, sim.markers, topt, inputs); !e) throw_error(e.error());
+  if (auto e = io::write_qualisys_tsv(a.output, simulated.markers, topt, inputs); !e) throw_error(e.error());
   if (!a.quiet)
     std::cout << fmt::format("simulated {}: {} frames at {} Hz, {} markers; subject {:.2f} m, seed {}; noise {} mm, "
                              "soft-tissue artefact x{}, {} gap(s), {} rhythm\nwrote {}, {}, {}\n",

@@ -167,7 +167,7 @@ std::optional<RealismEvaluator> RealismEvaluator::make(const model::Skeleton& s,
 }
 
 FrameRealism RealismEvaluator::evaluate(const model::KinematicsWorkspace& fk, std::int64_t frame,
-                                        const mocap::TruthFrame* truth, const Eigen::Matrix3d& to_world) const {
+                                        const sim::TruthFrame* truth, const Eigen::Matrix3d& to_world) const {
   FrameRealism out;
   out.frame = frame;
   auto idx = [](model::JointId j) { return static_cast<std::size_t>(j.value); };
@@ -208,8 +208,8 @@ FrameRealism RealismEvaluator::evaluate(const model::KinematicsWorkspace& fk, st
 
   if (truth) {
     out.truth_error = difference(out.solved, truth->girdle);
-    out.ts_truth_m = (site(ts_) - to_world * truth->point(mocap::TruthPoint::trigonum_spinae)).norm();
-    out.ai_truth_m = (site(ai_) - to_world * truth->point(mocap::TruthPoint::angulus_inferior)).norm();
+    out.ts_truth_m = (site(ts_) - to_world * truth->point(sim::TruthPoint::trigonum_spinae)).norm();
+    out.ai_truth_m = (site(ai_) - to_world * truth->point(sim::TruthPoint::angulus_inferior)).norm();
   }
   return out;
 }
@@ -273,7 +273,7 @@ RealismSummary summarize(const std::vector<FrameRealism>& frames, anatomy::Rhyth
 
 std::optional<RealismReport> evaluate_realism(const model::Skeleton& s, const anatomy::DofModel& dm,
                                               const mocap::MarkerTrial& trial, const ik::TrialSolution& sol,
-                                              const mocap::GroundTruth* truth, const RealismOptions& options,
+                                              const sim::GroundTruth* truth, const RealismOptions& options,
                                               std::string* why) {
   const auto ev = RealismEvaluator::make(s, options, why);
   if (!ev) return std::nullopt;
@@ -292,7 +292,7 @@ std::optional<RealismReport> evaluate_realism(const model::Skeleton& s, const an
       pose.root_translation = sol.placement[f].translation;
     }
     model::forward_kinematics(s, pose, fk);
-    const mocap::TruthFrame* tf = nullptr;
+    const sim::TruthFrame* tf = nullptr;
     if (truth)
       if (const auto ti = truth->find_frame(sol.frames[f].frame)) tf = &truth->frames[*ti];
     rep.frames.push_back(ev->evaluate(fk, sol.frames[f].frame, tf, to_trial));

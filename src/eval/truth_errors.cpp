@@ -36,11 +36,11 @@ std::optional<ErrorStats> finish_if(bool available, const Accumulator& a) {
 }  // namespace
 
 TruthErrors compare_with_truth(const model::Skeleton& s, const anatomy::DofModel& dm, const mocap::MarkerTrial& trial,
-                               const ik::TrialSolution& sol, const mocap::GroundTruth& truth) {
+                               const ik::TrialSolution& sol, const sim::GroundTruth& truth) {
   TruthErrors out;
   const auto isb = anatomy::isb_shoulder_frames(s);
   std::array<std::optional<model::JointId>, 3> joints;
-  for (std::size_t k = 0; k < 3; ++k) joints[k] = s.find_joint(mocap::kTruthJoints[k]);
+  for (std::size_t k = 0; k < 3; ++k) joints[k] = s.find_joint(sim::kTruthJoints[k]);
   const auto ts = s.find_site("r_trigonum_spinae"), ai = s.find_site("r_angulus_inferior");
   const auto gh = s.find_joint("r_shoulder");
 
@@ -70,7 +70,7 @@ TruthErrors compare_with_truth(const model::Skeleton& s, const anatomy::DofModel
   for (std::size_t f = 0; f < sol.frames.size(); ++f) {
     const auto ti = truth.find_frame(sol.frames[f].frame);
     if (!ti) continue;
-    const mocap::TruthFrame& tf = truth.frames[*ti];
+    const sim::TruthFrame& tf = truth.frames[*ti];
     const auto q = sol.q_of(f);
     dm.to_pose(q, pose);
     pose.root_rotation = sol.placement[f].rotation;
@@ -99,10 +99,10 @@ TruthErrors compare_with_truth(const model::Skeleton& s, const anatomy::DofModel
       for (std::size_t d = 0; d < 3; ++d) dof_acc[first + d].add(s3[static_cast<Eigen::Index>(d)] - truth3[static_cast<Eigen::Index>(d)]);
     }
     auto site = [&](model::SiteId id) { return ws.site_position[static_cast<std::size_t>(id.value)]; };
-    if (ts) ts_acc.add((site(*ts) - to_trial * tf.point(mocap::TruthPoint::trigonum_spinae)).norm());
-    if (ai) ai_acc.add((site(*ai) - to_trial * tf.point(mocap::TruthPoint::angulus_inferior)).norm());
+    if (ts) ts_acc.add((site(*ts) - to_trial * tf.point(sim::TruthPoint::trigonum_spinae)).norm());
+    if (ai) ai_acc.add((site(*ai) - to_trial * tf.point(sim::TruthPoint::angulus_inferior)).norm());
     if (gh)
-      gh_acc.add((ws.joint_position[static_cast<std::size_t>(gh->value)] - to_trial * tf.point(mocap::TruthPoint::glenohumeral))
+      gh_acc.add((ws.joint_position[static_cast<std::size_t>(gh->value)] - to_trial * tf.point(sim::TruthPoint::glenohumeral))
                      .norm());
     if (isb) {
       auto world = [&](model::JointId j, const Eigen::Matrix3d& rest) -> Eigen::Matrix3d {

@@ -14,7 +14,7 @@
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/ik/plan.hpp"
-#include "rameno/math/angle.hpp"
+#include "rameno/math/fit.hpp"
 #include "rameno/mocap/placement.hpp"
 #include "rameno/model/geometry.hpp"
 #include "rameno/model/pose.hpp"
@@ -23,161 +23,6 @@ namespace rameno::ik {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// ---- sphere fit ---------------------------------------------------------------------------------
-
-// Gauss-Newton on Σ (|p − c| − r_k)²; unknowns c (3) and r_k per group.
-void refine_sphere(const std::vector<std::vector<Eigen::Vector3d>>& groups, SphereFit& fit) {
-  const std::size_t g = groups.size();
-  const Eigen::Index n = static_cast<Eigen::Index>(3 + g);
-  for (int it = 0; it < 100; ++it) {
-    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(n);
-    for (std::size_t k = 0; k < g; ++k) {
-      for (const auto& p : groups[k]) {
-        if (!p.allFinite()) continue;
-        const Eigen::Vector3d d = p - fit.center;
-        const double len = d.norm();
-        if (!(len > 1e-12)) continue;
-        Eigen::VectorXd row = Eigen::VectorXd::Zero(n);
-        row.head<3>() = -d / len;
-        row[static_cast<Eigen::Index>(3 + k)] = -1.0;
-        const double r = len - fit.radii[k];
-        jtj.noalias() += row * row.transpose();
-        jtr.noalias() += row * r;
-      }
-    }
-    const Eigen::VectorXd step = jtj.ldlt().solve(-jtr);
-    if (!step.allFinite()) break;
-    fit.center += step.head<3>();
-    for (std::size_t k = 0; k < g; ++k) fit.radii[k] += step[static_cast<Eigen::Index>(3 + k)];
-    fit.iterations = it + 1;
-    if (step.norm() < 1e-12) break;
-  }
-}
-
-// ---- axis fit -----------------------------------------------------------------------------------
-
-// The scatter of the trajectories about their own means (each group about its mean), the mean of
-// all their points, and how many there are (finite ones only).
-struct Scatter {
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  std::size_t n = 0;
-};
-
-Scatter trajectory_scatter(const std::vector<std::vector<Eigen::Vector3d>>& groups) {
-  Scatter s;
-  for (const auto& grp : groups) {
-    Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    std::size_t k = 0;
-    for (const auto& p : grp)
-      if (p.allFinite()) {
-        m += p;
-        ++k;
-      }
-    if (k == 0) continue;
-    m /= static_cast<double>(k);
-    for (const auto& p : grp)
-      if (p.allFinite()) s.scatter.noalias() += (p - m) * (p - m).transpose();
-    s.mean += m * static_cast<double>(k);
-    s.n += k;
-  }
-  if (s.n > 0) s.mean /= static_cast<double>(s.n);
-  return s;
-}
-
-// Circles with a common centre c in the plane, algebraically: 2 q·c + e_k = |q|², r_k² = e_k + |c|².
-// False when the points do not determine the centre (on a line, or a group of a single point).
-bool algebraic_circles(const std::vector<std::vector<Eigen::Vector2d>>& q, Eigen::Vector2d& c, std::vector<double>& r) {
-  const std::size_t g = q.size();
-  std::size_t n = 0;
-  for (const auto& qk : q) n += qk.size();
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(2 + g));
-  Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
-  Eigen::Index row = 0;
-  for (std::size_t k = 0; k < g; ++k)
-    for (const auto& d : q[k]) {
-      a.block<1, 2>(row, 0) = 2.0 * d.transpose();
-      a(row, static_cast<Eigen::Index>(2 + k)) = 1.0;
-      rhs[row] = d.squaredNorm();
-      ++row;
-    }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const auto& sv = svd.singularValues();
-  if (!(sv[sv.size() - 1] > 1e-9 * sv[0])) return false;
-  const Eigen::VectorXd x = svd.solve(rhs);
-  c = x.head<2>();
-  r.assign(g, 0.0);
-  for (std::size_t k = 0; k < g; ++k)
-    r[k] = std::sqrt(std::max(x[static_cast<Eigen::Index>(2 + k)] + c.squaredNorm(), 0.0));
-  return true;
-}
-
-// Gauss-Newton on Σ (|q − c| − r_k)², as refine_sphere in the plane.
-void refine_circles(const std::vector<std::vector<Eigen::Vector2d>>& q, Eigen::Vector2d& c, std::vector<double>& r) {
-  const std::size_t g = q.size();
-  const Eigen::Index cols = static_cast<Eigen::Index>(2 + g);
-  for (int it = 0; it < 100; ++it) {
-    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
-    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(cols);
-    Eigen::VectorXd rowv(cols);
-    for (std::size_t k = 0; k < g; ++k)
-      for (const auto& p : q[k]) {
-        const Eigen::Vector2d d = p - c;
-        const double len = d.norm();
-        if (!(len > 1e-12)) continue;
-        rowv.setZero();
-        rowv.head<2>() = -d / len;
-        rowv[static_cast<Eigen::Index>(2 + k)] = -1.0;
-        jtj.noalias() += rowv * rowv.transpose();
-        jtr.noalias() += rowv * (len - r[k]);
-      }
-    const Eigen::VectorXd step = jtj.ldlt().solve(-jtr);
-    if (!step.allFinite()) break;
-    c += step.head<2>();
-    for (std::size_t k = 0; k < g; ++k) r[k] += step[static_cast<Eigen::Index>(2 + k)];
-    if (step.norm() < 1e-12) break;
-  }
-}
-
-// The rotation swept by the widest circle (of two points or more): its points' angles about the
-// centre, unwrapped in frame order, range over [lo, hi] from the first point's 0.
-struct Sweep {
-  std::size_t widest = 0;
-  double lo = 0.0, hi = 0.0;
-};
-
-Sweep sweep_of(const std::vector<std::vector<Eigen::Vector2d>>& q, const Eigen::Vector2d& c,
-               const std::vector<double>& r) {
-  Sweep s;
-  for (std::size_t k = 1; k < q.size(); ++k)
-    if (q[k].size() >= 2 && (q[s.widest].size() < 2 || r[k] > r[s.widest])) s.widest = k;
-  double angle = 0.0;
-  const auto& w = q[s.widest];
-  for (std::size_t i = 1; i < w.size(); ++i) {
-    const Eigen::Vector2d d0 = w[i - 1] - c, d1 = w[i] - c;
-    angle += std::atan2(d0.x() * d1.y() - d0.y() * d1.x(), d0.dot(d1));
-    s.lo = std::min(s.lo, angle);
-    s.hi = std::max(s.hi, angle);
-  }
-  return s;
-}
-
-// Why circles that sweep `fit.swept_rad` at `radius` with scatter `fit.rms_m` are not a rotation
-// about one axis: too little rotation, or motion that is not about one fixed axis.
-std::string not_an_axis(const AxisFit& fit, double radius, double arc, double min_swept_rad) {
-  char buf[240];
-  std::snprintf(buf, sizeof buf, "swept %.1f deg (need %.0f), an arc of %.1f mm at radius %.1f mm, circle RMS %.1f mm",
-                math::rad_to_deg(fit.swept_rad), math::rad_to_deg(min_swept_rad), arc * 1e3, radius * 1e3,
-                fit.rms_m * 1e3);
-  const bool swept_enough = fit.swept_rad >= min_swept_rad;
-  return std::string("axis fit: the markers do not circle about an axis (") + buf + "): " +
-         (swept_enough ? "the segment turns, but not about one fixed axis relative to the frame segment (the "
-                         "markers leave their circles: a second rotation such as forearm pronation, or markers "
-                         "sliding on the skin)"
-                       : "the trial does not flex the joint through a range of motion");
-}
 
 // ---- scaled geometry ------------------------------------------------------------------------
 
@@ -208,16 +53,17 @@ model::SkeletonGeometry scaled_geometry(const model::Skeleton& base, const std::
 
 // ---- markers --------------------------------------------------------------------------------
 
-struct Bound {
-  std::size_t column = 0;       // trial column
-  std::size_t entry = 0;        // set entry
-  std::string name;             // set entry name
+// A trial marker bound for calibration: the library's binding (mocap::BoundMarker: trial column,
+// set entry, weight, role) and what calibration adds because it binds against a base model that
+// may lack the Sites it creates: the Site by name (its id differs between the base, the model being
+// calibrated and the subject, and a Site still to be created has none), the joint carrying it, and
+// whether calibration places it.
+struct CalibrationMarker {
+  mocap::BoundMarker binding;   // site: the base's Site (invalid unless in_base); label: the set entry's name
   std::string site;             // Site name
   model::JointId joint;         // carrying joint (base skeleton ids)
   bool in_base = false;         // the base model has the Site
   bool place = false;           // calibration moves or creates the Site
-  bool root = false;
-  double weight = 1.0;
 };
 
 std::optional<std::size_t> trial_column(const mocap::MarkerSet& set, std::size_t e, const mocap::MarkerTrial& t) {
@@ -229,9 +75,9 @@ std::optional<model::JointId> segment_joint(const model::Skeleton& s, const std:
   return s.find_joint(name);
 }
 
-std::vector<Bound> bind(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,
-                        std::vector<std::string>& warnings) {
-  std::vector<Bound> out;
+std::vector<CalibrationMarker> bind(const model::Skeleton& base, const mocap::MarkerSet& set,
+                                    const mocap::MarkerTrial& trial, std::vector<std::string>& warnings) {
+  std::vector<CalibrationMarker> out;
   std::string absent;  // set entries the trial lacks, reported in one warning
   for (std::size_t e = 0; e < set.markers.size(); ++e) {
     const auto& spec = set.markers[e];
@@ -240,14 +86,12 @@ std::vector<Bound> bind(const model::Skeleton& base, const mocap::MarkerSet& set
       absent += (absent.empty() ? "" : ", ") + spec.name;
       continue;
     }
-    Bound b;
-    b.column = *col;
-    b.entry = e;
-    b.name = spec.name;
+    CalibrationMarker b;
+    b.binding = mocap::bind_marker(set, e, trial, *col);
+    b.binding.label = spec.name;  // end effectors named by the entry, as the report names the markers
     b.site = spec.site;
-    b.root = spec.role == mocap::MarkerRole::root;
-    b.weight = spec.weight;
     if (const auto site = base.find_site(spec.site)) {
+      b.binding.site = *site;
       b.in_base = true;
       b.joint = base.site(*site).joint;
       if (spec.segment) {
@@ -278,7 +122,7 @@ std::vector<Bound> bind(const model::Skeleton& base, const mocap::MarkerSet& set
   // Trial markers no entry names (a pointer's markers excepted): said once, so a misspelt name shows.
   std::string unknown;
   for (std::size_t i = 0; i < trial.marker_count(); ++i) {
-    bool used = std::any_of(out.begin(), out.end(), [&](const Bound& b) { return b.column == i; });
+    bool used = std::any_of(out.begin(), out.end(), [&](const CalibrationMarker& b) { return b.binding.marker == i; });
     for (std::size_t e = 0; e < set.markers.size() && !used; ++e) used = set.column_in(e, trial.marker_names) == i;
     for (const auto& p : set.probes)
       used = used || std::find(p.markers.begin(), p.markers.end(), trial.marker_names[i]) != p.markers.end();
@@ -294,24 +138,22 @@ struct Solver {
   const model::Skeleton& s;
   anatomy::DofModel dofs;
   Plan plan;
-  std::vector<std::size_t> bound_of;  // plan marker -> index into the Bound list
+  std::vector<std::size_t> bound_of;  // plan marker -> index into the CalibrationMarker list
 
-  Solver(const model::Skeleton& sk, anatomy::DofModel dm, const std::vector<Bound>& bound, const mocap::MarkerTrial& trial,
-         bool all_markers, std::vector<std::string>* warnings, const std::vector<bool>* exclude = nullptr)
+  // Binds the markers to the Sites of `sk` (the base, the model being calibrated or the subject).
+  Solver(const model::Skeleton& sk, anatomy::DofModel dm, const std::vector<CalibrationMarker>& bound,
+         const mocap::MarkerTrial& trial, bool all_markers, std::vector<std::string>* warnings,
+         const std::vector<bool>* exclude = nullptr)
       : s(sk), dofs(std::move(dm)) {
     std::vector<BoundMarker> bindings;
     std::size_t roots = 0;
     for (std::size_t i = 0; i < bound.size(); ++i) {
       const auto site = s.find_site(bound[i].site);
-      if (!site || bound[i].weight <= 0.0) continue;
+      if (!site || bound[i].binding.weight <= 0.0) continue;
       if (!all_markers && !bound[i].in_base) continue;
       if (exclude && (*exclude)[i]) continue;
-      BoundMarker b;
-      b.marker = bound[i].column;
+      BoundMarker b = bound[i].binding;
       b.site = *site;
-      b.weight = bound[i].weight;
-      b.label = bound[i].name;
-      b.root = bound[i].root;
       roots += b.root ? 1 : 0;
       bindings.push_back(b);
       bound_of.push_back(i);
@@ -372,8 +214,8 @@ struct Residuals {
   explicit Residuals(std::size_t k) : sum2(k, 0.0), max(k, 0.0), n(k, 0) {}
 };
 
-// Per Bound marker: RMS and max distance of the marker from its Site over the frames.
-Residuals residuals(Solver& solver, const std::vector<Bound>& bound, const mocap::MarkerTrial& trial,
+// Per calibration marker: RMS and max distance of the marker from its Site over the frames.
+Residuals residuals(Solver& solver, const std::vector<CalibrationMarker>& bound, const mocap::MarkerTrial& trial,
                     const std::vector<std::size_t>& frames, const CcdOptions& opt) {
   Residuals r(bound.size());
   solver.run(trial, frames, opt, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
@@ -392,125 +234,6 @@ Residuals residuals(Solver& solver, const std::vector<Bound>& bound, const mocap
 
 }  // namespace
 
-std::optional<SphereFit> fit_sphere(const std::vector<std::vector<Eigen::Vector3d>>& groups, std::string* why) {
-  auto fail = [&](std::string m) -> std::optional<SphereFit> {
-    if (why) *why = std::move(m);
-    return std::nullopt;
-  };
-  const std::size_t g = groups.size();
-  if (g == 0) return fail("sphere fit: no group of points");
-  std::size_t n = 0;
-  for (const auto& grp : groups)
-    for (const auto& p : grp) n += p.allFinite() ? 1 : 0;
-  if (n < 4 + g) return fail("sphere fit: " + std::to_string(n) + " points cannot determine a centre and " +
-                             std::to_string(g) + " radii (need at least " + std::to_string(4 + g) + ")");
-  // Algebraic fit, centred for conditioning: 2 (p − m)·c' + e_k = |p − m|², c = m + c'.
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& grp : groups)
-    for (const auto& p : grp)
-      if (p.allFinite()) mean += p;
-  mean /= static_cast<double>(n);
-  const Eigen::Index cols = static_cast<Eigen::Index>(3 + g);
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), cols);
-  Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
-  Eigen::Index row = 0;
-  for (std::size_t k = 0; k < g; ++k) {
-    for (const auto& p : groups[k]) {
-      if (!p.allFinite()) continue;
-      const Eigen::Vector3d d = p - mean;
-      a.block<1, 3>(row, 0) = 2.0 * d.transpose();
-      a(row, static_cast<Eigen::Index>(3 + k)) = 1.0;
-      rhs[row] = d.squaredNorm();
-      ++row;
-    }
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const auto& sv = svd.singularValues();
-  if (!(sv[sv.size() - 1] > 1e-9 * sv[0]))
-    return fail("sphere fit: the points lie on a plane or a line (or a group has a single point): the centre is not "
-                "determined; the motion must rotate the segment about more than one axis");
-  const Eigen::VectorXd x = svd.solve(rhs);
-  SphereFit fit;
-  fit.center = mean + x.head<3>();
-  fit.radii.resize(g);
-  for (std::size_t k = 0; k < g; ++k) {
-    const double r2 = x[static_cast<Eigen::Index>(3 + k)] + x.head<3>().squaredNorm();
-    fit.radii[k] = std::sqrt(std::max(r2, 0.0));
-  }
-  refine_sphere(groups, fit);
-  double s2 = 0.0;
-  for (std::size_t k = 0; k < g; ++k)
-    for (const auto& p : groups[k])
-      if (p.allFinite()) s2 += std::pow((p - fit.center).norm() - fit.radii[k], 2);
-  fit.points = n;
-  fit.rms_m = std::sqrt(s2 / static_cast<double>(n));
-  if (!fit.center.allFinite()) return fail("sphere fit: the fit did not converge");
-  return fit;
-}
-
-std::optional<SphereFit> fit_sphere(std::span<const Eigen::Vector3d> points, std::string* why) {
-  return fit_sphere(std::vector<std::vector<Eigen::Vector3d>>{std::vector<Eigen::Vector3d>(points.begin(), points.end())},
-                    why);
-}
-
-std::optional<AxisFit> fit_axis(const std::vector<std::vector<Eigen::Vector3d>>& groups, const Eigen::Vector3d& near,
-                                std::string* why, double min_swept_rad) {
-  auto fail = [&](std::string m) -> std::optional<AxisFit> {
-    if (why) *why = std::move(m);
-    return std::nullopt;
-  };
-  const std::size_t g = groups.size();
-  if (g == 0) return fail("axis fit: no group of points");
-  // Direction: the least-variance direction of the trajectories about their own means.
-  const Scatter sc = trajectory_scatter(groups);
-  const std::size_t n = sc.n;
-  if (n < 3 + g) return fail("axis fit: " + std::to_string(n) + " points cannot determine an axis and " + std::to_string(g) +
-                             " radii (need at least " + std::to_string(3 + g) + ")");
-  const Eigen::Vector3d& mean = sc.mean;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(sc.scatter);
-  Eigen::Vector3d dir = eig.eigenvectors().col(0).normalized();
-  Eigen::Vector3d u = eig.eigenvectors().col(2).normalized();
-  Eigen::Vector3d w = dir.cross(u);
-  // Circles with a common centre in the plane (u, w): 2 q·c + e_k = |q|², then Gauss-Newton.
-  std::vector<std::vector<Eigen::Vector2d>> q(g);
-  for (std::size_t k = 0; k < g; ++k)
-    for (const auto& p : groups[k])
-      if (p.allFinite()) q[k].emplace_back(u.dot(p - mean), w.dot(p - mean));
-  Eigen::Vector2d c;
-  std::vector<double> r;
-  if (!algebraic_circles(q, c, r))
-    return fail("axis fit: the points lie on a line (or a group has a single point): no rotation about an axis; the "
-                "trial must flex the joint");
-  refine_circles(q, c, r);
-  AxisFit fit;
-  fit.points = n;
-  fit.radii = r;
-  double s2 = 0.0;
-  for (std::size_t k = 0; k < g; ++k)
-    for (const auto& p : q[k]) s2 += std::pow((p - c).norm() - r[k], 2);
-  fit.rms_m = std::sqrt(s2 / static_cast<double>(n));
-  // The direction is turned so that the motion from the first point of the widest circle to the
-  // farthest one is positive about it.
-  const Sweep sweep = sweep_of(q, c, r);
-  fit.swept_rad = sweep.hi - sweep.lo;
-  if (-sweep.lo > sweep.hi) {
-    dir = -dir;
-    w = -w;
-    c.y() = -c.y();
-  }
-  // A still segment's noise also fits some circle: the arc travelled must also stand well above
-  // the scatter about the circles.
-  const double radius = r[sweep.widest];
-  const double arc = fit.swept_rad * radius;
-  if (!(fit.swept_rad >= min_swept_rad) || !(fit.rms_m <= 0.1 * radius) || !(arc >= 20.0 * fit.rms_m))
-    return fail(not_an_axis(fit, radius, arc, min_swept_rad));
-  fit.direction = dir;
-  const Eigen::Vector3d on_axis = mean + c.x() * u + c.y() * w;
-  fit.point = on_axis + dir * dir.dot(near - on_axis);
-  if (!fit.point.allFinite()) return fail("axis fit: the fit did not converge");
-  return fit;
-}
-
 anatomy::DofModel default_calibration_dofs(const model::Skeleton& skel) {
   return anatomy::build_joint_model(skel, anatomy::default_joint_model_set(skel)).dofs;
 }
@@ -527,7 +250,7 @@ struct Calibration {
   const mocap::MarkerTrial& trial;
   const CalibrationOptions& o;
   CalibrationResult& res;
-  std::vector<Bound> bound;
+  std::vector<CalibrationMarker> bound;
   std::vector<std::size_t> frames;  // static frames
   model::HumanoidInfo info;         // the subject's
   model::SkeletonGeometry geo;      // as calibrated so far
@@ -608,7 +331,7 @@ std::optional<End> scaling_end(const Calibration& c, std::size_t r, const std::s
   }
   const auto entry = c.set.find_by_marker(name);
   for (std::size_t b = 0; b < c.bound.size(); ++b)
-    if (entry && c.bound[b].entry == *entry) e.bound = b;
+    if (entry && c.bound[b].binding.set_index == *entry) e.bound = b;
   if (!e.bound) return std::nullopt;
   if (!c.bound[*e.bound].in_base)
     throw std::invalid_argument("calibrate: scaling rule \"" + rule.name + "\" of " + c.set.source_path +
@@ -675,7 +398,7 @@ PairLengths measure_pairs(const Calibration& c, const Scaling& sc) {
   solver.run(c.trial, c.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     auto at = [&](const End& e) -> Eigen::Vector3d {
       if (e.joint) return fk.joint_position[static_cast<std::size_t>(e.joint->value)];
-      return c.trial.at(f, c.bound[*e.bound].column);
+      return c.trial.at(f, c.bound[*e.bound].binding.marker);
     };
     for (std::size_t r = 0; r < sc.pairs.size(); ++r)
       for (std::size_t p = 0; p < sc.pairs[r].size(); ++p) {
@@ -760,7 +483,7 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
   solver.run(c.trial, c.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t b = 0; b < bound.size(); ++b) {
       if (!bound[b].place) continue;
-      const Eigen::Vector3d& m = c.trial.at(f, bound[b].column);
+      const Eigen::Vector3d& m = c.trial.at(f, bound[b].binding.marker);
       if (!m.allFinite()) continue;
       const auto j = static_cast<std::size_t>(bound[b].joint.value);
       const Eigen::Vector3d& center = c.current.joints()[j].center;
@@ -772,7 +495,7 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
     if (!bound[b].place) continue;
     if (samples[b].empty()) {
       if (!all_markers)  // said once, on the first placement
-        c.res.warnings.push_back("marker \"" + bound[b].name +
+        c.res.warnings.push_back("marker \"" + bound[b].binding.entry_name +
                                  "\" is missing in every static frame; its Site is not placed");
       if (!bound[b].in_base) continue;
     }
@@ -786,7 +509,7 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
     }
     SitePlacement sp;
     sp.site = bound[b].site;
-    sp.marker = bound[b].name;
+    sp.marker = bound[b].binding.entry_name;
     sp.joint = c.base.joint(bound[b].joint).name;
     sp.created = !bound[b].in_base;
     sp.spread_m = spread;
@@ -832,7 +555,7 @@ void place_markers(Calibration& c) {
 // markers of the trial that pose them.
 struct FunctionalSetup {
   model::JointId joint, frame_joint;
-  std::vector<Bound> bound;          // the set bound to the functional trial
+  std::vector<CalibrationMarker> bound;  // the set bound to the functional trial
   std::vector<std::size_t> distal;   // markers carried by the joint
   std::vector<bool> in_subtree;      // per marker: carried by the joint's subtree
   bool frame_marked = false;         // a marker poses the frame segment, or one between
@@ -867,13 +590,13 @@ FunctionalSetup functional_setup(Calibration& c, const FunctionalTrial& ft) {
     if (!c.current.find_site(fbound[b].site)) continue;
     if (fbound[b].joint == *joint) fs.distal.push_back(b);
     fs.in_subtree[b] = base.is_ancestor(*joint, fbound[b].joint);
-    if (!fs.in_subtree[b] && base.is_ancestor(fs.frame_joint, fbound[b].joint) && fbound[b].weight > 0.0)
+    if (!fs.in_subtree[b] && base.is_ancestor(fs.frame_joint, fbound[b].joint) && fbound[b].binding.weight > 0.0)
       fs.frame_marked = true;
   }
   if (fs.distal.empty())
     throw std::invalid_argument(what + "no marker of the set is carried by " + ft.joint);
   for (std::size_t b = 0; b < fbound.size(); ++b)
-    if (fbound[b].joint == fs.frame_joint && fbound[b].weight > 0.0 && c.current.find_site(fbound[b].site))
+    if (fbound[b].joint == fs.frame_joint && fbound[b].binding.weight > 0.0 && c.current.find_site(fbound[b].site))
       fs.cluster.push_back(b);
   if (!fs.frame_marked)
     c.res.warnings.push_back("functional trial " + tr.source_path + ": no marker is carried by " +
@@ -896,12 +619,12 @@ Trajectories cluster_trajectories(const Calibration& c, const FunctionalSetup& f
   for (std::size_t k = 0; k < fs.cluster.size(); ++k)
     model_pts[k] = c.current.site(c.current.site_id(fs.bound[fs.cluster[k]].site)).position;
   for (const std::size_t f : fs.frames) {
-    for (std::size_t k = 0; k < fs.cluster.size(); ++k) measured[k] = tr.at(f, fs.bound[fs.cluster[k]].column);
+    for (std::size_t k = 0; k < fs.cluster.size(); ++k) measured[k] = tr.at(f, fs.bound[fs.cluster[k]].binding.marker);
     const auto reg = mocap::register_rigid(model_pts, measured);
     if (!reg) continue;
     ++used;
     for (std::size_t k = 0; k < fs.distal.size(); ++k) {
-      const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].column);
+      const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].binding.marker);
       if (m.allFinite()) groups[k].push_back(reg->transform.rotation.conjugate() * (m - reg->transform.translation));
     }
   }
@@ -917,7 +640,7 @@ Trajectories ik_trajectories(const Calibration& c, const FunctionalSetup& fs, co
   Solver solver(c.current, c.dofs(c.current), fs.bound, tr, true, nullptr, fs.frame_marked ? &fs.in_subtree : nullptr);
   used = solver.run(tr, fs.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t k = 0; k < fs.distal.size(); ++k) {
-      const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].column);
+      const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].binding.marker);
       if (!m.allFinite()) continue;
       const Eigen::Vector3d& center = c.current.joints()[fj].center;
       groups[k].push_back(center + fk.joint_rotation[fj].transpose() * (m - fk.joint_position[fj]));
@@ -931,9 +654,9 @@ Trajectories ik_trajectories(const Calibration& c, const FunctionalSetup& fs, co
 // fitted one is turned onto it (the smallest rotation of the joint's axes, written as its H-Anim
 // limitOrientation, which rameno's DOF models take as the joint's axes), so that solve flexes the
 // joint about the subject's axis.
-std::optional<SphereFit> fit_hinge(Calibration& c, model::JointId joint, const Trajectories& groups,
-                                   FunctionalReport& rep, std::string* why) {
-  const auto afit = fit_axis(groups, rep.scaled_center, why);
+std::optional<math::SphereFit> fit_hinge(Calibration& c, model::JointId joint, const Trajectories& groups,
+                                         FunctionalReport& rep, std::string* why) {
+  const auto afit = math::fit_axis(groups, rep.scaled_center, why);
   if (!afit) return std::nullopt;
   rep.axis = afit->direction;
   rep.swept_rad = afit->swept_rad;
@@ -948,7 +671,7 @@ std::optional<SphereFit> fit_hinge(Calibration& c, model::JointId joint, const T
       (Eigen::Quaterniond::FromTwoVectors(from, to) * base_axes).normalized();
   rep.dof_axis = static_cast<char>('x' + k);
   rep.axis_turned_rad = std::acos(std::clamp(from.dot(to), -1.0, 1.0));
-  return SphereFit{afit->point, afit->radii, afit->rms_m, afit->points, 0};
+  return math::SphereFit{afit->point, afit->radii, afit->rms_m, afit->points, 0};
 }
 
 // 4. A functional joint centre: fitted to the distal markers' trajectories in the frame joint's
@@ -968,13 +691,13 @@ FunctionalReport fit_functional(Calibration& c, const FunctionalTrial& ft) {
   rep.fit = axis ? "axis" : "sphere";
   const bool by_cluster = fs.cluster.size() >= 3;
   rep.frame_method = by_cluster ? "cluster" : "ik";
-  std::optional<SphereFit> fit;
+  std::optional<math::SphereFit> fit;
   for (int it = 0; it < std::max(1, c.o.functional_iterations); ++it) {
     std::size_t used = 0;
     const Trajectories groups = by_cluster ? cluster_trajectories(c, fs, tr, used) : ik_trajectories(c, fs, tr, used);
     rep.frames = used;
     std::string why;
-    fit = axis ? fit_hinge(c, fs.joint, groups, rep, &why) : fit_sphere(groups, &why);
+    fit = axis ? fit_hinge(c, fs.joint, groups, rep, &why) : math::fit_sphere(groups, &why);
     if (!fit)
       throw std::invalid_argument("calibrate: functional trial " + tr.source_path + " for " + ft.joint + ": " + why);
     // The fitted centre is in the frame joint's rest frame, which is model space at rest.
@@ -1000,7 +723,8 @@ FunctionalReport fit_functional(Calibration& c, const FunctionalTrial& ft) {
   }
   rep.points = fit->points;
   rep.fit_rms_m = fit->rms_m;
-  for (std::size_t k = 0; k < fs.distal.size(); ++k) rep.radii.emplace_back(fs.bound[fs.distal[k]].name, fit->radii[k]);
+  for (std::size_t k = 0; k < fs.distal.size(); ++k)
+    rep.radii.emplace_back(fs.bound[fs.distal[k]].binding.entry_name, fit->radii[k]);
   return rep;
 }
 
@@ -1048,13 +772,13 @@ void describe_subject(Calibration& c, bool functional, const Scaling& sc) {
 }
 
 // Each marker's residuals before and after, and their totals: those the base model tracks, and all.
-void report_residuals(const std::vector<Bound>& bound, const Residuals& before, const Residuals& after,
+void report_residuals(const std::vector<CalibrationMarker>& bound, const Residuals& before, const Residuals& after,
                       CalibrationResult& res) {
   double b2 = 0.0, a2 = 0.0, all2 = 0.0;
   std::size_t bn = 0, an = 0, alln = 0;
   for (std::size_t b = 0; b < bound.size(); ++b) {
     MarkerResidual mr;
-    mr.marker = bound[b].name;
+    mr.marker = bound[b].binding.entry_name;
     mr.site = bound[b].site;
     mr.before_known = before.n[b] > 0;
     if (mr.before_known) {

@@ -27,7 +27,7 @@ std::string_view solver_kind_name(SolverKind kind) {
 namespace {
 
 // The subject's own rest girdle and rest arm direction, from which the rhythm's changes are
-// counted (as mocap/simulate.cpp does, so a solve and a simulation agree on what "the rhythm" is).
+// counted (as sim/simulate.cpp does, so a solve and a simulation agree on what "the rhythm" is).
 anatomy::ShoulderRhythm make_rhythm(const anatomy::IsbShoulderFrames& f, anatomy::RhythmModel model) {
   const Eigen::Matrix3d t0t = f.thorax_rest.transpose();
   anatomy::GirdleAngles rest;

@@ -12,20 +12,20 @@
 namespace rameno::io {
 namespace {
 
-using Field = double mocap::ArmPosture::*;
+using Field = double sim::ArmPosture::*;
 
 // Column names and the posture field each fills (degrees in the file).
 const std::array<std::pair<std::string_view, Field>, 10> kColumns{{
-    {"plane_of_elevation_deg", &mocap::ArmPosture::plane_of_elevation},
-    {"elevation_deg", &mocap::ArmPosture::elevation},
-    {"twist_deg", &mocap::ArmPosture::twist},
-    {"elbow_flexion_deg", &mocap::ArmPosture::elbow_flexion},
-    {"pronation_deg", &mocap::ArmPosture::pronation},
-    {"wrist_flexion_deg", &mocap::ArmPosture::wrist_flexion},
-    {"wrist_deviation_deg", &mocap::ArmPosture::wrist_deviation},
-    {"trunk_flexion_deg", &mocap::ArmPosture::trunk_flexion},
-    {"trunk_lateral_bending_deg", &mocap::ArmPosture::trunk_lateral_bending},
-    {"trunk_axial_rotation_deg", &mocap::ArmPosture::trunk_axial_rotation},
+    {"plane_of_elevation_deg", &sim::ArmPosture::plane_of_elevation},
+    {"elevation_deg", &sim::ArmPosture::elevation},
+    {"twist_deg", &sim::ArmPosture::twist},
+    {"elbow_flexion_deg", &sim::ArmPosture::elbow_flexion},
+    {"pronation_deg", &sim::ArmPosture::pronation},
+    {"wrist_flexion_deg", &sim::ArmPosture::wrist_flexion},
+    {"wrist_deviation_deg", &sim::ArmPosture::wrist_deviation},
+    {"trunk_flexion_deg", &sim::ArmPosture::trunk_flexion},
+    {"trunk_lateral_bending_deg", &sim::ArmPosture::trunk_lateral_bending},
+    {"trunk_axial_rotation_deg", &sim::ArmPosture::trunk_axial_rotation},
 }};
 
 bool is_comment(std::string_view line) {
@@ -35,7 +35,7 @@ bool is_comment(std::string_view line) {
 
 }  // namespace
 
-Result<mocap::MotionCurves> parse_motion_curves(std::string_view data, const std::string& file) {
+Result<sim::MotionCurves> parse_motion_curves(std::string_view data, const std::string& file) {
   if (auto e = text::check_text(data, file, "a motion-curve CSV file")) return *e;
   text::LineReader lines(data);
   text::Line line;
@@ -75,7 +75,7 @@ Result<mocap::MotionCurves> parse_motion_curves(std::string_view data, const std
   }
   if (!have_time) return ParseError{file, line.number, 1, {}, "the header has no time_s column"};
 
-  mocap::MotionCurves c;
+  sim::MotionCurves c;
   const std::size_t width = fields.size();
   c.time_s.reserve(text::count_lines(data));
   while (lines.next(line)) {
@@ -85,7 +85,7 @@ Result<mocap::MotionCurves> parse_motion_curves(std::string_view data, const std
     if (fields.size() != width)
       return ParseError{file, line.number, 1, {},
                         fmt::format("expected {} fields as the header names, found {}", width, fields.size())};
-    mocap::ArmPosture p;
+    sim::ArmPosture p;
     double t = 0.0;
     for (std::size_t i = 0; i < width; ++i) {
       double v = 0.0;
@@ -95,7 +95,7 @@ Result<mocap::MotionCurves> parse_motion_curves(std::string_view data, const std
         t = v;
       } else {
         const auto& col = kColumns[static_cast<std::size_t>(role[i])];
-        if (col.second == &mocap::ArmPosture::elevation && v < 0.0)
+        if (col.second == &sim::ArmPosture::elevation && v < 0.0)
           return text::error_at(file, line, fields[i], "the elevation must not be negative (use the plane of elevation)");
         p.*(col.second) = math::deg_to_rad(v);
       }
@@ -109,7 +109,7 @@ Result<mocap::MotionCurves> parse_motion_curves(std::string_view data, const std
   return c;
 }
 
-Result<mocap::MotionCurves> read_motion_curves(const std::string& path) {
+Result<sim::MotionCurves> read_motion_curves(const std::string& path) {
   auto bytes = read_file_bytes(path);
   if (!bytes.ok()) return bytes.error();
   return parse_motion_curves(*bytes, path);

@@ -33,9 +33,9 @@ const std::vector<std::string>& fixed_columns() {
                                "scapula_posterior_tilt_deg"};
     for (const char* j : {"sc", "ac", "gh"})
       for (const char* k : {"qw", "qx", "qy", "qz"}) c.push_back(std::string(j) + "_" + k);
-    for (std::size_t p = 0; p < mocap::kTruthPointCount; ++p)
+    for (std::size_t p = 0; p < sim::kTruthPointCount; ++p)
       for (const char* a : {"x", "y", "z"})
-        c.push_back(std::string(mocap::truth_point_name(static_cast<mocap::TruthPoint>(p))) + "_" + a + "_mm");
+        c.push_back(std::string(sim::truth_point_name(static_cast<sim::TruthPoint>(p))) + "_" + a + "_mm");
     return c;
   }();
   return cols;
@@ -85,7 +85,7 @@ std::string subject_path_for(const std::string& trial_path) {
   return p.string();
 }
 
-std::string format_truth_csv(const mocap::GroundTruth& t) {
+std::string format_truth_csv(const sim::GroundTruth& t) {
   if (auto why = t.inconsistency()) throw std::invalid_argument("cannot write the truth: " + *why);
   if (!(t.rate_hz > 0.0)) throw std::invalid_argument("cannot write the truth: its rate is not positive");
   fmt::memory_buffer out;
@@ -117,7 +117,7 @@ std::string format_truth_csv(const mocap::GroundTruth& t) {
   put("\n");
   const Eigen::Matrix3d to_lab = t.lab_axes.lab_to_model().transpose();
   for (std::size_t f = 0; f < t.frames.size(); ++f) {
-    const mocap::TruthFrame& tf = t.frames[f];
+    const sim::TruthFrame& tf = t.frames[f];
     fmt::format_to(std::back_inserter(out), "{}", t.frame_numbers[f]);
     put_number(out, t.times[f], 6);
     const Eigen::Vector3d root = to_lab * tf.root_translation * 1000.0;
@@ -141,7 +141,7 @@ std::string format_truth_csv(const mocap::GroundTruth& t) {
   return fmt::to_string(out);
 }
 
-Result<void> write_truth_csv(const std::string& path, const mocap::GroundTruth& truth,
+Result<void> write_truth_csv(const std::string& path, const sim::GroundTruth& truth,
                                            const std::vector<std::string>& inputs) {
   std::string text;
   try {
@@ -152,7 +152,7 @@ Result<void> write_truth_csv(const std::string& path, const mocap::GroundTruth& 
   return write_file_atomic(path, text, inputs);
 }
 
-Result<mocap::GroundTruth> parse_truth_csv(std::string_view data, const std::string& file) {
+Result<sim::GroundTruth> parse_truth_csv(std::string_view data, const std::string& file) {
   if (auto e = text::check_text(data, file, "a rameno truth file")) return *e;
   text::LineReader lines(data);
   text::Line line;
@@ -160,7 +160,7 @@ Result<mocap::GroundTruth> parse_truth_csv(std::string_view data, const std::str
   if (!lines.next(line) || text::trim(line.text) != kFormatLine)
     return error(1, "expected the first line \"" + std::string(kFormatLine) + "\" of a rameno truth file");
 
-  mocap::GroundTruth t;
+  sim::GroundTruth t;
   bool have_axes = false, have_rate = false;
   // Header: "# key=value" lines until the column line.
   for (;;) {
@@ -239,7 +239,7 @@ Result<mocap::GroundTruth> parse_truth_csv(std::string_view data, const std::str
       c += 4;
       return wxyz.norm() > 0 ? math::quat_from_wxyz(wxyz) : Eigen::Quaterniond::Identity();
     };
-    mocap::TruthFrame tf;
+    sim::TruthFrame tf;
     tf.root_translation = to_model * vec() / 1000.0;
     tf.root_rotation = math::quat_from_matrix(to_model * math::matrix_from_quat(quat()));
     tf.humerothoracic = {deg_to_rad(v[c]), deg_to_rad(v[c + 1]), deg_to_rad(v[c + 2])};
@@ -260,7 +260,7 @@ Result<mocap::GroundTruth> parse_truth_csv(std::string_view data, const std::str
   return t;
 }
 
-Result<mocap::GroundTruth> read_truth_csv(const std::string& path) {
+Result<sim::GroundTruth> read_truth_csv(const std::string& path) {
   auto bytes = read_file_bytes(path);
   if (!bytes.ok()) return bytes.error();
   return parse_truth_csv(*bytes, path);

@@ -68,6 +68,24 @@ std::vector<std::size_t> MarkerBinding::with_role(MarkerRole role) const {
   return out;
 }
 
+BoundMarker bind_marker(const MarkerSet& set, std::size_t entry, const MarkerTrial& trial, std::size_t column,
+                        model::SiteId site) {
+  const MarkerSpec& spec = set.markers.at(entry);
+  BoundMarker m;
+  m.marker = column;
+  m.site = site;
+  m.weight = spec.weight;
+  m.label = spec.short_name.value_or(trial.marker_names.at(column));
+  m.root = spec.role == MarkerRole::root;
+  m.set_index = entry;
+  m.name = trial.marker_names[column];
+  m.entry_name = spec.name;
+  m.aliases = spec.aliases;
+  m.short_name = spec.short_name;
+  m.role = spec.role;
+  return m;
+}
+
 MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& skeleton, const MarkerTrial& trial,
                                  std::vector<Warning>* warnings, const ResolveOptions& options) {
   auto warn = [&](const std::string& file, std::string msg) {
@@ -121,19 +139,7 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
                                 "\", which the model lacks; trial marker \"" + trial.marker_names[i] + "\" is not tracked");
       continue;
     }
-    BoundMarker m;
-    m.marker = i;
-    m.site = *site;
-    m.weight = spec.weight;
-    m.label = spec.short_name.value_or(trial.marker_names[i]);
-    m.root = spec.role == MarkerRole::root;
-    m.set_index = e;
-    m.name = trial.marker_names[i];
-    m.entry_name = spec.name;
-    m.aliases = spec.aliases;
-    m.short_name = spec.short_name;
-    m.role = spec.role;
-    b.markers.push_back(std::move(m));
+    b.markers.push_back(bind_marker(set, e, trial, i, *site));
   }
   // Entries the trial lacks (a one-sided trial against a two-sided set is common): one warning.
   std::vector<std::size_t> absent;

@@ -28,7 +28,7 @@ struct TrialData {
   report::ExperimentTrial info;
   model::Skeleton skeleton;
   mocap::MarkerTrial trial;
-  std::optional<mocap::GroundTruth> truth;
+  std::optional<sim::GroundTruth> truth;
   std::map<std::string, anatomy::JointModelSet> joints;
 };
 

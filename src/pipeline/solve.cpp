@@ -35,7 +35,7 @@ Result<anatomy::JointModelSet> joint_model_set(const SolveJob& job, const model:
 }
 
 // The trial's truth file (a trial made by `rameno simulate`), when there is one and it reads.
-std::optional<mocap::GroundTruth> truth_of(const std::string& trial_path, std::vector<Warning>& warnings) {
+std::optional<sim::GroundTruth> truth_of(const std::string& trial_path, std::vector<Warning>& warnings) {
   const std::string path = io::truth_path_for(trial_path);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;

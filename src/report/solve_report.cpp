@@ -337,7 +337,7 @@ SolveRecord record_of(const ik::SolveProblem& p, const ik::TrialSolution& soluti
   return r;
 }
 
-SolveReport make_solve_report(const SolveRecord& r, const mocap::GroundTruth* truth, const std::string& truth_path) {
+SolveReport make_solve_report(const SolveRecord& r, const sim::GroundTruth* truth, const std::string& truth_path) {
   SolveReport rep;
   rep.stats = solve_stats(r);
   rep.frame_errors = eval::frame_marker_errors(r.solution, r.excluded);

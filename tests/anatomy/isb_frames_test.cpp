@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "mocap/test_humanoid.hpp"
+#include "support/test_humanoid.hpp"
 #include "rameno/anatomy/rhythm.hpp"
 #include "rameno/math/angle.hpp"
 

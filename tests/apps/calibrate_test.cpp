@@ -1,5 +1,5 @@
 // Subject calibration (ik/calibrate.hpp, `rameno calibrate`) against simulated subjects whose true
-// model the simulator knows (mocap/subject.hpp: stature, perturbed arm lengths and joint centres),
+// model the simulator knows (sim/subject.hpp: stature, perturbed arm lengths and joint centres),
 // and the errors of the command line.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -16,8 +16,8 @@
 #include "rameno/ik/calibrate.hpp"
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/marker_set.hpp"
-#include "rameno/mocap/simulate.hpp"
-#include "rameno/mocap/subject.hpp"
+#include "rameno/sim/simulate.hpp"
+#include "rameno/sim/subject.hpp"
 #include "cli_support.hpp"
 
 namespace fs = std::filesystem;
@@ -56,7 +56,7 @@ struct Subject {
 // The joint-centre distances that a static trial of the thesis markers determines: trunk and pelvis
 // (uniform stature scaling), forearm and hand (the epicondyles and styloids bracket their centres).
 // Not here: segments ending at the SC, AC or GH centres, which the simulator moves relative to the
-// bones (mocap/subject.hpp) and no static marker sees; GH is the functional trial's job.
+// bones (sim/subject.hpp) and no static marker sees; GH is the functional trial's job.
 constexpr std::pair<const char*, const char*> kStaticLengths[] = {
     {"HumanoidRoot", "vt1"}, {"r_hip", "l_hip"}, {"r_hip", "r_knee"}, {"vt1", "skullbase"},
     {"r_elbow", "r_wrist"},  {"vt1", "r_sternoclavicular"},
@@ -66,16 +66,16 @@ TEST(Calibrate, StaticTrialRecoversTheSubjectsSegmentLengthsWithin5mm) {
   const model::Skeleton base = default_humanoid();
   const mocap::MarkerSet set = bundled_set("thesis");
   for (const Subject subj : {Subject{1.62, 3}, Subject{1.75, 11}, Subject{1.90, 7}}) {
-    mocap::SubjectOptions so;
+    sim::SubjectOptions so;
     so.height_m = subj.height;
     so.seed = subj.seed;
-    const model::Skeleton subject = mocap::make_subject(base, so);
-    mocap::SimulationOptions o;
+    const model::Skeleton subject = sim::make_subject(base, so);
+    sim::SimulationOptions o;
     o.frames = 300;
     o.seed = subj.seed;
-    const auto sim = mocap::simulate(subject, ik::default_calibration_dofs(subject),
-                                     mocap::MotionSource::of(mocap::Motion::static_pose), o);
-    const ik::CalibrationResult res = ik::calibrate(base, set, sim.markers);
+    const auto simulated = sim::simulate(subject, ik::default_calibration_dofs(subject),
+                                         sim::MotionSource::of(sim::Motion::static_pose), o);
+    const ik::CalibrationResult res = ik::calibrate(base, set, simulated.markers);
     for (const auto& [a, b] : kStaticLengths)
       EXPECT_NEAR(length(res.subject, a, b), length(subject, a, b), 0.005)
           << a << "-" << b << ", height " << subj.height << ", seed " << subj.seed;
@@ -97,18 +97,18 @@ TEST(Calibrate, CircumductionTrialFindsTheGlenohumeralCentreWithin10mm) {
   const model::Skeleton base = default_humanoid();
   const mocap::MarkerSet set = bundled_set("thesis-scapula");
   for (const Subject subj : {Subject{1.62, 3}, Subject{1.80, 5}}) {
-    mocap::SubjectOptions so;
+    sim::SubjectOptions so;
     so.height_m = subj.height;
     so.seed = subj.seed;
-    const model::Skeleton subject = mocap::make_subject(base, so);
+    const model::Skeleton subject = sim::make_subject(base, so);
     const anatomy::DofModel dofs = ik::default_calibration_dofs(subject);
-    mocap::SimulationOptions o;
+    sim::SimulationOptions o;
     o.seed = subj.seed;
     for (const char* m : {"r_angulus_acromialis", "r_trigonum_spinae", "r_angulus_inferior"}) o.markers.emplace_back(m);
     o.frames = 300;
-    const auto still = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::static_pose), o);
+    const auto still = sim::simulate(subject, dofs, sim::MotionSource::of(sim::Motion::static_pose), o);
     o.frames = 1400;
-    const auto circles = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::circumduction), o);
+    const auto circles = sim::simulate(subject, dofs, sim::MotionSource::of(sim::Motion::circumduction), o);
     ik::FunctionalTrial ft;
     ft.trial = &circles.markers;
     ft.joint = "r_shoulder";
@@ -149,17 +149,17 @@ TEST(Calibrate, ElbowFlexionTrialFindsTheFlexionAxisAndTheElbowCentreWithin5mm) 
   // 12 mm forward and 5 mm up of the epicondyles' midpoint (perpendicular to the epicondyle axis).
   const Eigen::Vector3d shift(0.0, 0.005, 0.012);
   for (const Subject subj : {Subject{1.62, 3}, Subject{1.85, 8}}) {
-    mocap::SubjectOptions so;
+    sim::SubjectOptions so;
     so.height_m = subj.height;
     so.seed = subj.seed;
-    const model::Skeleton subject = with_elbow_shift(mocap::make_subject(base, so), shift);
+    const model::Skeleton subject = with_elbow_shift(sim::make_subject(base, so), shift);
     const anatomy::DofModel dofs = ik::default_calibration_dofs(subject);
-    mocap::SimulationOptions o;
+    sim::SimulationOptions o;
     o.seed = subj.seed;
     o.frames = 300;
-    const auto still = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::static_pose), o);
+    const auto still = sim::simulate(subject, dofs, sim::MotionSource::of(sim::Motion::static_pose), o);
     o.frames = 1400;
-    const auto flex = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::elbow_flexion), o);
+    const auto flex = sim::simulate(subject, dofs, sim::MotionSource::of(sim::Motion::elbow_flexion), o);
     ik::FunctionalTrial ft;
     ft.trial = &flex.markers;
     ft.joint = "r_elbow";
@@ -199,9 +199,9 @@ TEST(Calibrate, ElbowFlexionTrialFindsTheFlexionAxisAndTheElbowCentreWithin5mm) 
 TEST(Calibrate, ElbowTrialWithoutFlexionIsRefused) {
   const model::Skeleton base = default_humanoid();
   const mocap::MarkerSet set = bundled_set("thesis");
-  mocap::SimulationOptions o;
+  sim::SimulationOptions o;
   o.frames = 300;
-  const auto still = mocap::simulate(base, ik::default_calibration_dofs(base), mocap::MotionSource::of(mocap::Motion::static_pose), o);
+  const auto still = sim::simulate(base, ik::default_calibration_dofs(base), sim::MotionSource::of(sim::Motion::static_pose), o);
   ik::FunctionalTrial ft;
   ft.trial = &still.markers;
   ft.joint = "r_elbow";
@@ -225,18 +225,18 @@ TEST(Calibrate, TechnicalMarkersGetSitesWhereTheStaticTrialMeasuredThem) {
   tech.site = "fa1_cluster";
   tech.segment = "r_elbow";
   set.markers.push_back(tech);
-  mocap::SubjectOptions so;
+  sim::SubjectOptions so;
   so.height_m = 1.70;
   so.seed = 2;
-  const model::Skeleton subject = mocap::make_subject(base, so);
-  mocap::SimulationOptions o;
+  const model::Skeleton subject = sim::make_subject(base, so);
+  sim::SimulationOptions o;
   o.frames = 200;
   o.seed = 2;
   o.markers.emplace_back("r_wrist_rad");  // measured twice: once as itself, once as FA1
-  auto sim = mocap::simulate(subject, ik::default_calibration_dofs(subject),
-                             mocap::MotionSource::of(mocap::Motion::static_pose), o);
-  sim.markers.marker_names.back() = "FA1";
-  const ik::CalibrationResult res = ik::calibrate(base, set, sim.markers);
+  auto simulated = sim::simulate(subject, ik::default_calibration_dofs(subject),
+                                 sim::MotionSource::of(sim::Motion::static_pose), o);
+  simulated.markers.marker_names.back() = "FA1";
+  const ik::CalibrationResult res = ik::calibrate(base, set, simulated.markers);
   const auto site = res.subject.find_site("fa1_cluster");
   ASSERT_TRUE(site);
   EXPECT_EQ(res.subject.joint(res.subject.site(*site).joint).name, "r_elbow");
@@ -251,15 +251,15 @@ TEST(Calibrate, TechnicalMarkersGetSitesWhereTheStaticTrialMeasuredThem) {
 TEST(Calibrate, BadInputsAreNamed) {
   const model::Skeleton base = default_humanoid();
   mocap::MarkerSet set = bundled_set("thesis");
-  mocap::SimulationOptions o;
+  sim::SimulationOptions o;
   o.frames = 50;
-  const auto sim = mocap::simulate(base, ik::default_calibration_dofs(base),
-                                   mocap::MotionSource::of(mocap::Motion::static_pose), o);
+  const auto simulated = sim::simulate(base, ik::default_calibration_dofs(base),
+                                       sim::MotionSource::of(sim::Motion::static_pose), o);
   // A scaling rule naming a joint the model lacks.
   mocap::MarkerSet bad = set;
   bad.scaling[1].joints = {"r_clavicle_typo"};
   try {
-    (void)ik::calibrate(base, bad, sim.markers);
+    (void)ik::calibrate(base, bad, simulated.markers);
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("r_clavicle_typo"), std::string::npos) << e.what();
@@ -274,17 +274,17 @@ TEST(Calibrate, BadInputsAreNamed) {
   bad.markers.erase(std::find_if(bad.markers.begin(), bad.markers.end(), [](auto& m) { return m.name == "r_hand" && m.site == "r_hand"; }));
   bad.scaling.clear();
   try {
-    (void)ik::calibrate(base, bad, sim.markers);
+    (void)ik::calibrate(base, bad, simulated.markers);
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("r_tentacle"), std::string::npos) << e.what();
   }
   // A functional trial in which the joint's segment carries no marker.
   ik::FunctionalTrial ft;
-  ft.trial = &sim.markers;
+  ft.trial = &simulated.markers;
   ft.joint = "l_shoulder";
   try {
-    (void)ik::calibrate(base, set, sim.markers, {ft});
+    (void)ik::calibrate(base, set, simulated.markers, {ft});
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no marker of the set is carried by l_shoulder"), std::string::npos) << e.what();

@@ -22,8 +22,8 @@
 #include "rameno/io/qualisys_tsv.hpp"
 #include "rameno/io/truth.hpp"
 #include "rameno/math/angle.hpp"
-#include "rameno/mocap/simulate.hpp"
-#include "rameno/mocap/subject.hpp"
+#include "rameno/sim/simulate.hpp"
+#include "rameno/sim/subject.hpp"
 #include "cli_support.hpp"
 
 namespace fs = std::filesystem;
@@ -62,7 +62,7 @@ TEST(SimulateCli, TheSubjectDependsOnHeightAndSeedOnly) {
   // And it is a model rameno reads, of the requested stature.
   auto s = rameno::io::read_hanim((tmp.path / "c.subject.x3d").string());
   ASSERT_TRUE(s.ok()) << s.error().to_string();
-  EXPECT_NEAR(rameno::mocap::skeleton_stature(*s), 1.6, 1e-12);
+  EXPECT_NEAR(rameno::sim::skeleton_stature(*s), 1.6, 1e-12);
 }
 
 TEST(SimulateCli, OutputsAreReadableAndUsageErrorsAreCaught) {
@@ -74,7 +74,7 @@ TEST(SimulateCli, OutputsAreReadableAndUsageErrorsAreCaught) {
   auto trial = rameno::io::read_qualisys_tsv(tsv);
   ASSERT_TRUE(trial.ok()) << trial.error().to_string();
   EXPECT_EQ(trial->frame_count(), 100u);
-  EXPECT_EQ(trial->marker_names, rameno::mocap::thesis_arm_markers());
+  EXPECT_EQ(trial->marker_names, rameno::sim::thesis_arm_markers());
   EXPECT_EQ(trial->metadata.at("NO_OF_CAMERAS"), "6");
   auto truth = rameno::io::read_truth_csv(rameno::io::truth_path_for(tsv));
   ASSERT_TRUE(truth.ok()) << truth.error().to_string();
@@ -112,23 +112,23 @@ struct Experiment {
   rameno::model::Skeleton subject;
   rameno::anatomy::DofModel dofs;
   rameno::ik::Plan plan;
-  rameno::mocap::SimulatedTrial sim;
+  rameno::sim::SimulatedTrial simulated;
 
   explicit Experiment(double noise_m) {
     using namespace rameno;
     auto base = io::read_hanim((fs::path(RAMENO_DATA_DIR) / "models" / "rameno-humanoid.x3d").string());
     if (!base.ok()) throw std::runtime_error(base.error().to_string());
-    subject = mocap::make_subject(*base, mocap::SubjectOptions{});
+    subject = sim::make_subject(*base, sim::SubjectOptions{});
     // The joint model `rameno solve` uses by default: the thesis's shoulder frames, no stiffness.
     anatomy::JointModelSet set = anatomy::thesis_shoulder(anatomy::ShoulderModel::none);
     dofs = anatomy::build_joint_model(subject, set).dofs;
-    mocap::SimulationOptions o;
+    sim::SimulationOptions o;
     o.noise_sd_m = noise_m;
     o.artefact.scale = 0.0;
-    sim = mocap::simulate(subject, dofs, mocap::MotionSource::of(mocap::Motion::abduction), o);
+    simulated = sim::simulate(subject, dofs, sim::MotionSource::of(sim::Motion::abduction), o);
     // The thesis's experiment (§9.2, SPEC §14): the chain SC–AC–GH with D, EL, EM; the pelvis places the root.
     std::vector<mocap::BoundMarker> b;
-    const auto& names = sim.markers.marker_names;
+    const auto& names = simulated.markers.marker_names;
     for (std::size_t m = 0; m < names.size(); ++m) {
       std::string label = names[m];
       if (label == "r_deltoid") label = "D";
@@ -147,7 +147,7 @@ struct Experiment {
     opt.ccd.tolerance_m = tolerance_m;
     opt.ccd.max_iterations = 1000;
     opt.frames = rameno::ik::FrameSelection::parse("80:1200:10");
-    return rameno::ik::solve_trial(subject, dofs, plan, sim.markers, opt);
+    return rameno::ik::solve_trial(subject, dofs, plan, simulated.markers, opt);
   }
 };
 
@@ -172,7 +172,8 @@ TEST(GroundTruth, CleanAbductionRecoversTheHumerothoracicOrientation) {
       for (std::size_t e = 0; e < rep.effector_count; ++e) worst = std::max(worst, rep.residual_m[e]);
     }
   EXPECT_LT(worst, 0.002);
-  const rameno::eval::TruthErrors e = rameno::eval::compare_with_truth(x.subject, x.dofs, x.sim.markers, sol, x.sim.truth);
+  const rameno::eval::TruthErrors e =
+      rameno::eval::compare_with_truth(x.subject, x.dofs, x.simulated.markers, sol, x.simulated.truth);
   ASSERT_TRUE(e.humerothoracic.has_value());
   EXPECT_LT(rameno::math::rad_to_deg(e.humerothoracic->rms), 0.5);
   report("clean ABD", e);
@@ -182,7 +183,8 @@ TEST(GroundTruth, CleanAbductionRecoversTheHumerothoracicOrientation) {
 TEST(GroundTruth, OneMillimetreOfNoiseKeepsTheHumerothoracicOrientationWithinTwoDegrees) {
   const Experiment x(0.001);
   const rameno::ik::TrialSolution sol = x.solve(1e-4);
-  const rameno::eval::TruthErrors e = rameno::eval::compare_with_truth(x.subject, x.dofs, x.sim.markers, sol, x.sim.truth);
+  const rameno::eval::TruthErrors e =
+      rameno::eval::compare_with_truth(x.subject, x.dofs, x.simulated.markers, sol, x.simulated.truth);
   ASSERT_TRUE(e.humerothoracic.has_value());
   EXPECT_LT(rameno::math::rad_to_deg(e.humerothoracic->rms), 2.0);
   report("ABD, 1 mm noise", e);

@@ -5,10 +5,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "mocap/test_humanoid.hpp"
+#include "support/test_humanoid.hpp"
 #include "rameno/anatomy/defaults.hpp"
 #include "rameno/math/angle.hpp"
-#include "rameno/mocap/simulate.hpp"
+#include "rameno/sim/simulate.hpp"
 
 namespace rameno::eval {
 namespace {
@@ -17,7 +17,7 @@ using math::deg_to_rad;
 using math::rad_to_deg;
 
 // A solution that is the simulator's truth itself (DOF columns and root placement of the truth).
-ik::TrialSolution truth_solution(const model::Skeleton& s, const anatomy::DofModel& dm, const mocap::GroundTruth& t) {
+ik::TrialSolution truth_solution(const model::Skeleton& s, const anatomy::DofModel& dm, const sim::GroundTruth& t) {
   ik::TrialSolution sol;
   sol.dof_count = dm.size();
   for (std::size_t f = 0; f < t.frame_count(); ++f) {
@@ -39,28 +39,28 @@ ik::TrialSolution truth_solution(const model::Skeleton& s, const anatomy::DofMod
 struct Simulated {
   model::Skeleton s = testing::test_humanoid();
   anatomy::DofModel dm = anatomy::default_dof_model(s);
-  mocap::SimulatedTrial sim;
-  explicit Simulated(mocap::Motion motion) {
-    mocap::SimulationOptions o;
+  sim::SimulatedTrial simulated;
+  explicit Simulated(sim::Motion motion) {
+    sim::SimulationOptions o;
     o.frames = 160;
     o.noise_sd_m = 0.0;
     o.artefact.scale = 0.0;
     o.heading_rad = deg_to_rad(-30);
     o.position = {0.3, 0.0, -0.4};
-    sim = mocap::simulate(s, dm, mocap::MotionSource::of(motion), o);
+    simulated = sim::simulate(s, dm, sim::MotionSource::of(motion), o);
   }
 };
 
 TEST(Realism, TheSimulatorsOwnTruthScoresZero) {
-  for (auto motion : {mocap::Motion::abduction, mocap::Motion::flexion, mocap::Motion::external_rotation,
-                      mocap::Motion::internal_rotation}) {
+  for (auto motion : {sim::Motion::abduction, sim::Motion::flexion, sim::Motion::external_rotation,
+                      sim::Motion::internal_rotation}) {
     const Simulated fx(motion);
-    const auto sol = truth_solution(fx.s, fx.dm, fx.sim.truth);
+    const auto sol = truth_solution(fx.s, fx.dm, fx.simulated.truth);
     std::string why;
-    const auto rep = evaluate_realism(fx.s, fx.dm, fx.sim.markers, sol, &fx.sim.truth, {}, &why);
+    const auto rep = evaluate_realism(fx.s, fx.dm, fx.simulated.markers, sol, &fx.simulated.truth, {}, &why);
     ASSERT_TRUE(rep) << why;
     const RealismSummary& r = rep->summary;
-    ASSERT_EQ(r.frames, fx.sim.truth.frame_count());
+    ASSERT_EQ(r.frames, fx.simulated.truth.frame_count());
     ASSERT_EQ(r.truth_frames, r.frames);
     for (const Summary* e : {&r.scapula_protraction, &r.scapula_upward_rotation, &r.scapula_posterior_tilt,
                              &r.clavicle_elevation, &r.clavicle_retraction})
@@ -84,12 +84,12 @@ TEST(Realism, TheSimulatorsOwnTruthScoresZero) {
 }
 
 TEST(Realism, GrowsMonotonicallyAsTheScapulaIsRotatedAway) {
-  const Simulated fx(mocap::Motion::abduction);
-  const auto sol = truth_solution(fx.s, fx.dm, fx.sim.truth);
+  const Simulated fx(sim::Motion::abduction);
+  const auto sol = truth_solution(fx.s, fx.dm, fx.simulated.truth);
   const auto ev = RealismEvaluator::make(fx.s);
   ASSERT_TRUE(ev);
   const model::JointId ac = fx.s.joint_id("r_acromioclavicular");
-  const std::size_t f = fx.sim.truth.frame_count() / 4;  // on the way up
+  const std::size_t f = fx.simulated.truth.frame_count() / 4;  // on the way up
   model::Pose pose(fx.s);
   model::KinematicsWorkspace fk(fx.s);
   const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
@@ -103,7 +103,7 @@ TEST(Realism, GrowsMonotonicallyAsTheScapulaIsRotatedAway) {
       auto& r = pose.joint_rotations[static_cast<std::size_t>(ac.value)];
       r = (r * Eigen::AngleAxisd(deg_to_rad(2.5 * k), axis)).normalized();
       model::forward_kinematics(fx.s, pose, fk);
-      const FrameRealism fr = ev->evaluate(fk, sol.frames[f].frame, &fx.sim.truth.frames[f]);
+      const FrameRealism fr = ev->evaluate(fk, sol.frames[f].frame, &fx.simulated.truth.frames[f]);
       const auto& e = fr.rhythm_error;
       const double angle = std::hypot(e.scapula_protraction, e.scapula_upward_rotation, e.scapula_posterior_tilt);
       const auto& t = *fr.truth_error;

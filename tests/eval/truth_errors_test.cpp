@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "mocap/test_humanoid.hpp"
+#include "support/test_humanoid.hpp"
 #include "rameno/anatomy/defaults.hpp"
 #include "rameno/math/angle.hpp"
-#include "rameno/mocap/simulate.hpp"
+#include "rameno/sim/simulate.hpp"
 
 namespace rameno::eval {
 namespace {
@@ -18,23 +18,23 @@ using math::rad_to_deg;
 struct Fixture {
   model::Skeleton s = testing::test_humanoid();
   anatomy::DofModel dm = anatomy::default_dof_model(s);
-  mocap::SimulatedTrial sim;
+  sim::SimulatedTrial simulated;
 
   Fixture() {
-    mocap::SimulationOptions o;
+    sim::SimulationOptions o;
     o.frames = 120;
     o.noise_sd_m = 0.0;
     o.artefact.scale = 0.0;
     o.heading_rad = deg_to_rad(25);
     o.position = {0.2, 0.0, 0.5};
-    sim = mocap::simulate(s, dm, mocap::MotionSource::of(mocap::Motion::flexion), o);
+    simulated = sim::simulate(s, dm, sim::MotionSource::of(sim::Motion::flexion), o);
   }
 
   // A "solution" that is the truth itself: q from the truth's DOF columns, placement from its root.
   ik::TrialSolution exact() const {
     ik::TrialSolution sol;
     sol.dof_count = dm.size();
-    const auto& t = sim.truth;
+    const auto& t = simulated.truth;
     for (std::size_t f = 0; f < t.frame_count(); ++f) {
       ik::FrameResult fr;
       fr.frame = t.frame_numbers[f];
@@ -55,8 +55,8 @@ struct Fixture {
 
 TEST(TruthErrors, TheTruthItselfHasNoError) {
   const Fixture fx;
-  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.sim.markers, fx.exact(), fx.sim.truth);
-  EXPECT_EQ(e.frames, fx.sim.truth.frame_count());
+  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.simulated.markers, fx.exact(), fx.simulated.truth);
+  EXPECT_EQ(e.frames, fx.simulated.truth.frame_count());
   ASSERT_TRUE(e.humerothoracic && e.ts && e.ai && e.gh_centre && e.scapula_orientation);
   EXPECT_LT(e.humerothoracic->max, 1e-9);
   EXPECT_LT(e.scapula_orientation->max, 1e-9);
@@ -77,7 +77,7 @@ TEST(TruthErrors, AWrongGlenohumeralAngleShowsInGhAndHumerothoracicOnly) {
   ik::TrialSolution sol = fx.exact();
   const std::size_t d = fx.dof("r_shoulder", "y");
   for (std::size_t f = 0; f < sol.frames.size(); ++f) sol.q[f * sol.dof_count + d] += deg_to_rad(5);
-  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.sim.markers, sol, fx.sim.truth);
+  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.simulated.markers, sol, fx.simulated.truth);
   // A GH DOF off by 5° (any of them: the error is a conjugate of that rotation): a 5° joint error, and the humerus relative to the thorax
   // off by the same 5°; the scapula untouched.
   EXPECT_NEAR(rad_to_deg(e.joints[2]->rms), 5.0, 1e-9);
@@ -102,7 +102,7 @@ TEST(TruthErrors, AWrongScapulaMovesTsAndAiByTheGeometry) {
   sol.frames.resize(1);
   sol.q.resize(sol.dof_count);
   sol.placement.resize(1);
-  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.sim.markers, sol, fx.sim.truth);
+  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.simulated.markers, sol, fx.simulated.truth);
   ASSERT_EQ(e.frames, 1u);
   // Frame 0 is the rest pose (placed): TS rotates about the AC x axis, the error is the chord
   // 2 r sin(2°) with r the distance of TS from that axis.
@@ -120,17 +120,17 @@ TEST(TruthErrors, FramesAreMatchedByNumberAndLabAxesAreHonoured) {
   ik::TrialSolution sol = fx.exact();
   sol.frames[3].frame = 100000;  // not in the truth: skipped
   // The same physical truth declared in other lab axes: its model-space values differ, the comparison not.
-  mocap::GroundTruth other = fx.sim.truth;
+  sim::GroundTruth other = fx.simulated.truth;
   std::string why;
   other.lab_axes = *mocap::LabAxes::parse("y,z,x", &why);
-  const Eigen::Matrix3d m = other.lab_axes.lab_to_model() * fx.sim.truth.lab_axes.lab_to_model().transpose();
+  const Eigen::Matrix3d m = other.lab_axes.lab_to_model() * fx.simulated.truth.lab_axes.lab_to_model().transpose();
   for (auto& tf : other.frames) {
     tf.root_translation = m * tf.root_translation;
     tf.root_rotation = Eigen::Quaterniond(m * tf.root_rotation.toRotationMatrix());
     for (auto& p : tf.points) p = m * p;
   }
-  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.sim.markers, sol, other);
-  EXPECT_EQ(e.frames, fx.sim.truth.frame_count() - 1);
+  const TruthErrors e = compare_with_truth(fx.s, fx.dm, fx.simulated.markers, sol, other);
+  EXPECT_EQ(e.frames, fx.simulated.truth.frame_count() - 1);
   EXPECT_LT(e.ts->max, 1e-12);
   EXPECT_LT(e.root_rotation.max, 1e-9);
   EXPECT_LT(e.root_position.max, 1e-12);
@@ -146,7 +146,7 @@ TEST(TruthErrors, AModelWithoutLandmarksReportsWhatItCan) {
   const model::Skeleton bare = std::move(b).build();  // joints only: no Sites
   const anatomy::DofModel dm = anatomy::default_dof_model(bare);
   ik::TrialSolution sol = fx.exact();
-  const TruthErrors e = compare_with_truth(bare, dm, fx.sim.markers, sol, fx.sim.truth);
+  const TruthErrors e = compare_with_truth(bare, dm, fx.simulated.markers, sol, fx.simulated.truth);
   EXPECT_FALSE(e.humerothoracic.has_value());
   EXPECT_FALSE(e.ts.has_value());
   ASSERT_TRUE(e.joints[2].has_value());

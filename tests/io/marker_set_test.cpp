@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 
 #include "rameno/io/hanim.hpp"
 
@@ -423,6 +424,21 @@ TEST(ResolveMarkerSet, ExactNameBeatsAliasBeatsPrefix) {
   std::size_t both = 0;
   for (const auto& x : w) both += x.message.find("both match entry \"r_elbow_lat\"") != std::string::npos ? 1 : 0;
   EXPECT_EQ(both, 2u);
+}
+
+// One marker bound by hand, as calibration binds against a base model that may lack the Site.
+TEST(ResolveMarkerSet, BindMarkerIsWhatResolveMakesOfAMatch) {
+  const model::Skeleton sk = arm();
+  const MarkerTrial trial = trial_with({"r_pelvis", "R_LE"});
+  const MarkerBinding b = resolve_marker_set(small_set(), sk, trial);
+  ASSERT_EQ(b.markers.size(), 2u);
+  EXPECT_EQ(mocap::bind_marker(small_set(), 2, trial, 1, sk.site_id("r_elbow_lat")), b.markers[1]);
+  const BoundMarker unsited = mocap::bind_marker(small_set(), 0, trial, 0);
+  EXPECT_EQ(unsited.site.value, -1);
+  EXPECT_TRUE(unsited.root);
+  EXPECT_EQ(unsited.label, "r_pelvis");
+  EXPECT_THROW((void)mocap::bind_marker(small_set(), 9, trial, 0), std::out_of_range);
+  EXPECT_THROW((void)mocap::bind_marker(small_set(), 0, trial, 2), std::out_of_range);
 }
 
 TEST(ResolveMarkerSet, SubjectPrefixMatchingCanBeTurnedOff) {

@@ -5,26 +5,26 @@
 #include <cmath>
 #include <string>
 
-#include "mocap/test_humanoid.hpp"
+#include "support/test_humanoid.hpp"
 #include "rameno/anatomy/defaults.hpp"
 #include "rameno/math/angle.hpp"
 #include "rameno/math/rotation.hpp"
-#include "rameno/mocap/simulate.hpp"
+#include "rameno/sim/simulate.hpp"
 
 namespace rameno::io {
 namespace {
 
 using math::deg_to_rad;
 
-mocap::SimulatedTrial small_trial(std::size_t frames = 60) {
+sim::SimulatedTrial small_trial(std::size_t frames = 60) {
   const model::Skeleton s = testing::test_humanoid();
   const anatomy::DofModel dm = anatomy::default_dof_model(s);
-  mocap::SimulationOptions o;
+  sim::SimulationOptions o;
   o.frames = frames;
   o.heading_rad = deg_to_rad(40);
   o.position = {0.3, 0.0, -0.2};
   o.sway_rad = deg_to_rad(2);
-  return mocap::simulate(s, dm, mocap::MotionSource::of(mocap::Motion::external_rotation), o);
+  return sim::simulate(s, dm, sim::MotionSource::of(sim::Motion::external_rotation), o);
 }
 
 TEST(TruthFile, PathsSitNextToTheTrial) {
@@ -33,12 +33,12 @@ TEST(TruthFile, PathsSitNextToTheTrial) {
 }
 
 TEST(TruthFile, RoundTripsToThePrintedPrecision) {
-  const mocap::GroundTruth t = small_trial().truth;
+  const sim::GroundTruth t = small_trial().truth;
   const std::string text = format_truth_csv(t);
   EXPECT_EQ(text.rfind("# rameno ground truth 1\n", 0), 0u);
   auto r = parse_truth_csv(text, "t.truth.csv");
   ASSERT_TRUE(r.ok()) << r.error().to_string();
-  const mocap::GroundTruth& u = *r;
+  const sim::GroundTruth& u = *r;
   EXPECT_EQ(u.frame_numbers, t.frame_numbers);
   EXPECT_EQ(u.dof_labels, t.dof_labels);
   EXPECT_EQ(u.metadata, t.metadata);
@@ -54,7 +54,7 @@ TEST(TruthFile, RoundTripsToThePrintedPrecision) {
     EXPECT_NEAR(a.humerothoracic.elevation, b.humerothoracic.elevation, deg_to_rad(1e-4));
     EXPECT_NEAR(a.girdle.scapula.upward_rotation, b.girdle.scapula.upward_rotation, deg_to_rad(1e-4));
     for (std::size_t j = 0; j < 3; ++j) EXPECT_LT(math::angle_between(a.joint_rotations[j], b.joint_rotations[j]), 1e-7);
-    for (std::size_t p = 0; p < mocap::kTruthPointCount; ++p) EXPECT_LT((a.points[p] - b.points[p]).norm(), 1e-6);
+    for (std::size_t p = 0; p < sim::kTruthPointCount; ++p) EXPECT_LT((a.points[p] - b.points[p]).norm(), 1e-6);
     for (std::size_t d = 0; d < t.dof_labels.size(); ++d) EXPECT_NEAR(u.dof_angle(f, d), t.dof_angle(f, d), deg_to_rad(1e-4));
   }
   // Writing what was read gives the same text (the values are already rounded).
@@ -117,7 +117,7 @@ TEST(TruthFile, ErrorsNameTheLineAndColumn) {
 }
 
 TEST(TruthFile, WritingRefusesUnwritableMetadata) {
-  mocap::GroundTruth t = small_trial(3).truth;
+  sim::GroundTruth t = small_trial(3).truth;
   t.metadata["bad key"] = "x";
   EXPECT_THROW((void)format_truth_csv(t), std::invalid_argument);
   t.metadata.erase("bad key");

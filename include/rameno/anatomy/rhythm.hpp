@@ -3,7 +3,7 @@
 /// Scapulohumeral rhythm: how the clavicle and the scapula move with the humerus (SPEC §14
 /// "Beyond", docs/SIMULATOR.md). Published regressions of clavicle and scapula orientation on
 /// humerothoracic elevation and plane of elevation, in ISB angles (Wu et al. 2005), and the
-/// humerothoracic angles themselves. Used to synthesise realistic trials (mocap/simulate.hpp) and
+/// humerothoracic angles themselves. Used to synthesise realistic trials (sim/simulate.hpp) and
 /// to judge the realism of solved postures.
 ///
 /// Frames: every rotation here is the orientation of a segment's ISB frame relative to the ISB

@@ -37,7 +37,7 @@
 #include "rameno/anatomy/isb_frames.hpp"
 #include "rameno/anatomy/rhythm.hpp"
 #include "rameno/ik/trial_solver.hpp"
-#include "rameno/mocap/ground_truth.hpp"
+#include "rameno/sim/ground_truth.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/model/pose.hpp"
 #include "rameno/model/skeleton.hpp"
@@ -119,7 +119,7 @@ class RealismEvaluator {
   /// angles and the true TS and AI positions (`to_world` maps the truth's positions, e.g. between
   /// lab-axes conventions).
   [[nodiscard]] FrameRealism evaluate(const model::KinematicsWorkspace& fk, std::int64_t frame,
-                                      const mocap::TruthFrame* truth = nullptr,
+                                      const sim::TruthFrame* truth = nullptr,
                                       const Eigen::Matrix3d& to_world = Eigen::Matrix3d::Identity()) const;
 
   [[nodiscard]] const std::optional<ThoraxEllipsoid>& ellipsoid() const { return ellipsoid_; }
@@ -178,7 +178,7 @@ struct RealismReport {
 [[nodiscard]] std::optional<RealismReport> evaluate_realism(const model::Skeleton& s, const anatomy::DofModel& dm,
                                                             const mocap::MarkerTrial& trial,
                                                             const ik::TrialSolution& solution,
-                                                            const mocap::GroundTruth* truth = nullptr,
+                                                            const sim::GroundTruth* truth = nullptr,
                                                             const RealismOptions& options = {},
                                                             std::string* why = nullptr);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Errors of a solved trial against its known truth (synthetic trials, mocap/simulate.hpp; SPEC
+/// Errors of a solved trial against its known truth (synthetic trials, sim/simulate.hpp; SPEC
 /// §14). What the markers determine — the humerus relative to the thorax — is compared with what
 /// they do not: how the motion splits between SC, AC and GH and where the scapula is (TS, AI), the
 /// research question of the thesis (§9.3). The solving model may differ from the subject (a
@@ -17,7 +17,7 @@
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/ik/trial_solver.hpp"
-#include "rameno/mocap/ground_truth.hpp"
+#include "rameno/sim/ground_truth.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/model/skeleton.hpp"
 
@@ -42,7 +42,7 @@ struct TruthErrors {
   std::optional<ErrorStats> humerothoracic;
   std::optional<ErrorStats> scapula_orientation;   ///< ISB scapula relative to the thorax
   std::optional<ErrorStats> clavicle_orientation;  ///< ISB clavicle relative to the thorax
-  /// Geodesic angle of each joint rotation error, mocap::kTruthJoints order (SC, AC, GH); nullopt
+  /// Geodesic angle of each joint rotation error, sim::kTruthJoints order (SC, AC, GH); nullopt
   /// for a joint the solving model lacks.
   std::array<std::optional<ErrorStats>, 3> joints;
   /// Distances of the solved Sites r_trigonum_spinae and r_angulus_inferior and of the GH centre
@@ -61,6 +61,6 @@ struct TruthErrors {
 /// both lab-axes mappings, so a trial read with other --axes still compares.
 [[nodiscard]] TruthErrors compare_with_truth(const model::Skeleton& s, const anatomy::DofModel& dm,
                                              const mocap::MarkerTrial& trial, const ik::TrialSolution& solution,
-                                             const mocap::GroundTruth& truth);
+                                             const sim::GroundTruth& truth);
 
 }  // namespace rameno::eval

@@ -2,7 +2,7 @@
 /// \file
 /// Angle-curve files for `rameno simulate curves:FILE` (docs/SIMULATOR.md): a CSV whose header
 /// names the columns, one row per sample, the arm's anatomical angles in degrees
-/// (mocap/arm_motion.hpp):
+/// (sim/arm_motion.hpp):
 ///
 ///     time_s,plane_of_elevation_deg,elevation_deg,twist_deg,elbow_flexion_deg
 ///     0,0,0,0,10
@@ -22,11 +22,11 @@
 #include <string_view>
 
 #include "rameno/io/result.hpp"
-#include "rameno/mocap/arm_motion.hpp"
+#include "rameno/sim/arm_motion.hpp"
 
 namespace rameno::io {
 
-Result<mocap::MotionCurves> parse_motion_curves(std::string_view text, const std::string& file);
-Result<mocap::MotionCurves> read_motion_curves(const std::string& path);
+Result<sim::MotionCurves> parse_motion_curves(std::string_view text, const std::string& file);
+Result<sim::MotionCurves> read_motion_curves(const std::string& path);
 
 }  // namespace rameno::io

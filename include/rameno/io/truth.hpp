@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "rameno/io/result.hpp"
-#include "rameno/mocap/ground_truth.hpp"
+#include "rameno/sim/ground_truth.hpp"
 
 namespace rameno::io {
 
@@ -44,17 +44,17 @@ namespace rameno::io {
 [[nodiscard]] std::string subject_path_for(const std::string& trial_path);
 
 /// The text of a truth file. Throws std::invalid_argument when the truth is inconsistent
-/// (mocap::GroundTruth::inconsistency) or a metadata key or value cannot be written (a key that is
+/// (sim::GroundTruth::inconsistency) or a metadata key or value cannot be written (a key that is
 /// not [A-Za-z0-9_.-]+, a value with a line break).
-[[nodiscard]] std::string format_truth_csv(const mocap::GroundTruth& truth);
+[[nodiscard]] std::string format_truth_csv(const sim::GroundTruth& truth);
 
 /// Writes format_truth_csv() atomically, refusing to overwrite any of `inputs`. Returns an error
 /// message, or nullopt.
-Result<void> write_truth_csv(const std::string& path, const mocap::GroundTruth& truth,
+Result<void> write_truth_csv(const std::string& path, const sim::GroundTruth& truth,
                                            const std::vector<std::string>& inputs = {});
 
 /// Reads a truth file; positions come out in model space through its lab_axes, as in MarkerTrial.
-Result<mocap::GroundTruth> parse_truth_csv(std::string_view text, const std::string& file);
-Result<mocap::GroundTruth> read_truth_csv(const std::string& path);
+Result<sim::GroundTruth> parse_truth_csv(std::string_view text, const std::string& file);
+Result<sim::GroundTruth> read_truth_csv(const std::string& path);
 
 }  // namespace rameno::io

@@ -3,7 +3,7 @@
 /// Binding a marker set (mocap/marker_set.hpp) to a skeleton and a trial: for every trial marker
 /// the model Site it drives, its weight, label and role. One BoundMarker type serves the whole
 /// path: the binding (trial order), the solver's ordering (tracked first, then the markers left
-/// out for validation) and the Plan's markers (ik/plan.hpp).
+/// out for validation), the Plan's markers (ik/plan.hpp) and calibration's markers (bind_marker).
 
 #include <cstddef>
 #include <optional>
@@ -61,6 +61,14 @@ struct MarkerBinding {
   /// Indices of the excluded markers.
   [[nodiscard]] std::vector<std::size_t> excluded() const;
 };
+
+/// Trial column `column` bound to set entry `entry` and `site`: weight, role, names and label from
+/// the entry (label: its short name, else the trial's marker name), `root` from its role. What
+/// resolve_marker_set makes of each match; calibration (ik/calibrate.hpp) binds its markers with
+/// it too, `site` left invalid for a Site the base model lacks and calibration creates. Throws
+/// std::out_of_range for an entry or column that does not exist.
+[[nodiscard]] BoundMarker bind_marker(const MarkerSet& set, std::size_t entry, const MarkerTrial& trial,
+                                      std::size_t column, model::SiteId site = {});
 
 /// Binds `set` to `skeleton` and `trial`. Nothing here is fatal: a trial marker the set does not
 /// list, an entry whose Site the skeleton lacks, an entry the trial does not contain, and a second

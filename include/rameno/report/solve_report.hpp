@@ -20,7 +20,7 @@
 #include "rameno/ik/problem.hpp"
 #include "rameno/ik/trial_solver.hpp"
 #include "rameno/mocap/cleaning.hpp"
-#include "rameno/mocap/ground_truth.hpp"
+#include "rameno/sim/ground_truth.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/model/motion.hpp"
 #include "rameno/model/skeleton.hpp"
@@ -90,7 +90,7 @@ struct SolveReport {
 
 /// Computes the report. `truth` (with the file it was read from) adds the errors against it, and
 /// realism against it as well as against the published rhythm.
-[[nodiscard]] SolveReport make_solve_report(const SolveRecord& record, const mocap::GroundTruth* truth = nullptr,
+[[nodiscard]] SolveReport make_solve_report(const SolveRecord& record, const sim::GroundTruth* truth = nullptr,
                                             const std::string& truth_path = {});
 
 /// The DOFs that the plan's chains move, in chain order — the columns of angles.csv.

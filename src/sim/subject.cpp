@@ -1,4 +1,4 @@
-#include "rameno/mocap/subject.hpp"
+#include "rameno/sim/subject.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -11,7 +11,7 @@
 #include "random.hpp"
 #include "rameno/model/geometry.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 namespace {
 
 // Stream id of the subject's draws (random.hpp: independent of the noise and gap streams).
@@ -155,4 +155,4 @@ model::Skeleton make_subject(const model::Skeleton& base, const SubjectOptions& 
   return model::with_geometry(base, g, std::move(info));
 }
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

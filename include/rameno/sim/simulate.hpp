@@ -4,13 +4,13 @@
 /// arm motion, its posture is known in every frame, and the thesis's markers are "measured" with
 /// noise, soft-tissue artefact and gaps. What `rameno simulate` writes.
 ///
-/// Per frame: the motion gives the humerus relative to the thorax (mocap/arm_motion.hpp); the
+/// Per frame: the motion gives the humerus relative to the thorax (sim/arm_motion.hpp); the
 /// clavicle and scapula follow from the humerus's elevation and plane of elevation through a
 /// published scapulohumeral rhythm (anatomy/rhythm.hpp), each relative to the subject's own rest
 /// posture; the glenohumeral joint carries the rest of the humerothoracic motion; the elbow and
 /// wrist rotate about axes from the subject's landmarks; the trunk may sway. Joint rotations are
 /// composed from these segment orientations, the Sites follow by forward kinematics, and the
-/// markers are the Sites plus artefact and noise. The truth (mocap/ground_truth.hpp) records the
+/// markers are the Sites plus artefact and noise. The truth (sim/ground_truth.hpp) records the
 /// same posture. Deterministic for a seed on every platform (std::mt19937_64 with the transforms
 /// written out, never the implementation-defined std distributions).
 
@@ -22,13 +22,13 @@
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/anatomy/rhythm.hpp"
-#include "rameno/mocap/arm_motion.hpp"
-#include "rameno/mocap/ground_truth.hpp"
+#include "rameno/sim/arm_motion.hpp"
+#include "rameno/sim/ground_truth.hpp"
 #include "rameno/mocap/lab_axes.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/model/skeleton.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 
 /// The thesis's right-arm marker set (SPEC §4, §7.2.1), in the order of its TSV files.
 [[nodiscard]] const std::vector<std::string>& thesis_arm_markers();
@@ -61,10 +61,10 @@ struct SimulationOptions {
   double sway_rad = 0.0;            ///< amplitude of a slow trunk sway (flexion; less bending, twist); 0 = still
   anatomy::RhythmModel rhythm = anatomy::RhythmModel::combined;
   std::vector<std::string> markers = thesis_arm_markers();  ///< Sites to measure, in column order
-  LabAxes lab_axes = LabAxes::z_up();                         ///< Qualisys: +Z up
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();         ///< the subject's root offset, model space (m)
-  double heading_rad = 0.0;                                   ///< the subject's turn about the vertical
-  int cameras = 6;                                            ///< header NO_OF_CAMERAS (thesis §9.1)
+  mocap::LabAxes lab_axes = mocap::LabAxes::z_up();         ///< Qualisys: +Z up
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();       ///< the subject's root offset, model space (m)
+  double heading_rad = 0.0;                                 ///< the subject's turn about the vertical
+  int cameras = 6;                                          ///< header NO_OF_CAMERAS (thesis §9.1)
 };
 
 /// Where the motion comes from: a built-in motion over the whole trial, or curves in seconds.
@@ -81,7 +81,7 @@ struct MotionSource {
 };
 
 struct SimulatedTrial {
-  MarkerTrial markers;   ///< format "synthetic", positions in model space (lab_axes to write them back)
+  mocap::MarkerTrial markers;  ///< format "synthetic", positions in model space (lab_axes to write them back)
   GroundTruth truth;
 };
 
@@ -104,4 +104,4 @@ struct SimulatedTrial {
                                                    const Eigen::Quaterniond& rotation,
                                                    const std::vector<double>* reference = nullptr);
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The known truth of a synthetic trial (mocap/simulate.hpp, file format io/truth.hpp): per frame
+/// The known truth of a synthetic trial (sim/simulate.hpp, file format io/truth.hpp): per frame
 /// the subject's placement, its humerothoracic and shoulder-girdle angles (ISB), the rotations of
 /// the three shoulder joints, the true positions of the scapular landmarks and joint centres, and
 /// every moving DOF angle in the DOF model's own terms.
@@ -23,7 +23,7 @@
 #include "rameno/anatomy/rhythm.hpp"
 #include "rameno/mocap/lab_axes.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 
 /// The landmarks and centres whose true positions are recorded (right side).
 enum class TruthPoint : std::uint8_t {
@@ -62,7 +62,7 @@ struct GroundTruth {
   double rate_hz = 0.0;
   std::vector<std::int64_t> frame_numbers;   ///< as in the marker trial
   std::vector<double> times;                 ///< seconds
-  LabAxes lab_axes;                          ///< axes of the files (the trial's)
+  mocap::LabAxes lab_axes;                   ///< axes of the files (the trial's)
   /// Provenance, written into the file header: motion, seed, height_m, noise_mm, sta, rhythm, …
   std::map<std::string, std::string> metadata;
   /// DOF labels as `rameno solve` writes them in angles.csv ("r_shoulder.x"): every DOF the
@@ -80,4 +80,4 @@ struct GroundTruth {
   bool operator==(const GroundTruth&) const;
 };
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -1,8 +1,8 @@
-#include "rameno/mocap/ground_truth.hpp"
+#include "rameno/sim/ground_truth.hpp"
 
 #include <algorithm>
 
-namespace rameno::mocap {
+namespace rameno::sim {
 
 std::string_view truth_point_name(TruthPoint p) {
   switch (p) {
@@ -62,4 +62,4 @@ bool GroundTruth::operator==(const GroundTruth& o) const {
          metadata == o.metadata && dof_labels == o.dof_labels && dof_angles == o.dof_angles && frames == o.frames;
 }
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -10,7 +10,7 @@
 
 #include "rameno/math/angle.hpp"
 
-namespace rameno::mocap::detail {
+namespace rameno::sim::detail {
 
 /// SplitMix64 finaliser: spreads a seed and a stream id into independent engine seeds.
 inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
@@ -73,4 +73,4 @@ class Random {
   bool has_spare_ = false;
 };
 
-}  // namespace rameno::mocap::detail
+}  // namespace rameno::sim::detail

@@ -1,4 +1,4 @@
-#include "rameno/mocap/arm_motion.hpp"
+#include "rameno/sim/arm_motion.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "rameno/math/angle.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 namespace {
 
 using math::deg_to_rad;
@@ -114,4 +114,4 @@ TEST(MotionCurves, InterpolatesLinearlyAndHoldsTheEnds) {
 }
 
 }  // namespace
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -26,7 +26,7 @@
 
 #include "rameno/model/skeleton.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 
 struct SubjectOptions {
   double height_m = 1.75;          ///< stature of the subject, metres
@@ -59,4 +59,4 @@ struct SubjectReport {
 [[nodiscard]] model::Skeleton make_subject(const model::Skeleton& base, const SubjectOptions& options,
                                            SubjectReport* report = nullptr);
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -1,14 +1,13 @@
-// The least-squares sphere and axis fits of ik/calibrate.hpp: exact points, noisy points, degenerate input.
+// The least-squares sphere and axis fits of math/fit.hpp: exact points, noisy points, degenerate input.
+#include "rameno/math/fit.hpp"
+
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 
-#include <Eigen/Geometry>
-
-#include "rameno/ik/calibrate.hpp"
-
-namespace rameno::ik {
+namespace rameno::math {
 namespace {
 
 // Points on a sphere about c with radius r, at directions spanning a cap of `half_angle` about
@@ -169,4 +168,4 @@ TEST(AxisFit, NoRotationIsRefused) {
 }
 
 }  // namespace
-}  // namespace rameno::ik
+}  // namespace rameno::math

@@ -1,13 +1,13 @@
-#include "rameno/mocap/subject.hpp"
+#include "rameno/sim/subject.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "mocap/test_humanoid.hpp"
+#include "support/test_humanoid.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 namespace {
 
 const Eigen::Vector3d& center(const model::Skeleton& s, const char* j) { return s.joint(s.joint_id(j)).center; }
@@ -109,4 +109,4 @@ TEST(Subject, BadOptionsThrow) {
 }
 
 }  // namespace
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -1,4 +1,4 @@
-#include "rameno/mocap/arm_motion.hpp"
+#include "rameno/sim/arm_motion.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 
 #include "rameno/math/angle.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 namespace {
 
 using math::deg_to_rad;
@@ -235,4 +235,4 @@ ArmPosture MotionCurves::at(double t) const {
   return p;
 }
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

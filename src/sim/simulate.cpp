@@ -1,4 +1,4 @@
-#include "rameno/mocap/simulate.hpp"
+#include "rameno/sim/simulate.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,7 +14,7 @@
 #include "rameno/math/rotation.hpp"
 #include "rameno/model/pose.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 namespace {
 
 // Random streams (random.hpp): each seeded from the trial seed and its own id, so that e.g. adding
@@ -232,7 +232,7 @@ MarkerModel marker_model(const model::Skeleton& s, const SimulationOptions& o, m
 // The trial and its truth with their headers and every frame allocated.
 SimulatedTrial empty_trial(const MotionSource& motion, const SimulationOptions& o) {
   SimulatedTrial out;
-  MarkerTrial& trial = out.markers;
+  mocap::MarkerTrial& trial = out.markers;
   trial.format = "synthetic";
   trial.marker_names = o.markers;
   trial.rate_hz = o.rate_hz;
@@ -328,7 +328,7 @@ Shoulder pose_arm(const Arm& arm, const Eigen::Matrix3d& w_thorax, const ArmPost
 // Markers of frame f: Sites, then soft-tissue artefact, then noise.
 void record_markers(const Arm& arm, const MarkerModel& mk, const SimulationOptions& o, const ArmPosture& a,
                     const Shoulder& sh, const model::KinematicsWorkspace& ws, detail::Random& noise, std::size_t f,
-                    MarkerTrial& trial) {
+                    mocap::MarkerTrial& trial) {
   // Medial and backwards along the scapula's spine, in its ISB frame (X forward, Z lateral).
   const Eigen::Vector3d slide_dir = Eigen::Vector3d(-0.5, 0.0, -std::sqrt(0.75));
   const Eigen::Vector3d gh_w = ws.joint_position[static_cast<std::size_t>(arm.isb.humerus.value)];
@@ -399,7 +399,7 @@ std::vector<Eigen::Quaterniond> simulate_frames(const model::Skeleton& s, const 
 }
 
 // Gaps, from their own stream.
-void add_gaps(const SimulationOptions& o, const MotionSource& motion, MarkerTrial& trial) {
+void add_gaps(const SimulationOptions& o, const MotionSource& motion, mocap::MarkerTrial& trial) {
   std::vector<std::size_t> candidates;
   for (std::size_t m = 0; m < o.markers.size(); ++m) {
     const auto& name = o.markers[m];
@@ -414,7 +414,7 @@ void add_gaps(const SimulationOptions& o, const MotionSource& motion, MarkerTria
     const std::size_t m = candidates[rng.below(candidates.size())];
     const std::size_t length = o.gap_min_frames + rng.below(o.gap_max_frames - o.gap_min_frames + 1);
     const std::size_t start = rng.below(o.frames);
-    for (std::size_t f = start; f < std::min(o.frames, start + length); ++f) trial.at(f, m) = MarkerTrial::gap();
+    for (std::size_t f = start; f < std::min(o.frames, start + length); ++f) trial.at(f, m) = mocap::MarkerTrial::gap();
   }
 }
 
@@ -488,4 +488,4 @@ SimulatedTrial simulate(const model::Skeleton& s, const anatomy::DofModel& dofs,
   return out;
 }
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -1,4 +1,4 @@
-#include "rameno/mocap/simulate.hpp"
+#include "rameno/sim/simulate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,14 +6,14 @@
 #include <random>
 #include <stdexcept>
 
-#include "mocap/test_humanoid.hpp"
+#include "support/test_humanoid.hpp"
 #include "rameno/anatomy/defaults.hpp"
 #include "rameno/anatomy/isb_frames.hpp"
 #include "rameno/math/angle.hpp"
 #include "rameno/math/rotation.hpp"
 #include "rameno/model/pose.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 namespace {
 
 using math::deg_to_rad;
@@ -207,7 +207,7 @@ TEST(Simulate, GapsAvoidThePelvisAndHaveTheirLengths) {
   const SimulatedTrial r = fx.run(Motion::internal_rotation, o);
   std::size_t gap_frames = 0;
   for (std::size_t m = 0; m < o.markers.size(); ++m) {
-    const GapStats g = gap_stats(r.markers, m);
+    const mocap::GapStats g = mocap::gap_stats(r.markers, m);
     gap_frames += g.gap_frames;
     if (m < 3) {
       EXPECT_EQ(g.gap_frames, 0u) << o.markers[m];
@@ -282,4 +282,4 @@ TEST(Simulate, MissingLandmarksAndBadOptionsAreReported) {
 }
 
 }  // namespace
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Motions of the right upper limb in anatomical terms, for synthetic trials (mocap/simulate.hpp,
+/// Motions of the right upper limb in anatomical terms, for synthetic trials (sim/simulate.hpp,
 /// docs/SIMULATOR.md): the thesis's four test motions (§9.1) — abduction, flexion, and the two
 /// "rotations" through extreme positions — plus scapular-plane elevation, and playback of
 /// user-given angle curves.
@@ -20,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-namespace rameno::mocap {
+namespace rameno::sim {
 
 /// The arm (and trunk) at one instant. Radians; zero everywhere is the model's rest pose.
 struct ArmPosture {
@@ -74,4 +74,4 @@ struct MotionCurves {
   [[nodiscard]] ArmPosture at(double t) const;
 };
 
-}  // namespace rameno::mocap
+}  // namespace rameno::sim

@@ -1,4 +1,4 @@
-// The simulator's calibration motions (mocap/arm_motion.hpp): STATIC stays near the anatomical
+// The simulator's calibration motions (sim/arm_motion.hpp): STATIC stays near the anatomical
 // position, CIRCUMDUCTION circles the humerus over a range of planes with the elbow still, ELBOWFLEX
 // flexes the elbow with the arm still.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cmath>
 
 #include "rameno/math/angle.hpp"
-#include "rameno/mocap/arm_motion.hpp"
+#include "rameno/sim/arm_motion.hpp"
 
-namespace rameno::mocap {
+namespace rameno::sim {
 namespace {
 
 using math::rad_to_deg;
@@ -99,4 +99,4 @@ TEST(CalibrationMotions, ElbowFlexionFlexesTheElbowTwiceWithTheArmStill) {
 }
 
 }  // namespace
-}  // namespace rameno::mocap
+}  // namespace rameno::sim
