@@ -13,6 +13,7 @@
 #include <unordered_set>
 
 #include "hanim_ir.hpp"
+#include "joint_contents.hpp"
 #include "rameno/io/hanim.hpp"
 
 namespace rameno::io {
@@ -352,14 +353,10 @@ std::string format_hanim_x3d(const model::Skeleton& s, const HanimWriteOptions& 
   const std::string humanoid_def = defs.make(s.info().name.empty() ? std::string("humanoid") : s.info().name);
 
   // What each joint holds, in the canonical order of hanim.hpp.
-  std::vector<std::vector<std::size_t>> segs_of(joints.size()), direct_sites(joints.size()), sites_of_seg(segs.size());
-  for (std::size_t i = 0; i < segs.size(); ++i) segs_of[static_cast<std::size_t>(segs[i].joint.value)].push_back(i);
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    if (sites[i].segment)
-      sites_of_seg[static_cast<std::size_t>(sites[i].segment->value)].push_back(i);
-    else
-      direct_sites[static_cast<std::size_t>(sites[i].joint.value)].push_back(i);
-  }
+  const JointContents contents = joint_contents(s);
+  const auto& segs_of = contents.segments;
+  const auto& direct_sites = contents.direct_sites;
+  const auto& sites_of_seg = contents.segment_sites;
   std::vector<std::size_t> depth(joints.size(), 0);
   for (std::size_t i = 0; i < joints.size(); ++i)
     if (joints[i].parent) depth[i] = depth[static_cast<std::size_t>(joints[i].parent->value)] + 1;

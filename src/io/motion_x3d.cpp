@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "joint_contents.hpp"
 #include "rameno/io/hanim.hpp"
 #include "rameno/math/euler.hpp"
 #include "rameno/math/rotation.hpp"
@@ -419,16 +420,10 @@ struct SceneBuilder {
     looks = Looks{defs.make("rameno_bone_look"), defs.make("rameno_joint_look"), defs.make("rameno_site_look"),
                   defs.make("rameno_landmark_look"), defs.make("rameno_marker_look"), {}};
 
-    segs_of.resize(joints.size());
-    direct_sites.resize(joints.size());
-    sites_of_seg.resize(segs.size());
-    for (std::size_t i = 0; i < segs.size(); ++i) segs_of[static_cast<std::size_t>(segs[i].joint.value)].push_back(i);
-    for (std::size_t i = 0; i < sites.size(); ++i) {
-      if (sites[i].segment)
-        sites_of_seg[static_cast<std::size_t>(sites[i].segment->value)].push_back(i);
-      else
-        direct_sites[static_cast<std::size_t>(sites[i].joint.value)].push_back(i);
-    }
+    JointContents contents = joint_contents(s);
+    segs_of = std::move(contents.segments);
+    direct_sites = std::move(contents.direct_sites);
+    sites_of_seg = std::move(contents.segment_sites);
   }
 
   std::string build(MotionSceneReport* report_out) {
