@@ -80,6 +80,20 @@ rameno_add_module(report  DEPS rameno_io rameno_eval rameno_ik PRIVATE_DEPS nloh
 # pipeline: the jobs from files to files (solve, calibration, experiment) that the CLI and other front ends run.
 rameno_add_module(pipeline DEPS rameno_report rameno_io rameno_ik PRIVATE_DEPS fmt::fmt)
 
+# Eigen is most of what a library file parses (1-2 s of CPU each): one precompiled header, made for
+# math and reused by every module above it (same flags), saves about a third of a library build.
+option(RAMENO_PCH "Precompiled headers (Eigen and the standard library) for the library and the tests" ON)
+set(RAMENO_PCH_HEADERS <Eigen/Dense> <Eigen/Geometry> <algorithm> <cmath> <optional> <string> <vector>)
+if(RAMENO_PCH)
+  target_precompile_headers(rameno_math PRIVATE ${RAMENO_PCH_HEADERS})
+  foreach(tgt ${RAMENO_MODULE_TARGETS})
+    get_target_property(kind ${tgt} TYPE)
+    if(NOT tgt STREQUAL "rameno_math" AND NOT tgt STREQUAL "rameno_core" AND kind STREQUAL "STATIC_LIBRARY")
+      target_precompile_headers(${tgt} REUSE_FROM rameno_math)
+    endif()
+  endforeach()
+endif()
+
 add_library(rameno INTERFACE)
 target_link_libraries(rameno INTERFACE ${RAMENO_MODULE_TARGETS})
 add_library(rameno::rameno ALIAS rameno)
