@@ -82,7 +82,7 @@ rameno_add_module(pipeline DEPS rameno_report rameno_io rameno_ik PRIVATE_DEPS f
 
 # Eigen is most of what a library file parses (1-2 s of CPU each): one precompiled header, made for
 # math and reused by every module above it (same flags), saves about a third of a library build.
-option(RAMENO_PCH "Precompiled headers (Eigen and the standard library) for the library and the tests" ON)
+option(RAMENO_PCH "A precompiled header (Eigen and the standard library) for the library modules" ON)
 set(RAMENO_PCH_HEADERS <Eigen/Dense> <Eigen/Geometry> <algorithm> <cmath> <optional> <string> <vector>)
 if(RAMENO_PCH)
   target_precompile_headers(rameno_math PRIVATE ${RAMENO_PCH_HEADERS})
