@@ -94,6 +94,7 @@ void run_chain(benchmark::State& state, ik::MultiEffector mode, bool warm) {
   ik::CcdWorkspace ws;
   ws.resize(s.skel, s.dofs);
   std::vector<double> q(s.dofs.size(), 0.0);
+  const ik::SolverOptions common;
   ik::CcdOptions opt;
   opt.mode = mode;
   std::size_t f = 0;
@@ -101,7 +102,7 @@ void run_chain(benchmark::State& state, ik::MultiEffector mode, bool warm) {
   const long before = g_allocations.load();
   for (auto _ : state) {
     if (!warm) std::fill(q.begin(), q.end(), 0.0);
-    const ik::ChainReport r = ik::solve_ccd(s.skel, s.dofs, s.chain, s.targets[f], s.parent, q, opt, ws);
+    const ik::ChainReport r = ik::solve_ccd(s.skel, s.dofs, s.chain, s.targets[f], s.parent, q, common, opt, ws);
     benchmark::DoNotOptimize(r);
     iterations += r.iterations;
     failed += r.converged ? 0 : 1;
@@ -138,17 +139,18 @@ void run_dls(benchmark::State& state, bool warm, bool transpose, double rhythm_w
   std::optional<ik::RhythmTask> rhythm;
   if (rhythm_weight > 0.0) rhythm.emplace(ik::RhythmTask::for_skeleton(s.skel, anatomy::RhythmModel::combined));
   std::vector<double> q(s.dofs.size(), 0.0);
+  ik::SolverOptions common;
+  common.tolerance_m = tolerance_m;
   ik::DlsOptions opt;
   opt.transpose = transpose;
   opt.rhythm_weight = rhythm_weight;
-  opt.tolerance_m = tolerance_m;
   std::size_t f = 0;
   long iterations = 0, failed = 0, solves = 0;
   const long before = g_allocations.load();
   for (auto _ : state) {
     if (!warm) std::fill(q.begin(), q.end(), 0.0);
     const ik::ChainReport r =
-        ik::solve_dls(s.skel, s.dofs, s.chain, s.targets[f], s.parent, q, opt, ws, rhythm ? &*rhythm : nullptr);
+        ik::solve_dls(s.skel, s.dofs, s.chain, s.targets[f], s.parent, q, common, opt, ws, rhythm ? &*rhythm : nullptr);
     benchmark::DoNotOptimize(r);
     iterations += r.iterations;
     failed += r.converged ? 0 : 1;

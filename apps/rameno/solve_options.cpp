@@ -105,8 +105,8 @@ pipeline::SolveJob solve_job(const SolveArgs& a) {
   }
   if (a.tolerance <= 0) throw UsageError("--tolerance must be a positive distance in metres");
   if (a.max_iterations < 1) throw UsageError("--max-iterations must be at least 1");
-  o.ccd.tolerance_m = a.tolerance;
-  o.ccd.max_iterations = a.max_iterations;
+  o.common.tolerance_m = a.tolerance;
+  o.common.max_iterations = a.max_iterations;
   if (a.limit_stage != "before" && a.limit_stage != "after")
     throw UsageError("--limit-stage must be before or after, not \"" + a.limit_stage + "\"");
   o.ccd.limit_stage = a.limit_stage == "before" ? ik::LimitStage::before_averaging : ik::LimitStage::after_averaging;

@@ -62,6 +62,6 @@ std::vector<JointDofSpec> default_joint_specs(const model::Skeleton& s, std::str
   return specs;
 }
 
-DofModel default_dof_model(const model::Skeleton& s) { return DofModel::build(s, default_joint_specs(s)); }
+DofModel default_dof_model(const model::Skeleton& s) { return DofModelBuilder(s, default_joint_specs(s)).build(); }
 
 }  // namespace rameno::anatomy

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace rameno::anatomy {
 
@@ -32,11 +34,11 @@ void check_sequence(std::string_view seq, const std::string& joint) {
 }  // namespace
 
 DofModel DofModel::uniform(const model::Skeleton& skeleton, std::string_view sequence) {
-  return build(skeleton, {}, true, sequence);
+  return DofModelBuilder(skeleton, {}, true, sequence).build();
 }
 
-DofModel DofModel::build(const model::Skeleton& skeleton, const std::vector<JointDofSpec>& specs, bool others_move,
-                         std::string_view default_sequence) {
+DofModelBuilder::DofModelBuilder(const model::Skeleton& skeleton, const std::vector<JointDofSpec>& specs,
+                                 bool others_move, std::string_view default_sequence) {
   check_sequence(default_sequence, "(default)");
   std::vector<const JointDofSpec*> by_joint(skeleton.joint_count(), nullptr);
   for (const auto& spec : specs) {
@@ -50,7 +52,7 @@ DofModel DofModel::build(const model::Skeleton& skeleton, const std::vector<Join
       throw std::invalid_argument("joint \"" + spec.joint + "\": frame is not a right-handed orthonormal basis");
     by_joint[static_cast<std::size_t>(j->value)] = &spec;
   }
-  DofModel m;
+  DofModel& m = m_;
   m.joints_.resize(skeleton.joint_count());
   for (std::size_t ji = 0; ji < skeleton.joint_count(); ++ji) {
     const model::Joint& joint = skeleton.joints()[ji];
@@ -92,7 +94,18 @@ DofModel DofModel::build(const model::Skeleton& skeleton, const std::vector<Join
     jd.count = static_cast<std::int32_t>(spec->sequence.size());
   }
   m.flip_.assign(m.dofs_.size(), -1);
-  return m;
+}
+
+DofModelBuilder& DofModelBuilder::set_flip(DofIndex d, DofIndex controller) {
+  if (controller.value < 0 || static_cast<std::size_t>(controller.value) >= m_.size())
+    throw std::out_of_range("DofModelBuilder::set_flip: the model has no DOF " + std::to_string(controller.value));
+  m_.flip_.at(static_cast<std::size_t>(d.value)) = controller.value;
+  return *this;
+}
+
+DofModelBuilder& DofModelBuilder::set_stiffness_model(std::shared_ptr<const StiffnessModel> m) {
+  m_.stiffness_ = std::move(m);
+  return *this;
 }
 
 std::optional<DofIndex> DofModel::find(const model::Skeleton& s, std::string_view joint, std::string_view axis) const {
@@ -171,10 +184,6 @@ DofModel DofModel::without_limits() const {
     d.upper = std::numeric_limits<double>::infinity();
   }
   return m;
-}
-
-void DofModel::set_flip(DofIndex d, DofIndex controller) {
-  flip_.at(static_cast<std::size_t>(d.value)) = controller.value;
 }
 
 std::optional<DofIndex> DofModel::flip_controller(DofIndex d) const {

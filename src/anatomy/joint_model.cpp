@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "rameno/anatomy/defaults.hpp"
 
@@ -142,16 +144,19 @@ BuiltJointModel build_joint_model(const model::Skeleton& skeleton, const JointMo
     }
     described.push_back({*id, &d, ctx});
   }
-  try {
-    out.dofs = DofModel::build(skeleton, specs, options.others_move);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("joint description: ") + e.what());
-  }
-  DofModel& dm = out.dofs;
+  DofModelBuilder builder = [&] {
+    try {
+      return DofModelBuilder(skeleton, specs, options.others_move);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("joint description: ") + e.what());
+    }
+  }();
+  // The stiffness below is compiled against the DOFs and reads their flips: both come first.
+  const DofModel& dm = builder.current();
   for (const Described& x : described) {
     const JointDofs& jd = dm.joint(x.id);
     if (jd.count == 3 && x.desc->second_swing_flip)
-      dm.set_flip(DofIndex{jd.first + 2}, DofIndex{jd.first + 1});
+      builder.set_flip(DofIndex{jd.first + 2}, DofIndex{jd.first + 1});
   }
   out.key_ranges.resize(dm.size());
   for (std::size_t i = 0; i < dm.size(); ++i) out.key_ranges[i] = Range{dm.dofs()[i].lower, dm.dofs()[i].upper};
@@ -164,9 +169,10 @@ BuiltJointModel build_joint_model(const model::Skeleton& skeleton, const JointMo
         inputs.push_back({*di, dof.stiffness, x.ctx + ", DOF " + std::string(1, dof.axis)});
       }
     }
-    if (!inputs.empty()) dm.set_stiffness_model(DynamicStiffness::compile(skeleton, dm, out.key_ranges, inputs));
+    if (!inputs.empty()) builder.set_stiffness_model(DynamicStiffness::compile(skeleton, dm, out.key_ranges, inputs));
   }
-  if (!out.limits) dm = dm.without_limits();
+  out.dofs = std::move(builder).build();
+  if (!out.limits) out.dofs = out.dofs.without_limits();
   return out;
 }
 

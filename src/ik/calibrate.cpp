@@ -333,12 +333,16 @@ struct Solver {
   // Solves the frames in order (each from the previous solution) and calls f(frame, fk) for each
   // frame whose root could be placed.
   template <class F>
-  std::size_t run(const mocap::MarkerTrial& trial, const std::vector<std::size_t>& frames, const CcdOptions& opt, F&& f) {
+  std::size_t run(const mocap::MarkerTrial& trial, const std::vector<std::size_t>& frames, const CalibrationOptions& o,
+                  F&& f) {
+    TrialSolveOptions opt;
+    opt.common = o.common;
+    opt.ccd = o.ccd;
     FrameWorkspace ws(s, dofs, plan);
     std::vector<double> q(dofs.size(), 0.0);
     std::size_t used = 0;
     for (const std::size_t fr : frames) {
-      const FrameResult r = solve_frame(s, dofs, plan, trial, fr, q, opt, ws, nullptr, nullptr, nullptr);
+      const FrameResult r = solve_frame(s, dofs, plan, trial, fr, q, opt, ws);
       if (!r.placed) {
         std::fill(q.begin(), q.end(), 0.0);
         continue;
@@ -374,7 +378,7 @@ struct Residuals {
 
 // Per Bound marker: RMS and max distance of the marker from its Site over the frames.
 Residuals residuals(Solver& solver, const std::vector<Bound>& bound, const mocap::MarkerTrial& trial,
-                    const std::vector<std::size_t>& frames, const CcdOptions& opt) {
+                    const std::vector<std::size_t>& frames, const CalibrationOptions& opt) {
   Residuals r(bound.size());
   solver.run(trial, frames, opt, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t b = 0; b < solver.plan.markers.size(); ++b) {
@@ -672,7 +676,7 @@ PairLengths measure_pairs(const Calibration& c, const Scaling& sc) {
     len.sum[r].assign(sc.pairs[r].size(), 0.0);
     len.count[r].assign(sc.pairs[r].size(), 0);
   }
-  solver.run(c.trial, c.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+  solver.run(c.trial, c.frames, c.o, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     auto at = [&](const End& e) -> Eigen::Vector3d {
       if (e.joint) return fk.joint_position[static_cast<std::size_t>(e.joint->value)];
       return c.trial.at(f, c.bound[*e.bound].column);
@@ -757,7 +761,7 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
   const auto& bound = c.bound;
   Solver solver(c.current, c.dofs(c.current), bound, c.trial, all_markers, nullptr);
   std::vector<std::vector<Eigen::Vector3d>> samples(bound.size());
-  solver.run(c.trial, c.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+  solver.run(c.trial, c.frames, c.o, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t b = 0; b < bound.size(); ++b) {
       if (!bound[b].place) continue;
       const Eigen::Vector3d& m = c.trial.at(f, bound[b].column);
@@ -915,7 +919,7 @@ Trajectories ik_trajectories(const Calibration& c, const FunctionalSetup& fs, co
   Trajectories groups(fs.distal.size());
   const auto fj = static_cast<std::size_t>(fs.frame_joint.value);
   Solver solver(c.current, c.dofs(c.current), fs.bound, tr, true, nullptr, fs.frame_marked ? &fs.in_subtree : nullptr);
-  used = solver.run(tr, fs.frames, c.o.ccd, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+  used = solver.run(tr, fs.frames, c.o, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t k = 0; k < fs.distal.size(); ++k) {
       const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].column);
       if (!m.allFinite()) continue;
@@ -1096,7 +1100,7 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
   // Residuals of the base model (only the markers it has Sites for).
   std::vector<std::string> solver_warnings;
   Solver base_solver(base, c.dofs(base), c.bound, trial, false, &solver_warnings);
-  const Residuals before = residuals(base_solver, c.bound, trial, c.frames, o.ccd);
+  const Residuals before = residuals(base_solver, c.bound, trial, c.frames, o);
 
   // 1-2. Scaling; 3. marker placement; 4. functional joint centres (the Sites placed again on the
   // posture the moved centres give).
@@ -1116,7 +1120,7 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
   describe_subject(c, !functional.empty(), scaling);
   res.subject = model::with_geometry(base, c.geo, c.info);
   Solver after_solver(res.subject, c.dofs(res.subject), c.bound, trial, true, nullptr);
-  report_residuals(c.bound, before, residuals(after_solver, c.bound, trial, c.frames, o.ccd), res);
+  report_residuals(c.bound, before, residuals(after_solver, c.bound, trial, c.frames, o), res);
   for (auto& w : solver_warnings) res.warnings.push_back(w);
   return res;
 }

@@ -29,6 +29,7 @@ struct Solver {
   std::span<const Target> targets;
   const ParentFrame& parent;
   std::span<double> q;
+  const SolverOptions& common;
   const CcdOptions& opt;
   CcdWorkspace& ws;
   std::size_t n_ee;
@@ -66,12 +67,12 @@ struct Solver {
     const Eigen::Vector3d& a = ws.frames.axis[k];
     const Eigen::Vector3d pc = ws.frames.ee_position[e] - ws.frames.pivot[k];
     const Eigen::Vector3d pd = targets[e].position - ws.frames.pivot[k];
-    const double wp = opt.position_weight;
+    const double wp = common.position_weight;
     double k1 = wp * pd.dot(a) * pc.dot(a);
     double k2 = wp * pd.dot(pc);
     Eigen::Vector3d v = wp * pc.cross(pd);
-    if (opt.orientation_weight > 0.0 && targets[e].orientation) {
-      const double wo = opt.orientation_weight;
+    if (common.orientation_weight > 0.0 && targets[e].orientation) {
+      const double wo = common.orientation_weight;
       const Eigen::Matrix3d& od = *targets[e].orientation;
       const Eigen::Matrix3d& oc = ws.frames.ee_rotation[e];
       for (int j = 0; j < 3; ++j) {
@@ -97,7 +98,7 @@ struct Solver {
   }
 
   double clamped(std::size_t d, double value) {
-    if (!opt.limits) return value;
+    if (!common.limits) return value;
     const double keep = q[d];
     q[d] = value;
     dm.clamp(anatomy::DofIndex{static_cast<std::int32_t>(d)}, q);
@@ -125,14 +126,14 @@ struct Solver {
       }
       if (wsum <= 0.0) return false;
       double phi = angle(all);
-      if (opt.stiffness) phi *= dm.stiffness(chain.dofs[k], q);
+      if (common.stiffness) phi *= dm.stiffness(chain.dofs[k], q);
       const double target = clamped(d, q[d] + phi);
       const double applied = target - q[d];
       q[d] = target;
       rotate_effectors(k, applied);
       return within_tolerance();
     }
-    const bool before = opt.limits && opt.limit_stage == LimitStage::before_averaging;
+    const bool before = common.limits && opt.limit_stage == LimitStage::before_averaging;
     for (std::size_t e = 0; e < n_ee; ++e) {
       if (!(mask & (1u << e)) || !targets[e].active()) continue;
       double phi = proposal(k, e);
@@ -143,7 +144,7 @@ struct Solver {
     }
     if (wsum <= 0.0) return false;
     double phi = sum / wsum;
-    if (opt.stiffness) phi *= dm.stiffness(chain.dofs[k], q);
+    if (common.stiffness) phi *= dm.stiffness(chain.dofs[k], q);
     const double target = clamped(d, q[d] + phi);
     const double applied = target - q[d];
     q[d] = target;
@@ -192,7 +193,7 @@ struct Solver {
         return r;
       }
     }
-    for (int it = 0; it < opt.max_iterations; ++it) {
+    for (int it = 0; it < common.max_iterations; ++it) {
       r.iterations = it + 1;
       bool done = false;
       switch (opt.mode) {
@@ -222,7 +223,7 @@ struct Solver {
           for (auto dof : chain.dofs) {
             const auto d = static_cast<std::size_t>(dof.value);
             q[d] = ws.q_sum[d] / wsum;
-            if (opt.limits) dm.clamp(dof, q);
+            if (common.limits) dm.clamp(dof, q);
           }
           update_frames();
           done = within_tolerance();
@@ -244,15 +245,15 @@ struct Solver {
 
 ChainReport solve_ccd(const model::Skeleton& s, const anatomy::DofModel& dm, const Chain& chain,
                       std::span<const Target> targets, const ParentFrame& parent, std::span<double> q,
-                      const CcdOptions& options, CcdWorkspace& ws) {
+                      const SolverOptions& common, const CcdOptions& options, CcdWorkspace& ws) {
   if (targets.size() != chain.effectors.size())
     throw std::invalid_argument("solve_ccd: " + std::to_string(targets.size()) + " targets for " +
                                 std::to_string(chain.effectors.size()) + " end effectors");
   if (q.size() != dm.size()) throw std::invalid_argument("solve_ccd: q has the wrong size");
   if (ws.frames.joint_rotation.size() != s.joint_count() || ws.frames.axis.size() != dm.size())
     throw std::invalid_argument("solve_ccd: workspace was sized for another model");
-  Solver solver{s, dm, chain, targets, parent, q, options, ws, chain.effectors.size(),
-                options.tolerance_m * options.tolerance_m};
+  Solver solver{s, dm, chain, targets, parent, q, common, options, ws, chain.effectors.size(),
+                common.tolerance_m * common.tolerance_m};
   return solver.run();
 }
 

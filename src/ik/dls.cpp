@@ -111,6 +111,7 @@ struct Dls {
   std::span<const Target> targets;
   const ParentFrame& parent;
   std::span<double> q;
+  const SolverOptions& common;
   const DlsOptions& opt;
   DlsWorkspace& ws;
   const RhythmTask* rhythm;
@@ -133,9 +134,10 @@ struct Dls {
     for (std::size_t e = 0; e < n_ee; ++e) {
       if (!targets[e].active()) continue;
       const double we = chain.effectors[e].weight;
-      sum += we * opt.position_weight * (targets[e].position - ws.frames.ee_position[e]).squaredNorm();
+      sum += we * common.position_weight * (targets[e].position - ws.frames.ee_position[e]).squaredNorm();
       if (use_orientation(e))
-        sum += we * opt.orientation_weight * orientation_error(*targets[e].orientation, ws.frames.ee_rotation[e]).squaredNorm();
+        sum += we * common.orientation_weight *
+               orientation_error(*targets[e].orientation, ws.frames.ee_rotation[e]).squaredNorm();
     }
     return sum;
   }
@@ -156,12 +158,12 @@ struct Dls {
       Eigen::Vector3d d = targets[e].position - ws.frames.ee_position[e];
       const double len = d.norm();
       if (len > opt.max_error_m) d *= opt.max_error_m / len;
-      const double sp = std::sqrt(we * opt.position_weight);
+      const double sp = std::sqrt(we * common.position_weight);
       ws.e.segment<3>(r) = sp * d;
       J.middleRows<3>(r) *= sp;
       if (use_orientation(e)) {
         const Eigen::Index ro = rows.orientation[e];
-        const double so = std::sqrt(we * opt.orientation_weight);
+        const double so = std::sqrt(we * common.orientation_weight);
         ws.e.segment<3>(ro) = so * orientation_error(*targets[e].orientation, ws.frames.ee_rotation[e]);
         J.middleRows<3>(ro) *= so;
       }
@@ -268,7 +270,7 @@ struct Dls {
     MapM J(ws.jacobian.data(), m, nn), Jw(ws.weighted.data(), m, nn);
     MapV dy(ws.dy.data(), nn), z(ws.z.data(), nn), null_part(ws.tmp_n.data(), nn);
     for (std::size_t k = 0; k < n; ++k) {
-      const double wk = opt.stiffness ? std::clamp(dm.stiffness(chain.dofs[k], q), 0.0, 1.0) : 1.0;
+      const double wk = common.stiffness ? std::clamp(dm.stiffness(chain.dofs[k], q), 0.0, 1.0) : 1.0;
       ws.w[k] = wk;
       ws.state[k] = wk > 0.0 ? kFree : kFixed;
       ws.dq[k] = 0.0;
@@ -290,7 +292,7 @@ struct Dls {
         for (std::size_t k = 0; k < n; ++k)
           if (ws.state[k] == kFree) ws.dq[k] *= f;
       }
-      if (!opt.limits) break;
+      if (!common.limits) break;
       bool clamped = false;
       for (std::size_t k = 0; k < n; ++k) {
         if (ws.state[k] != kFree) continue;
@@ -351,9 +353,9 @@ struct Dls {
     ChainReport r;
     n = chain.dofs.size();
     n_ee = chain.effectors.size();
-    rows = jacobian_rows(targets, opt.orientation_weight > 0.0);
+    rows = jacobian_rows(targets, common.orientation_weight > 0.0);
     m = rows.count;
-    tol2 = opt.tolerance_m * opt.tolerance_m;
+    tol2 = common.tolerance_m * common.tolerance_m;
     for (std::size_t e = 0; e < n_ee; ++e)
       if (targets[e].active()) weight_sum += chain.effectors[e].weight;
     update();
@@ -372,7 +374,7 @@ struct Dls {
       return r;
     }
     int extra = 0;
-    for (int it = 0; it < opt.max_iterations; ++it) {
+    for (int it = 0; it < common.max_iterations; ++it) {
       r.iterations = it + 1;
       const double sec = compute_step(secondary);
       for (auto d : chain.dofs) ws.q_old[static_cast<std::size_t>(d.value)] = q[static_cast<std::size_t>(d.value)];
@@ -417,8 +419,8 @@ struct Dls {
 
 ChainReport solve_dls(const model::Skeleton& s, const anatomy::DofModel& dm, const Chain& chain,
                       std::span<const Target> targets, const ParentFrame& parent, std::span<double> q,
-                      const DlsOptions& options, DlsWorkspace& ws, const RhythmTask* rhythm,
-                      const Eigen::Matrix3d* thorax_world) {
+                      const SolverOptions& common, const DlsOptions& options, DlsWorkspace& ws,
+                      const RhythmTask* rhythm, const Eigen::Matrix3d* thorax_world) {
   if (targets.size() != chain.effectors.size())
     throw std::invalid_argument("solve_dls: " + std::to_string(targets.size()) + " targets for " +
                                 std::to_string(chain.effectors.size()) + " end effectors");
@@ -428,7 +430,7 @@ ChainReport solve_dls(const model::Skeleton& s, const anatomy::DofModel& dm, con
   if (!(options.max_step_rad > 0.0) || !(options.max_error_m > 0.0) || !(options.damping_threshold > 0.0) ||
       options.damping_max < 0.0)
     throw std::invalid_argument("solve_dls: step limits and the damping threshold must be positive");
-  Dls solver{s, dm, chain, targets, parent, q, options, ws, rhythm, thorax_world};
+  Dls solver{s, dm, chain, targets, parent, q, common, options, ws, rhythm, thorax_world};
   return solver.run();
 }
 

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace rameno::ik {
 
@@ -84,34 +86,29 @@ FrameWorkspace::FrameWorkspace(const model::Skeleton& s, const anatomy::DofModel
   weights.resize(plan.placement.bindings.size());
 }
 
+namespace {
+// A span of FrameOutput is empty (not wanted) or holds one element per chain or bound marker.
+void check_room(std::size_t room, std::size_t wanted, const char* what) {
+  if (room != 0 && room != wanted)
+    throw std::invalid_argument("solve_frame: room for " + std::to_string(room) + " " + what + " where the plan has " +
+                                std::to_string(wanted));
+}
+}  // namespace
+
 DlsOptions effective_dls_options(const TrialSolveOptions& options) {
   DlsOptions d = options.dls;
-  d.tolerance_m = options.ccd.tolerance_m;
-  d.max_iterations = options.ccd.max_iterations;
-  d.limits = options.ccd.limits;
-  d.stiffness = options.ccd.stiffness;
-  d.position_weight = options.ccd.position_weight;
-  d.orientation_weight = options.ccd.orientation_weight;
   d.transpose = options.solver == SolverKind::jt;
   return d;
 }
 
 FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                         const mocap::MarkerTrial& trial, std::size_t f, std::span<double> q,
-                        const CcdOptions& options, FrameWorkspace& ws, ChainReport* reports,
-                        double* marker_errors, mocap::RigidTransform* placement) {
-  TrialSolveOptions o;
-  o.ccd = options;
-  return solve_frame(s, dm, plan, trial, f, q, o, ws, reports, marker_errors, placement, nullptr);
-}
-
-FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
-                        const mocap::MarkerTrial& trial, std::size_t f, std::span<double> q,
-                        const TrialSolveOptions& trial_options, FrameWorkspace& ws, ChainReport* reports,
-                        double* marker_errors, mocap::RigidTransform* placement, const RhythmTask* rhythm) {
-  const CcdOptions& options = trial_options.ccd;
-  const bool jacobian = trial_options.solver != SolverKind::ccd;
-  const DlsOptions dls_options = jacobian ? effective_dls_options(trial_options) : DlsOptions{};
+                        const TrialSolveOptions& options, FrameWorkspace& ws, const FrameOutput& out,
+                        const RhythmTask* rhythm) {
+  check_room(out.chain_reports.size(), plan.chains.size(), "chain reports");
+  check_room(out.marker_errors_m.size(), plan.markers.size(), "marker errors");
+  const bool jacobian = options.solver != SolverKind::ccd;
+  const DlsOptions dls_options = jacobian ? effective_dls_options(options) : DlsOptions{};
   FrameResult r;
   r.frame = trial.frame_numbers[f];
   r.time = f < trial.times.size() ? trial.times[f] : 0.0;
@@ -158,16 +155,14 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
       }
     }
   }
-  if (placement) {
-    placement->rotation = ws.pose.root_rotation;
-    placement->translation = ws.pose.root_translation;
+  if (out.placement) {
+    out.placement->rotation = ws.pose.root_rotation;
+    out.placement->translation = ws.pose.root_translation;
   }
   if (!r.placed) {
     // Too few root markers in this frame: nothing to solve from; the frame is reported as failed.
-    if (reports)
-      for (std::size_t c = 0; c < plan.chains.size(); ++c) reports[c] = ChainReport{};
-    if (marker_errors)
-      for (std::size_t b = 0; b < plan.markers.size(); ++b) marker_errors[b] = std::numeric_limits<double>::quiet_NaN();
+    std::fill(out.chain_reports.begin(), out.chain_reports.end(), ChainReport{});
+    std::fill(out.marker_errors_m.begin(), out.marker_errors_m.end(), std::numeric_limits<double>::quiet_NaN());
     return r;
   }
 
@@ -187,9 +182,10 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
     // The thorax stays where the chains before this one put it, unless this chain moves it.
     const Eigen::Matrix3d* thorax =
         rhythm ? &ws.fk.joint_rotation[static_cast<std::size_t>(rhythm->frames().thorax.value)] : nullptr;
-    const ChainReport rep = jacobian ? solve_dls(s, dm, chain, targets, parent, q, dls_options, ws.dls, rhythm, thorax)
-                                     : solve_ccd(s, dm, chain, targets, parent, q, options, ws.ccd);
-    if (reports) reports[c] = rep;
+    const ChainReport rep =
+        jacobian ? solve_dls(s, dm, chain, targets, parent, q, options.common, dls_options, ws.dls, rhythm, thorax)
+                 : solve_ccd(s, dm, chain, targets, parent, q, options.common, options.ccd, ws.ccd);
+    if (!out.chain_reports.empty()) out.chain_reports[c] = rep;
     r.iterations += rep.iterations;
     r.converged = r.converged && rep.converged;
     for (auto j : chain.joints) ws.pose.joint_rotations[static_cast<std::size_t>(j.value)] = dm.joint_rotation(j, q);
@@ -197,11 +193,11 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
   }
 
   // 3. Per-marker error (OpenSim-style report): every bound marker against its Site.
-  if (marker_errors) {
+  if (!out.marker_errors_m.empty()) {
     for (std::size_t b = 0; b < plan.markers.size(); ++b) {
       const Eigen::Vector3d& m = trial.at(f, plan.markers[b].marker);
-      marker_errors[b] = m.allFinite() ? (ws.fk.site_position[static_cast<std::size_t>(plan.markers[b].site.value)] - m).norm()
-                                       : std::numeric_limits<double>::quiet_NaN();
+      const Eigen::Vector3d& site = ws.fk.site_position[static_cast<std::size_t>(plan.markers[b].site.value)];
+      out.marker_errors_m[b] = m.allFinite() ? (site - m).norm() : std::numeric_limits<double>::quiet_NaN();
     }
   }
   return r;
@@ -234,9 +230,10 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> done{0};
   auto solve_one = [&](std::size_t i, FrameWorkspace& ws, std::span<double> q) {
-    sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws,
-                                sol.chain_reports.data() + i * plan.chains.size(),
-                                sol.marker_error_m.data() + i * plan.markers.size(), &sol.placement[i], task);
+    const FrameOutput out{std::span(sol.chain_reports).subspan(i * sol.chain_count, sol.chain_count),
+                          std::span(sol.marker_error_m).subspan(i * sol.marker_count, sol.marker_count),
+                          &sol.placement[i]};
+    sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws, out, task);
     const std::size_t d = ++done;
     if (progress) progress(d, n);
   };

@@ -98,8 +98,8 @@ Result<report::ExperimentRun> run_configuration(const ExperimentJob& job, TrialD
     return e;
   }
   ik::TrialSolveOptions opt;
-  opt.ccd.tolerance_m = eval::kThesisTolerance_m;
-  opt.ccd.max_iterations = eval::kThesisMaxIterations;
+  opt.common.tolerance_m = eval::kThesisTolerance_m;
+  opt.common.max_iterations = eval::kThesisMaxIterations;
   opt.ccd.mode = s.mode;
   opt.solver = job.solver;
   opt.frames = eval::thesis_frames();

@@ -177,9 +177,9 @@ nlohmann::json lowpass_json(const mocap::CleaningReport& r) {
 nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial) {
   const ik::TrialSolveOptions& opt = s.options;
   nlohmann::json j = {{"model", s.model}, {"markers", s.markers}, {"chains", s.chains}, {"effectors", s.effectors},
-                      {"order", s.order}, {"tolerance_m", opt.ccd.tolerance_m}, {"max_iterations", opt.ccd.max_iterations},
-                      {"frames", s.frames}, {"start", s.start}, {"threads", opt.threads},
-                      {"placement", s.placement}, {"exclude_markers", s.exclude_markers},
+                      {"order", s.order}, {"tolerance_m", opt.common.tolerance_m},
+                      {"max_iterations", opt.common.max_iterations}, {"frames", s.frames}, {"start", s.start},
+                      {"threads", opt.threads}, {"placement", s.placement}, {"exclude_markers", s.exclude_markers},
                       {"lab_axes", s.lab_axes}, {"stiffness", s.stiffness},
                       {"joints", s.joints}, {"limits", s.limits ? "on" : "off"},
                       {"limits_option", s.limits_option}};

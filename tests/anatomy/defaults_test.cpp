@@ -2,7 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
 #include "anatomy/shoulder_checks.hpp"
+#include "mocap/test_humanoid.hpp"
+#include "rameno/anatomy/dof_model.hpp"
 #include "rameno/math/euler.hpp"
 
 namespace rameno::anatomy {
@@ -114,13 +122,33 @@ TEST(DefaultJoints, UnspecifiedJointsTurnWithTheirLimitOrientation) {
   b.add_joint(j, std::string_view("HumanoidRoot"));
   b.add_joint(model::Joint{.name = "r_wrist", .center = {0, 0.7, 0}}, std::string_view("r_elbow"));
   const auto s = std::move(b).build();
-  const DofModel dm = DofModel::build(s, {});
+  const DofModel dm = DofModelBuilder(s, {}).build();
   const Dof& dx = dm.dof(*dm.find(s, "r_elbow", "x"));
   EXPECT_TRUE(dx.axis.isApprox(Eigen::Vector3d(std::cos(0.06), 0.0, -std::sin(0.06)), 1e-12));
   EXPECT_EQ(dx.lower, 0.0);
   EXPECT_EQ(dx.upper, 2.5);
   const Dof& wx = dm.dof(*dm.find(s, "r_wrist", "x"));  // identity: the model's x axis
   EXPECT_TRUE(wx.axis.isApprox(Eigen::Vector3d::UnitX(), 1e-15));
+}
+
+// A model derived through a builder takes the flip and the stiffness model; the one it started
+// from stays as it was, since a built DofModel is shared read-only by the solvers.
+TEST(DofModelBuilder, DerivesAModelAndLeavesItsBaseAsItWas) {
+  struct Half final : StiffnessModel {
+    [[nodiscard]] double evaluate(DofIndex, std::span<const double>) const override { return 0.5; }
+  };
+  const auto s = testing::test_humanoid();
+  const DofModel base = DofModel::uniform(s, "xzy");
+  const DofIndex swing2 = *base.find(s, "r_shoulder", "y"), swing1 = *base.find(s, "r_shoulder", "z");
+  const DofModel derived =
+      DofModelBuilder(base).set_flip(swing2, swing1).set_stiffness_model(std::make_shared<Half>()).build();
+  const std::vector<double> q(base.size(), 0.0);
+  EXPECT_EQ(derived.flip_controller(swing2), swing1);
+  EXPECT_EQ(derived.stiffness(swing1, q), 0.5);
+  EXPECT_FALSE(base.flip_controller(swing2).has_value());
+  EXPECT_EQ(base.stiffness(swing1, q), 1.0);
+  EXPECT_THROW(DofModelBuilder(base).set_flip(swing2, DofIndex{static_cast<std::int32_t>(base.size())}),
+               std::out_of_range);
 }
 
 }  // namespace

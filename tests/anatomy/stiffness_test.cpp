@@ -122,7 +122,7 @@ struct Fixture {
     spec.limits[0] = Range{rad(-10), rad(10)};
     spec.limits[1] = Range{rad(-30), rad(60)};
     spec.limits[2] = Range{rad(-90), rad(90)};
-    dm = DofModel::build(s, {spec}, false);
+    dm = DofModelBuilder(s, {spec}, false).build();
     for (const auto& d : dm.dofs()) ranges.push_back(Range{d.lower, d.upper});
   }
   DofIndex d(char a) const { return *dm.find(s, "j", std::string(1, a)); }
@@ -169,7 +169,7 @@ TEST(DynamicStiffness, KeysAreRelativePositionsInTheRange) {
 
 TEST(DynamicStiffness, SecondSwingLookUpShiftsBy180Degrees) {
   Fixture f;
-  f.dm.set_flip(f.d('y'), f.d('z'));  // sequence xzy: y is swing 2, z swing 1
+  f.dm = DofModelBuilder(f.dm).set_flip(f.d('y'), f.d('z')).build();  // sequence xzy: y is swing 2, z swing 1
   const auto st = f.compile({dep("Y", 'y', {0, 1}, {0, 1})});
   std::vector<double> q(f.dm.size(), 0.0);
   q[static_cast<std::size_t>(f.d('y').value)] = rad(200);

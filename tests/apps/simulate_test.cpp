@@ -144,8 +144,8 @@ struct Experiment {
   rameno::ik::TrialSolution solve(double tolerance_m) const {
     rameno::ik::TrialSolveOptions opt;
     opt.ccd.mode = rameno::ik::MultiEffector::least_squares;
-    opt.ccd.tolerance_m = tolerance_m;
-    opt.ccd.max_iterations = 1000;
+    opt.common.tolerance_m = tolerance_m;
+    opt.common.max_iterations = 1000;
     opt.frames = rameno::ik::FrameSelection::parse("80:1200:10");
     return rameno::ik::solve_trial(subject, dofs, plan, sim.markers, opt);
   }

@@ -84,11 +84,12 @@ TEST(Ccd, SingleEffectorAlwaysConvergesOnReachableTargets) {
       const auto targets = f.targets_for(truth, {ee});
       std::vector<double> q(f.dm.size(), 0.0);
       const ParentFrame pf = f.parent(c, q);
+      SolverOptions common;
       CcdOptions opt;
-      const ChainReport r = solve_ccd(f.s, f.dm, c, targets, pf, q, opt, f.ws);
+      const ChainReport r = solve_ccd(f.s, f.dm, c, targets, pf, q, common, opt, f.ws);
       ASSERT_TRUE(r.converged) << ee << " trial " << trial;
-      EXPECT_LE(r.iterations, opt.max_iterations);
-      EXPECT_LE(r.residual_m[0], opt.tolerance_m);
+      EXPECT_LE(r.iterations, common.max_iterations);
+      EXPECT_LE(r.residual_m[0], common.tolerance_m);
       // The report agrees with an independent forward-kinematics pass.
       EXPECT_NEAR(f.max_error(q, {ee}, targets), r.residual_m[0], 1e-9);
     }
@@ -103,9 +104,10 @@ TEST(Ccd, TightToleranceReachesTheTargetClosely) {
     const auto truth = testing::random_q(f.s, f.dm, kShoulder, 0.8, rng);
     const auto targets = f.targets_for(truth, {"r_elbow_lat"});
     std::vector<double> q(f.dm.size(), 0.0);
+    SolverOptions common;
     CcdOptions opt;
-    opt.tolerance_m = 1e-6;
-    const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, opt, f.ws);
+    common.tolerance_m = 1e-6;
+    const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
     EXPECT_TRUE(r.converged);
     EXPECT_LT(f.max_error(q, {"r_elbow_lat"}, targets), 1e-6 + 1e-12);
   }
@@ -131,11 +133,12 @@ TEST_P(MultiEffectorTest, ConvergesOnConsistentTargets) {
     const auto truth = testing::random_q(f.s, f.dm, mc.joints, mc.range, rng);
     const auto targets = f.targets_for(truth, ees);
     std::vector<double> q(f.dm.size(), 0.0);
+    SolverOptions common;
     CcdOptions opt;
     opt.mode = mc.mode;
-    const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, opt, f.ws);
+    const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
     ASSERT_TRUE(r.converged) << "trial " << trial;
-    EXPECT_LE(f.max_error(q, ees, targets), opt.tolerance_m + 1e-9);
+    EXPECT_LE(f.max_error(q, ees, targets), common.tolerance_m + 1e-9);
     for (double v : q) ASSERT_TRUE(std::isfinite(v));
   }
 }
@@ -164,9 +167,10 @@ TEST(Ccd, AngleAveragingCanFailWhereLeastSquaresConverges) {
     const auto targets = f.targets_for(truth, ees);
     for (auto mode : {MultiEffector::averaging, MultiEffector::least_squares}) {
       std::vector<double> q(f.dm.size(), 0.0);
+      SolverOptions common;
       CcdOptions opt;
       opt.mode = mode;
-      const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, opt, f.ws);
+      const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
       if (!r.converged) ++(mode == MultiEffector::averaging ? failed_avg : failed_ls);
     }
   }
@@ -183,13 +187,14 @@ TEST(Ccd, SequentialOrderMatters) {
   const auto truth = testing::random_q(f.s, f.dm, kShoulder, 0.7, rng);
   const auto targets = f.targets_for(truth, ees);
   std::vector<double> q1(f.dm.size(), 0.0), q2(f.dm.size(), 0.0);
+  SolverOptions common;
+  common.tolerance_m = 0.002;
   CcdOptions a, b;
   a.mode = b.mode = MultiEffector::sequential;
   a.order = {0, 1, 2};
   b.order = {1, 0, 2};
-  a.tolerance_m = b.tolerance_m = 0.002;
-  solve_ccd(f.s, f.dm, c, targets, f.parent(c, q1), q1, a, f.ws);
-  solve_ccd(f.s, f.dm, c, targets, f.parent(c, q2), q2, b, f.ws);
+  solve_ccd(f.s, f.dm, c, targets, f.parent(c, q1), q1, common, a, f.ws);
+  solve_ccd(f.s, f.dm, c, targets, f.parent(c, q2), q2, common, b, f.ws);
   double diff = 0;
   for (std::size_t i = 0; i < q1.size(); ++i) diff += std::abs(q1[i] - q2[i]);
   EXPECT_GT(diff, 1e-6);
@@ -200,9 +205,10 @@ TEST(Ccd, UnreachableTargetStopsAtTheCapWithAFinitePosture) {
   const Chain c = f.chain(kShoulder, {"r_elbow_lat"});
   std::vector<Target> t{Target{Eigen::Vector3d(-3.0, 1.4, 0.0), {}}};  // three metres away
   std::vector<double> q(f.dm.size(), 0.0);
+  SolverOptions common;
   CcdOptions opt;
-  opt.max_iterations = 50;
-  const ChainReport r = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, opt, f.ws);
+  common.max_iterations = 50;
+  const ChainReport r = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, common, opt, f.ws);
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.iterations, 50);
   for (double v : q) EXPECT_TRUE(std::isfinite(v));
@@ -219,10 +225,11 @@ TEST(Ccd, DegenerateInputsGiveNoNaN) {
   std::vector<Target> t{Target{gh, {}}, Target{gh, {}}};
   for (auto mode : {MultiEffector::averaging, MultiEffector::sequential, MultiEffector::state_averaging}) {
     std::vector<double> q(f.dm.size(), 0.0);
+    SolverOptions common;
     CcdOptions opt;
     opt.mode = mode;
-    opt.max_iterations = 30;
-    const ChainReport r = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, opt, f.ws);
+    common.max_iterations = 30;
+    const ChainReport r = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, common, opt, f.ws);
     for (double v : q) EXPECT_TRUE(std::isfinite(v));
     EXPECT_TRUE(std::isfinite(r.residual_m[0]));
   }
@@ -248,9 +255,10 @@ TEST(Ccd, ZeroLengthSegmentGivesNoNaN) {
   pf.rotation.setIdentity();
   pf.position = s.joint(s.root()).center;
   pf.center = s.joint(s.root()).center;
+  SolverOptions common;
   CcdOptions opt;
-  opt.max_iterations = 20;
-  const ChainReport r = solve_ccd(s, dm, c, t, pf, q, opt, ws);
+  common.max_iterations = 20;
+  const ChainReport r = solve_ccd(s, dm, c, t, pf, q, common, opt, ws);
   for (double v : q) EXPECT_TRUE(std::isfinite(v));
   EXPECT_TRUE(std::isfinite(r.residual_m[0]));
   EXPECT_TRUE(std::isfinite(r.residual_m[1]));
@@ -265,7 +273,7 @@ TEST(Ccd, InactiveTargetsAreLeftOut) {
   auto targets = f.targets_for(truth, ees);
   targets[1].position.setConstant(std::numeric_limits<double>::quiet_NaN());
   std::vector<double> q(f.dm.size(), 0.0);
-  const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, CcdOptions{}, f.ws);
+  const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, SolverOptions{}, CcdOptions{}, f.ws);
   EXPECT_TRUE(r.converged);
   EXPECT_TRUE(std::isnan(r.residual_m[1]));
   EXPECT_LE(r.residual_m[0], 0.02);
@@ -281,7 +289,7 @@ TEST(Ccd, LimitsAreNeverExceeded) {
     for (auto& l : sp.limits) l = anatomy::Range{-0.2, 0.3};
     specs.push_back(sp);
   }
-  f.dm = DofModel::build(f.s, specs);
+  f.dm = anatomy::DofModelBuilder(f.s, specs).build();
   f.ws.resize(f.s, f.dm);
   std::mt19937 rng(13);
   const std::vector<std::string> ees = {"r_elbow_lat", "r_deltoid"};
@@ -291,10 +299,11 @@ TEST(Ccd, LimitsAreNeverExceeded) {
       const auto truth = testing::random_q(f.s, f.dm, kShoulder, 1.0, rng);
       const auto targets = f.targets_for(truth, ees);
       std::vector<double> q(f.dm.size(), 0.0);
+      SolverOptions common;
       CcdOptions opt;
       opt.limit_stage = stage;
-      opt.max_iterations = 100;
-      solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, opt, f.ws);
+      common.max_iterations = 100;
+      solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
       for (auto d : c.dofs) {
         EXPECT_GE(q[static_cast<std::size_t>(d.value)], -0.2 - 1e-12);
         EXPECT_LE(q[static_cast<std::size_t>(d.value)], 0.3 + 1e-12);
@@ -313,11 +322,12 @@ TEST(Ccd, OrientationTargetIsReached) {
     auto targets = f.targets_for(truth, {"r_elbow_lat"});
     targets[0].orientation = f.fk.joint_rotation[static_cast<std::size_t>(f.s.joint_id("r_shoulder").value)];
     std::vector<double> q(f.dm.size(), 0.0);
+    SolverOptions common;
     CcdOptions opt;
-    opt.orientation_weight = 0.05;  // metres² per unit of orientation mismatch
-    opt.tolerance_m = 1e-4;
-    opt.max_iterations = 3000;
-    solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, opt, f.ws);
+    common.orientation_weight = 0.05;  // metres² per unit of orientation mismatch
+    common.tolerance_m = 1e-4;
+    common.max_iterations = 3000;
+    solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
     Pose pose(f.s);
     f.dm.to_pose(q, pose);
     model::forward_kinematics(f.s, pose, f.fk);

@@ -59,8 +59,8 @@ struct Fixture {
   }
 };
 
-DlsOptions tight(double tol = 1e-3) {
-  DlsOptions o;
+SolverOptions tight(double tol = 1e-3) {
+  SolverOptions o;
   o.tolerance_m = tol;
   o.max_iterations = 500;
   return o;
@@ -84,7 +84,7 @@ TEST(Dls, SingleEffectorConvergesOnRandomReachableTargets) {
       const auto truth = testing::random_q(f.s, f.dm, kShoulder, 0.8, rng);
       const auto t = f.targets_for(truth, {ee});
       std::vector<double> q(f.dm.size(), 0.0);
-      const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, tight(), f.ws);
+      const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, tight(), DlsOptions{}, f.ws);
       EXPECT_TRUE(r.converged) << ee << " target " << i;
       EXPECT_LE(f.max_error(q, {ee}, t), 1e-3 + 1e-12) << ee << " target " << i;
       EXPECT_NEAR(r.residual_m[0], f.max_error(q, {ee}, t), 1e-12);
@@ -104,7 +104,7 @@ TEST(Dls, SeveralEffectorsConvergeOnRandomReachableTargets) {
     const auto truth = testing::random_q(f.s, f.dm, joints, 0.7, rng);
     const auto t = f.targets_for(truth, sites);
     std::vector<double> q(f.dm.size(), 0.0);
-    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, tight(), f.ws);
+    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, tight(), DlsOptions{}, f.ws);
     if (r.converged) {
       ++converged;
       EXPECT_LE(f.max_error(q, sites, t), 1e-3 + 1e-12);
@@ -123,10 +123,11 @@ TEST(Dls, TransposeMethodConvergesToo) {
     const auto truth = testing::random_q(f.s, f.dm, kShoulder, 0.5, rng);
     const auto t = f.targets_for(truth, kHumerus);
     std::vector<double> q(f.dm.size(), 0.0);
-    DlsOptions o = tight(5e-3);
+    SolverOptions common = tight(5e-3);
+    common.max_iterations = 5000;
+    DlsOptions o;
     o.transpose = true;
-    o.max_iterations = 5000;
-    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, o, f.ws);
+    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, common, o, f.ws);
     EXPECT_TRUE(r.converged) << i;
     EXPECT_LE(f.max_error(q, kHumerus, t), 5e-3 + 1e-12);
   }
@@ -146,13 +147,14 @@ TEST(Dls, StretchedArmTowardsAnUnreachableTargetDoesNotBlowUp) {
   t[0].position = gh + 3.0 * (rest[0].position - gh);  // three arm lengths away, straight on
   for (const double damping : {0.02, 0.0}) {
     std::fill(q.begin(), q.end(), 0.0);
-    DlsOptions o = tight();
+    SolverOptions common = tight();
+    common.max_iterations = 1;
+    DlsOptions o;
     o.damping_max = damping;
-    o.max_iterations = 1;
     double last = f.max_error(q, {"r_hand"}, t);
     for (int it = 0; it < 100; ++it) {
       const std::vector<double> before = q;
-      (void)solve_dls(f.s, f.dm, c, t, p, q, o, f.ws);
+      (void)solve_dls(f.s, f.dm, c, t, p, q, common, o, f.ws);
       for (std::size_t d = 0; d < q.size(); ++d) {
         ASSERT_TRUE(std::isfinite(q[d]));
         EXPECT_LE(std::abs(q[d] - before[d]), o.max_step_rad + 1e-12) << "damping " << damping << " iteration " << it;
@@ -177,7 +179,7 @@ DofModel limited_model(const model::Skeleton& s, double shoulder_limit) {
     spec.limits = {anatomy::Range{-l, l}, anatomy::Range{-l, l}, anatomy::Range{-l, l}};
     specs.push_back(spec);
   }
-  return DofModel::build(s, specs, true, "xyz");
+  return anatomy::DofModelBuilder(s, specs, true, "xyz").build();
 }
 
 // Every DOF stays inside its range after every single iteration, and the error still decreases.
@@ -192,8 +194,8 @@ TEST(Dls, ActiveSetClampingNeverLeavesALimitViolated) {
     const auto truth = testing::random_q(f.s, f.dm, kShoulder, 1.2, rng);  // mostly beyond the limits
     const auto t = f.targets_for(truth, kHumerus);
     std::vector<double> q(f.dm.size(), 0.0);
-    DlsOptions o = tight();
-    o.max_iterations = 1;
+    SolverOptions common = tight();
+    common.max_iterations = 1;
     auto sum_sq = [&] {
       double sum = 0.0;
       model::Pose pose(f.s);
@@ -205,7 +207,7 @@ TEST(Dls, ActiveSetClampingNeverLeavesALimitViolated) {
     };
     double last = sum_sq();
     for (int it = 0; it < 200; ++it) {
-      (void)solve_dls(f.s, f.dm, c, t, p, q, o, f.ws);
+      (void)solve_dls(f.s, f.dm, c, t, p, q, common, DlsOptions{}, f.ws);
       for (auto d : c.dofs) {
         const anatomy::Range r = f.dm.range(d, q);
         ASSERT_GE(q[static_cast<std::size_t>(d.value)], r.lower - 1e-12);
@@ -235,10 +237,10 @@ TEST(Dls, AClampedDofIsReleasedWhenTheTargetMovesBack) {
   beyond[gh_z] = -1.0;  // abduction twice the limit
   inside[gh_z] = -0.2;
   std::vector<double> q(f.dm.size(), 0.0);
-  (void)solve_dls(f.s, f.dm, c, f.targets_for(beyond, kHumerus), p, q, tight(), f.ws);
+  (void)solve_dls(f.s, f.dm, c, f.targets_for(beyond, kHumerus), p, q, tight(), DlsOptions{}, f.ws);
   EXPECT_NEAR(q[gh_z], -0.5, 1e-12);  // on its limit
   const auto back = f.targets_for(inside, kHumerus);
-  const ChainReport r = solve_dls(f.s, f.dm, c, back, p, q, tight(), f.ws);
+  const ChainReport r = solve_dls(f.s, f.dm, c, back, p, q, tight(), DlsOptions{}, f.ws);
   EXPECT_TRUE(r.converged);
   EXPECT_GT(q[gh_z], -0.5 + 0.1);  // released and well inside
   EXPECT_LE(f.max_error(q, kHumerus, back), 1e-3 + 1e-12);
@@ -262,7 +264,7 @@ TEST(Dls, StiffnessZeroKeepsADofFixedAndIsEvaluatedEveryStep) {
   Fixture f;
   const auto fixed = *f.dm.find(f.s, "r_shoulder", "x");
   auto model = std::make_shared<FixOne>(fixed);
-  f.dm.set_stiffness_model(model);
+  f.dm = anatomy::DofModelBuilder(f.dm).set_stiffness_model(model).build();
   std::mt19937 rng(4);
   const Chain c = f.chain(kShoulder, kHumerus);
   const ParentFrame p = f.parent(c);
@@ -271,7 +273,7 @@ TEST(Dls, StiffnessZeroKeepsADofFixedAndIsEvaluatedEveryStep) {
     std::vector<double> q(f.dm.size(), 0.0);
     q[static_cast<std::size_t>(fixed.value)] = 0.123;
     model->calls = 0;
-    const ChainReport r = solve_dls(f.s, f.dm, c, f.targets_for(truth, kHumerus), p, q, tight(), f.ws);
+    const ChainReport r = solve_dls(f.s, f.dm, c, f.targets_for(truth, kHumerus), p, q, tight(), DlsOptions{}, f.ws);
     EXPECT_EQ(q[static_cast<std::size_t>(fixed.value)], 0.123);
     EXPECT_GE(model->calls.load(), static_cast<long>(r.iterations) * static_cast<long>(c.dofs.size()));
   }
@@ -307,19 +309,20 @@ TEST(Dls, RhythmTaskMovesTheGirdleTowardsTheRegressionWithinTolerance) {
     task.errors(p.rotation, rot(task.frames().clavicle), rot(task.frames().scapula), rot(task.frames().humerus), ec, es);
     return ec.norm() + es.norm();
   };
-  DlsOptions o = tight(5e-3);
+  const SolverOptions common = tight(5e-3);
+  DlsOptions o;
   o.rhythm_weight = 0.5;
   std::vector<double> with = truth, without = truth;
   const double before = girdle_error(truth);
   ASSERT_GT(before, 0.1);  // the regression wants the girdle elevated at 80°
   for (int frame = 0; frame < 30; ++frame) {  // the same target over warm-started frames
-    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, with, o, f.ws, &task);
+    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, with, common, o, f.ws, &task);
     EXPECT_TRUE(r.converged);
-    EXPECT_LE(f.max_error(with, kHumerus, t), o.tolerance_m + 1e-12);
+    EXPECT_LE(f.max_error(with, kHumerus, t), common.tolerance_m + 1e-12);
   }
   DlsOptions plain = o;
   plain.rhythm_weight = 0.0;
-  (void)solve_dls(f.s, f.dm, c, t, p, without, plain, f.ws, &task);
+  (void)solve_dls(f.s, f.dm, c, t, p, without, common, plain, f.ws, &task);
   EXPECT_NEAR(girdle_error(without), before, 1e-12);  // without the task nothing moves
   EXPECT_LT(girdle_error(with), 0.7 * before);
 }
@@ -333,8 +336,8 @@ TEST(Dls, ACopiedWorkspaceSolvesAlike) {
   const auto t = f.targets_for(testing::random_q(f.s, f.dm, kShoulder, 0.6, rng), kHumerus);
   DlsWorkspace copy = f.ws;
   std::vector<double> a(f.dm.size(), 0.0), b(f.dm.size(), 0.0);
-  const ChainReport ra = solve_dls(f.s, f.dm, c, t, p, a, tight(), f.ws);
-  const ChainReport rb = solve_dls(f.s, f.dm, c, t, p, b, tight(), copy);
+  const ChainReport ra = solve_dls(f.s, f.dm, c, t, p, a, tight(), DlsOptions{}, f.ws);
+  const ChainReport rb = solve_dls(f.s, f.dm, c, t, p, b, tight(), DlsOptions{}, copy);
   EXPECT_EQ(a, b);
   EXPECT_EQ(ra.iterations, rb.iterations);
   EXPECT_NE(copy.eigen.get(), f.ws.eigen.get());

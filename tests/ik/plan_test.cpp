@@ -117,9 +117,11 @@ TEST(SpineChain, TheBendIsSpreadOverTheVertebrae) {
   model::forward_kinematics(s, rest, fk);
   CcdWorkspace ws;
   ws.resize(s, dm);
+  SolverOptions common;
   CcdOptions opt;
-  opt.tolerance_m = 0.002;
-  const ChainReport r = solve_ccd(s, dm, plan.chains[0], targets, parent_frame(s, rest, fk, plan.chains[0].top), q, opt, ws);
+  common.tolerance_m = 0.002;
+  const ChainReport r =
+      solve_ccd(s, dm, plan.chains[0], targets, parent_frame(s, rest, fk, plan.chains[0].top), q, common, opt, ws);
   ASSERT_TRUE(r.converged);
   double total = 0.0, largest = 0.0;
   for (const auto& j : specs[0].joints) {

@@ -102,7 +102,7 @@ TEST(SolveTrial, JacobianSolversReachEveryFrameAndFillTheChainReports) {
       TrialSolveOptions opt;
       opt.solver = kind;
       opt.start = start;
-      opt.ccd.max_iterations = 3000;
+      opt.common.max_iterations = 3000;
       const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
       ASSERT_EQ(sol.frames.size(), syn.trial.frame_count());
       for (std::size_t f = 0; f < sol.frames.size(); ++f) {
@@ -111,7 +111,7 @@ TEST(SolveTrial, JacobianSolversReachEveryFrameAndFillTheChainReports) {
         for (std::size_t c = 0; c < sol.chain_count; ++c) {
           const ChainReport& r = sol.chain_reports[f * sol.chain_count + c];
           EXPECT_EQ(r.effector_count, plan.chains[c].effectors.size());
-          EXPECT_LE(r.max_residual_m(), opt.ccd.tolerance_m + 1e-12);
+          EXPECT_LE(r.max_residual_m(), opt.common.tolerance_m + 1e-12);
           iterations += r.iterations;
         }
         EXPECT_EQ(iterations, sol.frames[f].iterations);
@@ -162,6 +162,43 @@ TEST(SolveTrial, MissingMarkersAreLeftOutAndMissingRootFailsTheFrame) {
   EXPECT_FALSE(sol.frames[7].placed);
   EXPECT_FALSE(sol.frames[7].converged);
   EXPECT_TRUE(sol.frames[8].converged);
+}
+
+// solve_frame writes what FrameOutput asks for, the same as solve_trial stores it, and nothing else.
+TEST(SolveFrame, FillsTheOutputItIsGivenAndChecksItsSize) {
+  Synthetic syn(20);
+  syn.trial.at(3, 6) = mocap::MarkerTrial::gap();
+  const Plan plan = syn.plan();
+  TrialSolveOptions opt;
+  opt.ccd.mode = MultiEffector::least_squares;
+  const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
+  FrameWorkspace ws(syn.s, syn.dm, plan);
+  std::vector<ChainReport> reports(plan.chains.size());
+  std::vector<double> errors(plan.markers.size());
+  mocap::RigidTransform placement;
+  for (const std::size_t f : {std::size_t{0}, std::size_t{3}}) {
+    std::vector<double> q(syn.dm.size(), 0.0);
+    const FrameResult r = solve_frame(syn.s, syn.dm, plan, syn.trial, f, q, opt, ws, {reports, errors, &placement});
+    EXPECT_EQ(r.iterations, sol.frames[f].iterations);
+    EXPECT_EQ(std::vector<double>(sol.q_of(f).begin(), sol.q_of(f).end()), q);
+    for (std::size_t c = 0; c < reports.size(); ++c)
+      EXPECT_EQ(reports[c].iterations, sol.chain_reports[f * sol.chain_count + c].iterations);
+    for (std::size_t m = 0; m < errors.size(); ++m) {
+      const double stored = sol.marker_error_m[f * sol.marker_count + m];
+      if (std::isnan(stored)) EXPECT_TRUE(std::isnan(errors[m]));
+      else EXPECT_EQ(errors[m], stored);
+    }
+    EXPECT_EQ(placement.rotation.coeffs(), sol.placement[f].rotation.coeffs());
+    EXPECT_EQ(placement.translation, sol.placement[f].translation);
+    // Without an output the solution is the same.
+    std::vector<double> bare(syn.dm.size(), 0.0);
+    (void)solve_frame(syn.s, syn.dm, plan, syn.trial, f, bare, opt, ws);
+    EXPECT_EQ(bare, q);
+  }
+  std::vector<double> q(syn.dm.size(), 0.0);
+  std::vector<double> short_errors(plan.markers.size() - 1);
+  EXPECT_THROW((void)solve_frame(syn.s, syn.dm, plan, syn.trial, 0, q, opt, ws, {.marker_errors_m = short_errors}),
+               std::invalid_argument);
 }
 
 TEST(SolveTrial, ThesisPelvisPlacementWorksForAnUprightSubject) {

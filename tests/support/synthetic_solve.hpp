@@ -59,7 +59,7 @@ struct SyntheticSolve {
       b.push_back(mocap::BoundMarker{m, s.site_id(kMarkers[m]), 1.0, kMarkers[m], m < 3});
     plan = ik::make_plan(s, dofs, b, ik::plan_chains(s, dofs, b), ik::PlacementMethod::rigid, trial.marker_names);
     ik::TrialSolveOptions opt;
-    opt.ccd.tolerance_m = 0.002;
+    opt.common.tolerance_m = 0.002;
     opt.start = ik::StartPose::previous;
     solution = ik::solve_trial(s, dofs, plan, trial, opt);
   }

@@ -59,7 +59,7 @@ JointDofSpec default_joint_spec(const model::Skeleton& s, model::JointId joint, 
 /// default_joint_spec for every joint of the skeleton.
 std::vector<JointDofSpec> default_joint_specs(const model::Skeleton& s, std::string_view sequence = kIsbSequence);
 
-/// DofModel::build(s, default_joint_specs(s)).
+/// DofModelBuilder(s, default_joint_specs(s)).build().
 DofModel default_dof_model(const model::Skeleton& s);
 
 }  // namespace rameno::anatomy

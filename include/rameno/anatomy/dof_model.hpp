@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// The degrees of freedom of a skeleton (thesis §7.3.3, §8.1): every moving joint is split into up
-/// to three 1-DOF rotations about fixed axes of its joint frame. Immutable once built; solvers keep
+/// to three 1-DOF rotations about fixed axes of its joint frame. A DofModelBuilder makes one; the
+/// DofModel it returns is immutable, so solvers on several threads share it read-only, and keep
 /// the angles in a vector q indexed by DofIndex.
 ///
 /// Composition (§8.1.1): a joint with DOFs applied to its segment in the order d1 (axial), d2
@@ -15,12 +16,16 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "rameno/model/pose.hpp"
@@ -84,17 +89,14 @@ struct JointDofSpec {
 
 class DofModel {
  public:
+  /// A model without joints or DOFs (a placeholder to assign a built model to).
   DofModel() = default;
 
   /// Every joint with three DOFs about the model axes in the application order `sequence`
   /// (SPEC: until anatomical frames exist, a 3-DOF joint splits into rotations about x, y, z).
   /// H-Anim llimit/ulimit of the skeleton are honoured when present (radians, per local axis).
+  /// The same as DofModelBuilder(skeleton, {}, true, sequence).build().
   static DofModel uniform(const model::Skeleton& skeleton, std::string_view sequence = "xyz");
-
-  /// Builds from per-joint specs; joints without a spec keep the uniform default when
-  /// `others_move` is true, or do not move at all. Throws std::invalid_argument naming a bad spec.
-  static DofModel build(const model::Skeleton& skeleton, const std::vector<JointDofSpec>& specs,
-                        bool others_move = true, std::string_view default_sequence = "xyz");
 
   [[nodiscard]] std::size_t size() const { return dofs_.size(); }
   [[nodiscard]] const std::vector<Dof>& dofs() const { return dofs_; }
@@ -120,22 +122,53 @@ class DofModel {
 
   /// Dynamic stiffness of d in posture q times its static stiffness; 1 without a model.
   [[nodiscard]] double stiffness(DofIndex d, std::span<const double> q) const;
-  void set_stiffness_model(std::shared_ptr<const StiffnessModel> m) { stiffness_ = std::move(m); }
   [[nodiscard]] const StiffnessModel* stiffness_model() const { return stiffness_.get(); }
 
   /// Switches the box limits off (SPEC §7 "limits on or off per run"); returns a copy.
   [[nodiscard]] DofModel without_limits() const;
 
-  /// Second-swing flip (§8.1.1): when set for DOF d, and the DOF `controller` (swing 1 of the same
-  /// joint) is beyond ±90°, the range of d is shifted by 180°.
-  void set_flip(DofIndex d, DofIndex controller);
+  /// The DOF whose angle decides the second-swing flip of d (DofModelBuilder::set_flip); none for
+  /// a DOF without one.
   [[nodiscard]] std::optional<DofIndex> flip_controller(DofIndex d) const;
 
  private:
+  friend class DofModelBuilder;
+
   std::vector<Dof> dofs_;
   std::vector<JointDofs> joints_;       // indexed by JointId
   std::vector<std::int32_t> flip_;      // per DOF: controller index or -1
   std::shared_ptr<const StiffnessModel> stiffness_;
+};
+
+/// Makes a DofModel in two steps: the DOFs from per-joint specs, then what refers to DOF indices,
+/// the second-swing flips and the stiffness model (compiled against the DOFs, so it can only come
+/// once they exist). Each step checks its input; build() hands the immutable model over.
+class DofModelBuilder {
+ public:
+  /// The DOFs of the specs; joints without a spec keep the uniform default (DofModel::uniform)
+  /// when `others_move` is true, or do not move at all. Throws std::invalid_argument naming a bad spec.
+  DofModelBuilder(const model::Skeleton& skeleton, const std::vector<JointDofSpec>& specs, bool others_move = true,
+                  std::string_view default_sequence = "xyz");
+  /// Starts from a built model, to derive one with another flip or stiffness model (the model
+  /// given is a copy: it does not change).
+  explicit DofModelBuilder(DofModel base) : m_(std::move(base)) {}
+
+  /// The model as built so far: its DOF indices and labels for the steps that need them (e.g.
+  /// DynamicStiffness::compile).
+  [[nodiscard]] const DofModel& current() const { return m_; }
+
+  /// Second-swing flip (§8.1.1): when the DOF `controller` (swing 1 of the same joint) is beyond
+  /// ±90°, the range of d is shifted by 180°. Throws std::out_of_range for a DOF the model lacks.
+  DofModelBuilder& set_flip(DofIndex d, DofIndex controller);
+  /// The dynamic stiffness of §8.3 (null: none, every DOF free up to its static stiffness).
+  DofModelBuilder& set_stiffness_model(std::shared_ptr<const StiffnessModel> m);
+
+  /// The model; from a builder that is no longer needed (std::move(b).build()) without a copy.
+  [[nodiscard]] DofModel build() const& { return m_; }
+  [[nodiscard]] DofModel build() && { return std::move(m_); }
+
+ private:
+  DofModel m_;
 };
 
 }  // namespace rameno::anatomy

@@ -9,6 +9,7 @@
 /// end effectors D (r_deltoid), EL (r_elbow_lat), EM (r_elbow_med); every EE within 2 cm; at most
 /// 1000 iterations; every 10th frame from 80 to 1200 (113 frames); each frame from the rest pose.
 
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>

@@ -28,9 +28,11 @@
 /// and metres inside; the JSON of io/ reports degrees and millimetres.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rameno/anatomy/dof_model.hpp"

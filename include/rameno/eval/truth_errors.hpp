@@ -11,6 +11,7 @@
 /// has).
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>

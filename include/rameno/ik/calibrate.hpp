@@ -20,15 +20,18 @@
 /// Library code prints nothing; warnings are collected in the result.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/ik/ccd.hpp"
+#include "rameno/ik/solver_options.hpp"
 #include "rameno/ik/trial_solver.hpp"
 #include "rameno/mocap/marker_set.hpp"
 #include "rameno/mocap/marker_trial.hpp"
@@ -107,13 +110,10 @@ struct CalibrationOptions {
   int functional_iterations = 4;          ///< re-solve and re-fit with the moved centre
   bool scale = true;
   bool place_markers = true;
-  CcdOptions ccd = [] {
-    CcdOptions c;
-    c.mode = MultiEffector::least_squares;
-    c.tolerance_m = 1e-4;
-    c.max_iterations = 300;
-    return c;
-  }();
+  /// The solve of every static and functional frame, CCD from the previous frame's solution: held
+  /// to 0.1 mm within 300 iterations, by the least-squares effectors (they never diverge).
+  SolverOptions common{.tolerance_m = 1e-4, .max_iterations = 300};
+  CcdOptions ccd{.mode = MultiEffector::least_squares};
   /// Builds the DOF model for a (scaled) skeleton; empty = default_calibration_dofs.
   std::function<anatomy::DofModel(const model::Skeleton&)> dof_model;
 };

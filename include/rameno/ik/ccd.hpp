@@ -14,12 +14,14 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <span>
 #include <vector>
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/ik/chain.hpp"
 #include "rameno/ik/frames.hpp"
+#include "rameno/ik/solver_options.hpp"
 #include "rameno/model/pose.hpp"
 
 namespace rameno::ik {
@@ -38,17 +40,13 @@ enum class MultiEffector {
 /// With averaging: clamp each effector's proposal before averaging, or the mean after.
 enum class LimitStage { before_averaging, after_averaging };
 
+/// What is CCD's own; the tolerance, iteration cap, limits, stiffness and weights it shares with
+/// the other solvers are in SolverOptions (ik/solver_options.hpp).
 struct CcdOptions {
-  double tolerance_m = 0.02;          ///< every active effector within this distance (thesis: 2 cm)
-  int max_iterations = 1000;          ///< cap (thesis: 1000)
   MultiEffector mode = MultiEffector::averaging;
   /// Sequential order as indices into Chain::effectors; empty = as listed.
   std::vector<int> order;
   LimitStage limit_stage = LimitStage::after_averaging;
-  bool limits = true;                 ///< apply the DofModel's limits
-  bool stiffness = true;              ///< scale increments by the DofModel's stiffness
-  double position_weight = 1.0;       ///< w_p
-  double orientation_weight = 0.0;    ///< w_o (optical markers have no orientation: 0)
 };
 
 /// Outcome of one chain solve. Fixed size: filling it allocates nothing.
@@ -76,6 +74,6 @@ struct CcdWorkspace {
 /// the chain's DOFs only. targets[e] belongs to chain.effectors[e].
 ChainReport solve_ccd(const model::Skeleton& s, const anatomy::DofModel& dm, const Chain& chain,
                       std::span<const Target> targets, const ParentFrame& parent, std::span<double> q,
-                      const CcdOptions& options, CcdWorkspace& ws);
+                      const SolverOptions& common, const CcdOptions& options, CcdWorkspace& ws);
 
 }  // namespace rameno::ik

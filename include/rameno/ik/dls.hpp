@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -34,6 +35,7 @@
 #include "rameno/ik/ccd.hpp"
 #include "rameno/ik/chain.hpp"
 #include "rameno/ik/jacobian.hpp"
+#include "rameno/ik/solver_options.hpp"
 
 namespace rameno::ik {
 
@@ -47,14 +49,10 @@ enum class SolverKind {
 [[nodiscard]] std::optional<SolverKind> parse_solver_kind(std::string_view name);
 [[nodiscard]] std::string_view solver_kind_name(SolverKind kind);
 
+/// What is the Jacobian solvers' own; the tolerance, iteration cap, limits (clamped as an active
+/// set), stiffness (column weights) and weights they share with CCD are in SolverOptions.
 struct DlsOptions {
-  double tolerance_m = 0.02;            ///< every active effector within this distance
-  int max_iterations = 1000;            ///< cap
   bool transpose = false;               ///< the transpose method (eq. 4.20) instead of DLS
-  bool limits = true;                   ///< clamp to the DofModel's limits (active set)
-  bool stiffness = true;                ///< weight each column by the DOF's stiffness
-  double position_weight = 1.0;         ///< w_p
-  double orientation_weight = 0.0;      ///< w_o; orientation rows only when > 0 and a target has one
   /// Largest damping λ_max (metres: singular values of position rows are lever arms, m/rad).
   double damping_max = 0.02;
   /// Singular values below ε are damped, smoothly more as they approach 0 (metres).
@@ -130,7 +128,7 @@ struct DlsWorkspace {
 /// Throws std::invalid_argument for wrong sizes.
 ChainReport solve_dls(const model::Skeleton& s, const anatomy::DofModel& dm, const Chain& chain,
                       std::span<const Target> targets, const ParentFrame& parent, std::span<double> q,
-                      const DlsOptions& options, DlsWorkspace& ws, const RhythmTask* rhythm = nullptr,
-                      const Eigen::Matrix3d* thorax_world = nullptr);
+                      const SolverOptions& common, const DlsOptions& options, DlsWorkspace& ws,
+                      const RhythmTask* rhythm = nullptr, const Eigen::Matrix3d* thorax_world = nullptr);
 
 }  // namespace rameno::ik

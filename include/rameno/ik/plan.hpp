@@ -7,6 +7,7 @@
 /// from the skeleton and the measured markers by the thesis's depth-first search with two LIFO
 /// stacks, from one or several primary bases, or given explicitly.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>

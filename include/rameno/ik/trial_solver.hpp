@@ -5,9 +5,12 @@
 /// owns a FrameWorkspace. Frames that start from the rest pose (as the thesis did) are independent
 /// and may be solved in parallel; a warm start (`previous`) solves them in order.
 
+#include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +20,7 @@
 #include "rameno/ik/dls.hpp"
 #include "rameno/ik/plan.hpp"
 #include "rameno/ik/problem.hpp"
+#include "rameno/ik/solver_options.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/mocap/placement.hpp"
 #include "rameno/model/pose.hpp"
@@ -39,10 +43,11 @@ enum class StartPose {
 };
 
 struct TrialSolveOptions {
-  CcdOptions ccd;
-  /// Which solver moves the chains (ik/dls.hpp). The tolerance, iteration cap, limits, stiffness
-  /// and weights of `ccd` apply to every solver; `dls` holds what is the Jacobian solvers' own.
+  /// Which solver moves the chains (ik/ccd.hpp, ik/dls.hpp).
   SolverKind solver = SolverKind::ccd;
+  SolverOptions common;                   ///< tolerance, iteration cap, limits, stiffness, weights: every solver
+  CcdOptions ccd;                         ///< read with SolverKind::ccd
+  /// Read with SolverKind::dls and jt; the kind, not dls.transpose, chooses the method (effective_dls_options).
   DlsOptions dls;
   /// The regression the rhythm secondary task follows (solver dls with dls.rhythm_weight > 0).
   anatomy::RhythmModel rhythm_model = anatomy::RhythmModel::combined;
@@ -100,22 +105,27 @@ struct TrialSolution {
   [[nodiscard]] std::span<const double> q_of(std::size_t f) const { return {q.data() + f * dof_count, dof_count}; }
 };
 
-/// Solves one frame of the trial in place: q holds the starting angles and receives the solution.
-/// Allocates nothing when `ws` was built for this model and plan.
+/// What solve_frame reports beyond its FrameResult, written into storage the caller owns (so that
+/// a frame allocates nothing). Each part is optional: an empty span or a null pointer is not written.
+struct FrameOutput {
+  std::span<ChainReport> chain_reports;          ///< plan.chains.size(): each chain's report, in plan order
+  /// plan.markers.size(): distance of each bound marker from its Site after the solve (m), NaN when
+  /// the marker is missing in the frame.
+  std::span<double> marker_errors_m;
+  mocap::RigidTransform* placement = nullptr;    ///< the root placement (§7.3.2) the chains started from
+};
+
+/// Solves one frame of the trial in place with the solver chosen by `options` (CCD, DLS or the
+/// transpose method): q holds the starting angles and receives the solution. `rhythm` is the
+/// secondary task of the DLS solver (null: none). Allocates nothing when `ws` was built for this
+/// model and plan. Throws std::invalid_argument when a non-empty span of `out` has the wrong size.
 FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                         const mocap::MarkerTrial& trial, std::size_t frame_index, std::span<double> q,
-                        const CcdOptions& options, FrameWorkspace& ws, ChainReport* reports,
-                        double* marker_errors, mocap::RigidTransform* placement);
+                        const TrialSolveOptions& options, FrameWorkspace& ws, const FrameOutput& out = {},
+                        const RhythmTask* rhythm = nullptr);
 
-/// As above with the solver chosen by `options` (CCD, DLS or the transpose method). `rhythm` is
-/// the secondary task of the DLS solver (null: none).
-FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
-                        const mocap::MarkerTrial& trial, std::size_t frame_index, std::span<double> q,
-                        const TrialSolveOptions& options, FrameWorkspace& ws, ChainReport* reports,
-                        double* marker_errors, mocap::RigidTransform* placement, const RhythmTask* rhythm = nullptr);
-
-/// The options of the Jacobian solvers for a trial: options.dls with the settings common to every
-/// solver taken from options.ccd, and the transpose method for SolverKind::jt.
+/// The options the Jacobian solvers run with for a trial: options.dls with the method its solver
+/// kind names (the transpose method for SolverKind::jt, DLS otherwise).
 DlsOptions effective_dls_options(const TrialSolveOptions& options);
 
 /// Progress callback: frames done, frames in all. Called from the solving threads.

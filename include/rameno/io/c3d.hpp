@@ -19,6 +19,7 @@
 /// (no cycles), and the error names the byte offset (ParseError::byte_offset) where the file stopped
 /// making sense.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>

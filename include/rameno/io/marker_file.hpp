@@ -3,6 +3,7 @@
 /// One entry point for every marker-trajectory format rameno reads: Qualisys TSV, OpenSim TRC and
 /// C3D, chosen by the file's content (C3D's parameter-block signature) or its extension.
 
+#include <optional>
 #include <string>
 #include <vector>
 

@@ -9,6 +9,7 @@
 /// "calibrated anatomical system technique").
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>

@@ -15,6 +15,8 @@
 /// written out, never the implementation-defined std distributions).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
