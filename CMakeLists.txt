@@ -45,7 +45,8 @@ function(rameno_add_module name)
   if(srcs)
     add_library(${tgt} STATIC ${srcs})
     target_link_libraries(${tgt} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:rameno_warnings>)
-    set_target_properties(${tgt} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    set_target_properties(${tgt} PROPERTIES POSITION_INDEPENDENT_CODE ON
+                          UNITY_BUILD ${RAMENO_UNITY} UNITY_BUILD_BATCH_SIZE ${RAMENO_UNITY_BATCH})
     target_include_directories(${tgt} PUBLIC
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -59,6 +60,12 @@ function(rameno_add_module name)
   add_library(rameno::${name} ALIAS ${tgt})
   set(RAMENO_MODULE_TARGETS ${RAMENO_MODULE_TARGETS} ${tgt} PARENT_SCOPE)
 endfunction()
+
+# Unity builds: each module's files are compiled a few at a time in one translation unit, so the
+# headers they share (Eigen, fmt, CLI11 and its templates) are parsed and instantiated once a batch
+# instead of once a file. docs/ARCHITECTURE.md ("Build") gives the measurements.
+option(RAMENO_UNITY "Compile the library modules and the CLI as unity builds (batches of files)" ON)
+set(RAMENO_UNITY_BATCH 16 CACHE STRING "Files per unity translation unit")
 
 # The order is the layering (docs/ARCHITECTURE.md): each module sees only those above it.
 rameno_add_module(core)
@@ -101,7 +108,8 @@ add_library(rameno::rameno ALIAS rameno)
 if(RAMENO_BUILD_APPS)
   file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/rameno/*.cpp)
   add_executable(rameno_cli ${app_srcs})
-  set_target_properties(rameno_cli PROPERTIES OUTPUT_NAME rameno RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  set_target_properties(rameno_cli PROPERTIES OUTPUT_NAME rameno RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
+                        UNITY_BUILD ${RAMENO_UNITY} UNITY_BUILD_BATCH_SIZE ${RAMENO_UNITY_BATCH})
   target_compile_definitions(rameno_cli PRIVATE RAMENO_VERSION="${PROJECT_VERSION}"
                              RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   target_link_libraries(rameno_cli PRIVATE rameno fmt::fmt rameno_warnings)

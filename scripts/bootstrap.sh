@@ -18,9 +18,13 @@ PACKAGES=(
   libgtest-dev      # GoogleTest
   libgmock-dev      # GoogleMock matchers
   libbenchmark-dev  # Google Benchmark (make bench)
-  nodejs            # the web viewer: npm ci + esbuild at build time (npm too: NodeSource's nodejs has it)
+  nodejs            # the web viewer: npm ci + esbuild at build time
   chromium          # headless browser for the viewer and X3D (X_ITE) tests; tests skip without it
 )
+
+# Debian's nodejs comes without npm (its own package); NodeSource's nodejs carries npm and conflicts
+# with Debian's, so npm is asked for only when no npm command is there.
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -56,7 +56,7 @@ void run(const CalibrateArgs& a) {
   for (const auto& w : outcome->calibration.warnings) std::cerr << "rameno: warning: " << w << "\n";
 }
 
-const bool registered = register_command(Command{
+const bool calibrate_registered = register_command(Command{
     "calibrate", "Scale the humanoid to a subject from a static trial, place its markers, fit joint centres",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<CalibrateArgs>();

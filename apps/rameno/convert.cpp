@@ -255,7 +255,7 @@ void run(const ConvertArgs& a) {
   else convert_markers(a);
 }
 
-const bool registered = register_command(Command{
+const bool convert_registered = register_command(Command{
     "convert",
     "Convert marker data between Qualisys .tsv, OpenSim .trc and .c3d (optionally filled and filtered), or a joint "
     "description between the thesis's <joint_coords> syntax and rameno's XML (§8.4)",

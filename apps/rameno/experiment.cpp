@@ -56,7 +56,7 @@ void run(const ExperimentArgs& a) {
                              a.outdir, a.outdir);
 }
 
-const bool registered = register_command(Command{
+const bool experiment_registered = register_command(Command{
     "experiment", "Run the thesis's chapter 9 experiments on trials, with posture realism (docs/EXPERIMENTS.md)",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<ExperimentArgs>();

@@ -9,7 +9,7 @@
 namespace rameno::cli {
 namespace {
 
-const bool registered = register_command(Command{
+const bool info_registered = register_command(Command{
     "info", "Describe a model (H-Anim X3D/VRML) or a marker trial (Qualisys TSV, TRC, C3D)",
     [](CLI::App& sub) -> std::function<void()> {
       auto file = std::make_shared<std::string>();

@@ -123,7 +123,7 @@ void run(const SimulateArgs& a) {
                              anatomy::rhythm_model_name(*rhythm), a.output, truth_path, subject_path);
 }
 
-const bool registered = register_command(Command{
+const bool simulate_registered = register_command(Command{
     "simulate", "Synthesise a trial with known joint angles and scapula positions (thesis §9.1 motions)",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<SimulateArgs>();

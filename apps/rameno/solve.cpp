@@ -23,7 +23,7 @@ void run(const SolveArgs& a) {
   std::cout << pipeline::format_outcome(*outcome, a.verbose);
 }
 
-const bool registered = register_command(Command{
+const bool solve_registered = register_command(Command{
     "solve", "Solve joint angles from a marker trial by inverse kinematics (CCD, thesis ch. 7, or damped least squares)",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<SolveArgs>();

@@ -122,7 +122,7 @@ void run(const ViewArgs& a) {
   if (a.serve) serve(*page, a.port);
 }
 
-const bool registered = register_command(Command{
+const bool view_registered = register_command(Command{
     "view", "Write OUTDIR/view.html, a self-contained web page of a solve: skeleton, markers, scapula, plots",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<ViewArgs>();

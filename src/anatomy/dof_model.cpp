@@ -1,30 +1,29 @@
 #include "rameno/anatomy/dof_model.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "rameno/math/euler.hpp"
+
 namespace rameno::anatomy {
 
 namespace {
 
-int axis_index(char c) {
-  switch (c) {
-    case 'x': case 'X': return 0;
-    case 'y': case 'Y': return 1;
-    case 'z': case 'Z': return 2;
-    default: return -1;
-  }
+// An axis letter in either case (sequences are written "XYZ" or "xyz").
+int axis_of_letter(char c) {
+  return math::axis_index(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
 }
 
 void check_sequence(std::string_view seq, const std::string& joint) {
   if (seq.empty() || seq.size() > 3) throw std::invalid_argument("joint \"" + joint + "\": sequence \"" + std::string(seq) + "\" must have 1 to 3 axes");
   bool seen[3] = {false, false, false};
   for (char c : seq) {
-    const int a = axis_index(c);
+    const int a = axis_of_letter(c);
     if (a < 0) throw std::invalid_argument("joint \"" + joint + "\": sequence \"" + std::string(seq) + "\" may only use x, y, z");
     if (seen[a]) throw std::invalid_argument("joint \"" + joint + "\": sequence \"" + std::string(seq) + "\" repeats an axis");
     seen[a] = true;
@@ -79,7 +78,7 @@ DofModelBuilder::DofModelBuilder(const model::Skeleton& skeleton, const std::vec
     jd.frame = spec->frame;
     jd.sequence = spec->sequence;
     for (std::size_t k = 0; k < spec->sequence.size(); ++k) {
-      const int a = axis_index(spec->sequence[k]);
+      const int a = axis_of_letter(spec->sequence[k]);
       Dof d;
       d.name = std::string(1, static_cast<char>('x' + a));
       d.joint = model::JointId{static_cast<std::int32_t>(ji)};

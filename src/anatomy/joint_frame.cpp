@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "rameno/math/euler.hpp"
+
 namespace rameno::anatomy {
 
 AxisExpr AxisExpr::vector(PointRef from, PointRef to) {
@@ -39,14 +41,7 @@ AxisExpr AxisExpr::axis_ref(char name) {
 
 namespace {
 
-int axis_index(char c) {
-  switch (c) {
-    case 'x': return 0;
-    case 'y': return 1;
-    case 'z': return 2;
-    default: return -1;
-  }
-}
+using math::axis_index;
 
 std::string prefix(std::string_view context) {
   return context.empty() ? std::string() : std::string(context) + ": ";

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "rameno/anatomy/defaults.hpp"
+#include "rameno/math/euler.hpp"
 
 namespace rameno::anatomy {
 
@@ -41,17 +42,17 @@ std::vector<JointDescription> JointModelSet::expanded() const {
 
 namespace {
 
-int axis_index(char c) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1; }
+using math::axis_index;
 
-[[noreturn]] void fail(const std::string& ctx, const std::string& what) { throw std::invalid_argument(ctx + ": " + what); }
+[[noreturn]] void fail_joint(const std::string& ctx, const std::string& what) { throw std::invalid_argument(ctx + ": " + what); }
 
 void check_sequence(const std::string& seq, const std::string& ctx) {
-  if (seq.empty() || seq.size() > 3) fail(ctx, "sequence \"" + seq + "\" must name 1 to 3 axes");
+  if (seq.empty() || seq.size() > 3) fail_joint(ctx, "sequence \"" + seq + "\" must name 1 to 3 axes");
   bool seen[3] = {false, false, false};
   for (char c : seq) {
     const int a = axis_index(c);
-    if (a < 0) fail(ctx, "sequence \"" + seq + "\" may only use the axes x, y, z");
-    if (seen[a]) fail(ctx, "sequence \"" + seq + "\" names an axis twice");
+    if (a < 0) fail_joint(ctx, "sequence \"" + seq + "\" may only use the axes x, y, z");
+    if (seen[a]) fail_joint(ctx, "sequence \"" + seq + "\" names an axis twice");
     seen[a] = true;
   }
 }
@@ -92,10 +93,10 @@ BuiltJointModel build_joint_model(const model::Skeleton& skeleton, const JointMo
         out.warnings.push_back(ctx + ": the model has no such joint, so this mirror image is not used");
         continue;
       }
-      fail(ctx, "the model has no such joint");
+      fail_joint(ctx, "the model has no such joint");
     }
     if (std::any_of(described.begin(), described.end(), [&](const Described& x) { return x.id == *id; }))
-      fail(ctx, "the joint is described twice");
+      fail_joint(ctx, "the joint is described twice");
     const model::Joint& joint = skeleton.joint(*id);
     JointDofSpec spec = default_joint_spec(skeleton, *id);
     const bool hanim_limited = joint.llimit.size() == 3 && joint.ulimit.size() == 3;
@@ -120,19 +121,19 @@ BuiltJointModel build_joint_model(const model::Skeleton& skeleton, const JointMo
     bool listed[3] = {false, false, false};
     for (const DofDescription& dof : d.dofs) {
       const int a = axis_index(dof.axis);
-      if (a < 0) fail(ctx, std::string("\"") + dof.axis + "\" is not an axis x, y or z");
-      if (listed[a]) fail(ctx, std::string("DOF ") + dof.axis + " is described twice");
+      if (a < 0) fail_joint(ctx, std::string("\"") + dof.axis + "\" is not an axis x, y or z");
+      if (listed[a]) fail_joint(ctx, std::string("DOF ") + dof.axis + " is described twice");
       listed[a] = true;
       if (spec.sequence.find(dof.axis) == std::string::npos)
-        fail(ctx, std::string("DOF ") + dof.axis + " is described but is not in the sequence \"" + spec.sequence + "\"");
+        fail_joint(ctx, std::string("DOF ") + dof.axis + " is described but is not in the sequence \"" + spec.sequence + "\"");
       if (dof.range) {
         if (std::isnan(dof.range->lower) || std::isnan(dof.range->upper) || !(dof.range->lower <= dof.range->upper))
-          fail(ctx, std::string("DOF ") + dof.axis + ": the lower limit must not exceed the upper one");
+          fail_joint(ctx, std::string("DOF ") + dof.axis + ": the lower limit must not exceed the upper one");
         spec.limits[static_cast<std::size_t>(a)] = *dof.range;
       }
       if (dof.static_stiffness) {
         if (!(*dof.static_stiffness >= 0.0 && *dof.static_stiffness <= 1.0))
-          fail(ctx, std::string("DOF ") + dof.axis + ": the static stiffness must lie in [0, 1]");
+          fail_joint(ctx, std::string("DOF ") + dof.axis + ": the static stiffness must lie in [0, 1]");
         spec.static_stiffness[static_cast<std::size_t>(a)] = *dof.static_stiffness;
       }
     }

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "rameno/math/euler.hpp"
+
 namespace rameno::anatomy {
 
 namespace {
@@ -233,17 +235,17 @@ std::size_t FuzzyExpression::depth() const {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& context, const std::string& what) {
+[[noreturn]] void fail_stiffness(const std::string& context, const std::string& what) {
   throw std::invalid_argument((context.empty() ? std::string() : context + ": ") + what);
 }
 
-int axis_index(char c) { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1; }
+using math::axis_index;
 
 void check_keys(const std::vector<double>& keys, const std::string& context, const std::string& dep) {
-  if (keys.empty()) fail(context, "dependency " + dep + " has no keys");
+  if (keys.empty()) fail_stiffness(context, "dependency " + dep + " has no keys");
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    if (!std::isfinite(keys[i])) fail(context, "dependency " + dep + ": a key is not a finite number");
-    if (i > 0 && !(keys[i] > keys[i - 1])) fail(context, "dependency " + dep + ": keys must be strictly increasing");
+    if (!std::isfinite(keys[i])) fail_stiffness(context, "dependency " + dep + ": a key is not a finite number");
+    if (i > 0 && !(keys[i] > keys[i - 1])) fail_stiffness(context, "dependency " + dep + ": keys must be strictly increasing");
   }
 }
 
@@ -266,36 +268,36 @@ std::shared_ptr<const DynamicStiffness> DynamicStiffness::compile(const model::S
   std::vector<bool> described(dm.size(), false);
   for (const Input& in : inputs) {
     const std::string& ctx = in.context;
-    if (in.dof.value < 0 || static_cast<std::size_t>(in.dof.value) >= dm.size()) fail(ctx, "stiffness for a DOF the model does not have");
+    if (in.dof.value < 0 || static_cast<std::size_t>(in.dof.value) >= dm.size()) fail_stiffness(ctx, "stiffness for a DOF the model does not have");
     const auto di = static_cast<std::size_t>(in.dof.value);
-    if (described[di]) fail(ctx, "the stiffness of " + dm.label(skeleton, in.dof) + " is described twice");
+    if (described[di]) fail_stiffness(ctx, "the stiffness of " + dm.label(skeleton, in.dof) + " is described twice");
     described[di] = true;
     const DofStiffness& spec = in.spec;
     if (spec.dependencies.empty()) continue;
-    if (!(spec.floor >= 0.0 && spec.floor <= 1.0)) fail(ctx, "the stiffness floor must lie in [0, 1]");
+    if (!(spec.floor >= 0.0 && spec.floor <= 1.0)) fail_stiffness(ctx, "the stiffness floor must lie in [0, 1]");
     Program& prog = m.programs_[di];
     prog.floor = spec.floor;
     prog.dep_first = static_cast<std::uint32_t>(m.deps_.size());
     std::vector<std::string> names;
     for (const Dependency& dep : spec.dependencies) {
-      if (dep.name.empty()) fail(ctx, "a dependency has no name");
-      if (std::find(names.begin(), names.end(), dep.name) != names.end()) fail(ctx, "two dependencies are named " + dep.name);
+      if (dep.name.empty()) fail_stiffness(ctx, "a dependency has no name");
+      if (std::find(names.begin(), names.end(), dep.name) != names.end()) fail_stiffness(ctx, "two dependencies are named " + dep.name);
       names.push_back(dep.name);
       const std::size_t dims = dep.controllers.size();
-      if (dims < 1 || dims > 2) fail(ctx, "dependency " + dep.name + " must have one or two controlling DOFs");
-      if (dep.keys.size() != dims) fail(ctx, "dependency " + dep.name + " needs one key list per controlling DOF");
+      if (dims < 1 || dims > 2) fail_stiffness(ctx, "dependency " + dep.name + " must have one or two controlling DOFs");
+      if (dep.keys.size() != dims) fail_stiffness(ctx, "dependency " + dep.name + " needs one key list per controlling DOF");
       Dep cd;
       cd.dims = static_cast<std::uint8_t>(dims);
       std::size_t cells = 1;
       for (std::size_t k = 0; k < dims; ++k) {
         const DofRef& c = dep.controllers[k];
-        if (!skeleton.find_joint(c.joint)) fail(ctx, "dependency " + dep.name + ": the model has no joint \"" + c.joint + "\"");
-        if (axis_index(c.axis) < 0) fail(ctx, "dependency " + dep.name + ": \"" + std::string(1, c.axis) + "\" is not an axis x, y or z");
+        if (!skeleton.find_joint(c.joint)) fail_stiffness(ctx, "dependency " + dep.name + ": the model has no joint \"" + c.joint + "\"");
+        if (axis_index(c.axis) < 0) fail_stiffness(ctx, "dependency " + dep.name + ": \"" + std::string(1, c.axis) + "\" is not an axis x, y or z");
         const auto ci = dm.find(skeleton, c.joint, std::string(1, c.axis));
-        if (!ci) fail(ctx, "dependency " + dep.name + ": " + c.to_string() + " is not a DOF of the model");
+        if (!ci) fail_stiffness(ctx, "dependency " + dep.name + ": " + c.to_string() + " is not a DOF of the model");
         const Range& r = key_ranges[static_cast<std::size_t>(ci->value)];
         if (!std::isfinite(r.lower) || !std::isfinite(r.upper) || !(r.upper > r.lower))
-          fail(ctx, "dependency " + dep.name + ": its controlling DOF " + c.to_string() +
+          fail_stiffness(ctx, "dependency " + dep.name + ": its controlling DOF " + c.to_string() +
                         " has no finite range, so its relative position is undefined (give the DOF a range)");
         check_keys(dep.keys[k], ctx, dep.name);
         cd.controller[k] = ci->value;
@@ -305,10 +307,10 @@ std::shared_ptr<const DynamicStiffness> DynamicStiffness::compile(const model::S
         cells *= dep.keys[k].size();
       }
       if (dep.values.size() != cells)
-        fail(ctx, "dependency " + dep.name + " has " + std::to_string(dep.values.size()) + " values for " + std::to_string(cells) +
+        fail_stiffness(ctx, "dependency " + dep.name + " has " + std::to_string(dep.values.size()) + " values for " + std::to_string(cells) +
                       (dims == 1 ? " keys" : " grid cells (rows × columns)"));
       for (double v : dep.values)
-        if (!(v >= 0.0 && v <= 1.0)) fail(ctx, "dependency " + dep.name + ": every value must lie in [0, 1]");
+        if (!(v >= 0.0 && v <= 1.0)) fail_stiffness(ctx, "dependency " + dep.name + ": every value must lie in [0, 1]");
       cd.value_first = static_cast<std::uint32_t>(m.values_.size());
       m.values_.insert(m.values_.end(), dep.values.begin(), dep.values.end());
       m.deps_.push_back(cd);
@@ -321,15 +323,15 @@ std::shared_ptr<const DynamicStiffness> DynamicStiffness::compile(const model::S
       std::string why;
       std::size_t at = 0;
       auto parsed = FuzzyExpression::parse(spec.expression, &why, &at);
-      if (!parsed) fail(ctx, "expression \"" + spec.expression + "\", character " + std::to_string(at + 1) + ": " + why);
+      if (!parsed) fail_stiffness(ctx, "expression \"" + spec.expression + "\", character " + std::to_string(at + 1) + ": " + why);
       expr = std::move(*parsed);
     }
-    if (expr.depth() > kMaxDepth) fail(ctx, "the expression is too deeply nested");
+    if (expr.depth() > kMaxDepth) fail_stiffness(ctx, "the expression is too deeply nested");
     for (const auto& n : expr.names())
-      if (std::find(names.begin(), names.end(), n) == names.end()) fail(ctx, "the expression names an unknown dependency \"" + n + "\"");
+      if (std::find(names.begin(), names.end(), n) == names.end()) fail_stiffness(ctx, "the expression names an unknown dependency \"" + n + "\"");
     const auto used = expr.names();
     for (const auto& n : names)
-      if (std::find(used.begin(), used.end(), n) == used.end()) fail(ctx, "dependency " + n + " is not used by the expression");
+      if (std::find(used.begin(), used.end(), n) == used.end()) fail_stiffness(ctx, "dependency " + n + " is not used by the expression");
     prog.instr_first = static_cast<std::uint32_t>(m.instrs_.size());
     for (const auto& t : expr.postfix()) {
       Instr ins{t.op, 0, t.number};

@@ -134,14 +134,14 @@ std::vector<CalibrationMarker> bind(const model::Skeleton& base, const mocap::Ma
 
 // ---- solving frames -------------------------------------------------------------------------
 
-struct Solver {
+struct CalibrationSolver {
   const model::Skeleton& s;
   anatomy::DofModel dofs;
   Plan plan;
   std::vector<std::size_t> bound_of;  // plan marker -> index into the CalibrationMarker list
 
   // Binds the markers to the Sites of `sk` (the base, the model being calibrated or the subject).
-  Solver(const model::Skeleton& sk, anatomy::DofModel dm, const std::vector<CalibrationMarker>& bound,
+  CalibrationSolver(const model::Skeleton& sk, anatomy::DofModel dm, const std::vector<CalibrationMarker>& bound,
          const mocap::MarkerTrial& trial, bool all_markers, std::vector<std::string>* warnings,
          const std::vector<bool>* exclude = nullptr)
       : s(sk), dofs(std::move(dm)) {
@@ -219,7 +219,7 @@ struct Residuals {
 };
 
 // Per calibration marker: RMS and max distance of the marker from its Site over the frames.
-Residuals residuals(Solver& solver, const std::vector<CalibrationMarker>& bound, const mocap::MarkerTrial& trial,
+Residuals residuals(CalibrationSolver& solver, const std::vector<CalibrationMarker>& bound, const mocap::MarkerTrial& trial,
                     const std::vector<std::size_t>& frames, const CalibrationOptions& opt) {
   Residuals r(bound.size());
   solver.run(trial, frames, opt, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
@@ -391,7 +391,7 @@ struct PairLengths {
 
 // 1. Posture: the static frames solved with the current model; a joint end is where it puts it.
 PairLengths measure_pairs(const Calibration& c, const Scaling& sc) {
-  Solver solver(c.current, c.dofs(c.current), c.bound, c.trial, false, nullptr);
+  CalibrationSolver solver(c.current, c.dofs(c.current), c.bound, c.trial, false, nullptr);
   PairLengths len;
   len.sum.resize(sc.pairs.size());
   len.count.resize(sc.pairs.size());
@@ -482,7 +482,7 @@ std::vector<ScaleReport> scale_reports(const Calibration& c, const Scaling& sc) 
 // those of the base). Sites the base lacks are created; `current` is rebuilt with them.
 void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_markers) {
   const auto& bound = c.bound;
-  Solver solver(c.current, c.dofs(c.current), bound, c.trial, all_markers, nullptr);
+  CalibrationSolver solver(c.current, c.dofs(c.current), bound, c.trial, all_markers, nullptr);
   std::vector<std::vector<Eigen::Vector3d>> samples(bound.size());
   solver.run(c.trial, c.frames, c.o, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t b = 0; b < bound.size(); ++b) {
@@ -641,7 +641,7 @@ Trajectories ik_trajectories(const Calibration& c, const FunctionalSetup& fs, co
                              std::size_t& used) {
   Trajectories groups(fs.distal.size());
   const auto fj = static_cast<std::size_t>(fs.frame_joint.value);
-  Solver solver(c.current, c.dofs(c.current), fs.bound, tr, true, nullptr, fs.frame_marked ? &fs.in_subtree : nullptr);
+  CalibrationSolver solver(c.current, c.dofs(c.current), fs.bound, tr, true, nullptr, fs.frame_marked ? &fs.in_subtree : nullptr);
   used = solver.run(tr, fs.frames, c.o, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t k = 0; k < fs.distal.size(); ++k) {
       const Eigen::Vector3d& m = tr.at(f, fs.bound[fs.distal[k]].binding.marker);
@@ -823,7 +823,7 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
 
   // Residuals of the base model (only the markers it has Sites for).
   std::vector<std::string> solver_warnings;
-  Solver base_solver(base, c.dofs(base), c.bound, trial, false, &solver_warnings);
+  CalibrationSolver base_solver(base, c.dofs(base), c.bound, trial, false, &solver_warnings);
   const Residuals before = residuals(base_solver, c.bound, trial, c.frames, o);
 
   // 1-2. Scaling; 3. marker placement; 4. functional joint centres (the Sites placed again on the
@@ -843,7 +843,7 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
   res.joints = joint_moves(c);
   describe_subject(c, !functional.empty(), scaling);
   res.subject = model::with_geometry(base, c.geo, c.info);
-  Solver after_solver(res.subject, c.dofs(res.subject), c.bound, trial, true, nullptr);
+  CalibrationSolver after_solver(res.subject, c.dofs(res.subject), c.bound, trial, true, nullptr);
   report_residuals(c.bound, before, residuals(after_solver, c.bound, trial, c.frames, o), res);
   for (auto& w : solver_warnings) res.warnings.push_back(w);
   return res;

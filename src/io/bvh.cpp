@@ -9,15 +9,16 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "rameno/model/animation.hpp"
-#include "rameno/math/rotation.hpp"
 #include "text_scan.hpp"
+#include "rameno/math/angle.hpp"
+#include "rameno/math/rotation.hpp"
+#include "rameno/model/animation.hpp"
 
 namespace rameno::io {
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using math::kDegPerRad;
 
 struct Token {
   std::string_view text;
@@ -419,7 +420,7 @@ Bvh bvh_from_motion(const model::Skeleton& s, const model::Motion& m, const BvhW
     row[2] = p.z();
     for (std::size_t j = 0; j < nj; ++j) {
       double* r = row + b.joints[j].first_channel + (j == 0 ? 3 : 0);
-      for (int k = 0; k < 3; ++k) r[k] = euler[j][f][k] * kDeg;
+      for (int k = 0; k < 3; ++k) r[k] = euler[j][f][k] * kDegPerRad;
     }
   }
   return b;
@@ -477,7 +478,7 @@ model::Motion motion_from_bvh(const Bvh& b, const model::Skeleton& s, double uni
         const BvhChannel c = bj.channels[k];
         if (is_rotation(c)) {
           const int axis = static_cast<int>(c) - 3;
-          r = r * Eigen::Quaterniond(Eigen::AngleAxisd(v / kDeg, Eigen::Vector3d::Unit(axis)));
+          r = r * Eigen::Quaterniond(Eigen::AngleAxisd(v / kDegPerRad, Eigen::Vector3d::Unit(axis)));
         } else {
           has_position = true;  // replaces that coordinate of the rest offset
           p[static_cast<int>(c)] = v * unit_m;

@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "def_names.hpp"
 #include "hanim_ir.hpp"
 #include "joint_contents.hpp"
 #include "rameno/io/hanim.hpp"
@@ -273,27 +274,6 @@ std::string mfstring(const std::vector<std::string>& values) {
   }
   return s;
 }
-
-// DEF names are XML IDs (NCName): letters, digits, _ - . and non-ASCII; unique in the file.
-class DefNames {
- public:
-  explicit DefNames(std::string prefix) : prefix_(std::move(prefix)) {}
-  std::string make(std::string_view base) {
-    std::string id;
-    for (const char c : prefix_ + std::string(base)) {
-      const auto u = static_cast<unsigned char>(c);
-      id += (std::isalnum(u) || c == '_' || c == '-' || c == '.' || u >= 0x80) ? c : '_';
-    }
-    if (id.empty() || std::isdigit(static_cast<unsigned char>(id[0])) || id[0] == '-' || id[0] == '.') id.insert(0, "_");
-    std::string candidate = id;
-    for (int k = 2; !used_.insert(candidate).second; ++k) candidate = id + "_" + std::to_string(k);
-    return candidate;
-  }
-
- private:
-  std::string prefix_;
-  std::unordered_set<std::string> used_;
-};
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "text_scan.hpp"
+#include "rameno/math/angle.hpp"
 
 namespace rameno::io {
 
@@ -25,7 +26,7 @@ using anatomy::PointRef;
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using math::kDegPerRad;
 // Degrees in files to radians, as anatomy::thesis_shoulder computes them (bit-identical).
 double to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
@@ -111,7 +112,7 @@ std::string check_expression(const DofDescription& dof, std::size_t* err_offset)
 std::string num(double v) { return fmt::format("{}", v); }
 
 std::string deg_text(double rad) {
-  const double d = rad * kDeg;
+  const double d = rad * kDegPerRad;
   std::string s = fmt::format("{:.12g}", d);
   return s == "-0" ? "0" : s;
 }

@@ -12,10 +12,10 @@
 namespace rameno::io {
 namespace {
 
-using Field = double sim::ArmPosture::*;
+using PostureField = double sim::ArmPosture::*;
 
 // Column names and the posture field each fills (degrees in the file).
-const std::array<std::pair<std::string_view, Field>, 10> kColumns{{
+const std::array<std::pair<std::string_view, PostureField>, 10> kColumns{{
     {"plane_of_elevation_deg", &sim::ArmPosture::plane_of_elevation},
     {"elevation_deg", &sim::ArmPosture::elevation},
     {"twist_deg", &sim::ArmPosture::twist},

@@ -9,8 +9,10 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "def_names.hpp"
 #include "joint_contents.hpp"
 #include "rameno/io/hanim.hpp"
+#include "rameno/math/angle.hpp"
 #include "rameno/math/euler.hpp"
 #include "rameno/math/rotation.hpp"
 #include "rameno/model/names.hpp"
@@ -24,7 +26,7 @@ using model::make_keyframes;
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using math::kDegPerRad;
 
 // --- a small scene graph written in either encoding ---------------------------------------------
 
@@ -94,7 +96,7 @@ std::string_view default_container(std::string_view type) {
   return "children";
 }
 
-std::string xml_escape(std::string_view s) {
+std::string escape_single_quoted(std::string_view s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
@@ -122,8 +124,8 @@ void indent(std::string& out, std::size_t level) { out.append(2 * std::min<std::
 void write_xml(const Node& n, std::string& out, std::size_t level) {
   indent(out, level);
   out += '<' + n.type;
-  if (!n.def.empty()) out += " DEF='" + xml_escape(n.def) + "'";
-  if (!n.use.empty()) out += " USE='" + xml_escape(n.use) + "'";
+  if (!n.def.empty()) out += " DEF='" + escape_single_quoted(n.def) + "'";
+  if (!n.use.empty()) out += " USE='" + escape_single_quoted(n.use) + "'";
   for (const auto& f : n.fields) {
     std::string v;
     if (f.kind == Kind::strings) {
@@ -131,7 +133,7 @@ void write_xml(const Node& n, std::string& out, std::size_t level) {
     } else {
       v = f.value;
     }
-    out += ' ' + f.name + "='" + xml_escape(v) + "'";
+    out += ' ' + f.name + "='" + escape_single_quoted(v) + "'";
   }
   if (n.container != default_container(n.type)) out += " containerField='" + n.container + "'";
   if (n.children.empty()) {
@@ -205,11 +207,11 @@ std::string num(double v, int decimals) {
   return s;
 }
 
-std::string vec3(const Eigen::Vector3d& v, int decimals = 6) {
+std::string vec3_text(const Eigen::Vector3d& v, int decimals = 6) {
   return num(v.x(), decimals) + ' ' + num(v.y(), decimals) + ' ' + num(v.z(), decimals);
 }
 
-std::string numbers(const std::vector<double>& v, int decimals = 6) {
+std::string numbers_text(const std::vector<double>& v, int decimals = 6) {
   std::string s;
   for (const double x : v) s += (s.empty() ? "" : " ") + num(x, decimals);
   return s;
@@ -218,33 +220,10 @@ std::string numbers(const std::vector<double>& v, int decimals = 6) {
 std::string rotation(const Eigen::Quaterniond& q) {
   const Eigen::AngleAxisd aa = math::axis_angle_from_quat(q);
   if (aa.angle() == 0.0) return "0 0 1 0";
-  return vec3(aa.axis(), 7) + ' ' + num(aa.angle(), 7);
+  return vec3_text(aa.axis(), 7) + ' ' + num(aa.angle(), 7);
 }
 
 std::string color(double r, double g, double b) { return num(r, 3) + ' ' + num(g, 3) + ' ' + num(b, 3); }
-
-// --- DEF names (the rule of io::format_hanim_x3d: NCName, unique) -------------------------------
-
-// VRML97 identifiers may not hold '.', so there it becomes '_' too.
-class DefNames {
- public:
-  explicit DefNames(bool allow_dot) : allow_dot_(allow_dot) {}
-  std::string make(std::string_view base) {
-    std::string id;
-    for (const char c : base) {
-      const auto u = static_cast<unsigned char>(c);
-      id += (std::isalnum(u) || c == '_' || c == '-' || (c == '.' && allow_dot_) || u >= 0x80) ? c : '_';
-    }
-    if (id.empty() || std::isdigit(static_cast<unsigned char>(id[0])) || id[0] == '-' || id[0] == '.') id.insert(0, "_");
-    std::string candidate = id;
-    for (int k = 2; !used_.insert(candidate).second; ++k) candidate = id + "_" + std::to_string(k);
-    return candidate;
-  }
-
- private:
-  bool allow_dot_;
-  std::unordered_set<std::string> used_;
-};
 
 // --- the scene ----------------------------------------------------------------------------------
 
@@ -406,7 +385,7 @@ struct SceneBuilder {
                Encoding enc)
       : s(skeleton), m(motion), o(options), x3d(enc == Encoding::x3d),
         hanim_motion(x3d && o.animation == X3dAnimation::hanim_motion),
-        kf(make_keyframes(s, m, hanim_motion ? KeyReduction{} : o.reduction)), defs(x3d) {
+        kf(make_keyframes(s, m, hanim_motion ? KeyReduction{} : o.reduction)), defs({}, x3d) {
     const auto& joints = s.joints();
     const auto& segs = s.segments();
     const auto& sites = s.sites();
@@ -450,7 +429,7 @@ struct SceneBuilder {
   Node site_node(std::size_t i) {
     const auto& site = s.sites()[i];
     Node n = node(T_site, site_def[i]);
-    n.str("name", site.name).sf("translation", vec3(site.position));
+    n.str("name", site.name).sf("translation", vec3_text(site.position));
     if (listed(o.highlighted_sites, site.name))
       n.add(shape(looks, looks.highlight, kHighlight, sphere(o.highlight_radius_m)));
     else if (listed(o.site_spheres, site.name))
@@ -465,14 +444,14 @@ struct SceneBuilder {
     const auto& joint = s.joints()[j];
     const Eigen::Vector3d c = joint.center;
     Node ball = node("Transform");
-    ball.sf("translation", vec3(c)).add(shape(looks, looks.joint, kJoint, sphere(o.joint_radius_m)));
+    ball.sf("translation", vec3_text(c)).add(shape(looks, looks.joint, kJoint, sphere(o.joint_radius_m)));
     out.push_back(std::move(ball));
     for (const auto& child : joint.children) {
       const Eigen::Vector3d d = s.joint(child).center - c;
       const double len = d.norm();
       if (len < 1e-3) continue;  // coincident centres (HumanoidRoot and sacroiliac): no bone
       Node bone = node("Transform");
-      bone.sf("translation", vec3(c + 0.5 * d))
+      bone.sf("translation", vec3_text(c + 0.5 * d))
           .sf("rotation", rotation(math::quat_from_two_vectors(Eigen::Vector3d::UnitY(), d)))
           .add(shape(looks, looks.bone, kBone,
                      std::move(node("Cylinder").sf("radius", num(o.bone_radius_m, 4)).sf("height", num(len, 6)))));
@@ -486,20 +465,20 @@ struct SceneBuilder {
     const auto& jt = s.joints()[j];
     const auto& segs = s.segments();
     Node n = node(T_joint, joint_def[j]);
-    n.str("name", written_name(jt, hanim_motion)).sf("center", vec3(jt.center));
-    if (!jt.llimit.empty()) n.mf("llimit", numbers(jt.llimit, 9));
-    if (!jt.ulimit.empty()) n.mf("ulimit", numbers(jt.ulimit, 9));
+    n.str("name", written_name(jt, hanim_motion)).sf("center", vec3_text(jt.center));
+    if (!jt.llimit.empty()) n.mf("llimit", numbers_text(jt.llimit, 9));
+    if (!jt.ulimit.empty()) n.mf("ulimit", numbers_text(jt.ulimit, 9));
     if (math::rotation_angle(jt.limit_orientation) > 0.0)
       n.sf("limitOrientation", rotation(jt.limit_orientation));
     if (jt.stiffness[0] != 0.0 || jt.stiffness[1] != 0.0 || jt.stiffness[2] != 0.0)
-      n.mf("stiffness", numbers({jt.stiffness[0], jt.stiffness[1], jt.stiffness[2]}, 9));
+      n.mf("stiffness", numbers_text({jt.stiffness[0], jt.stiffness[1], jt.stiffness[2]}, 9));
     std::vector<Node> geometry = geometry_of(j);
     bool placed = geometry.empty();
     for (const std::size_t g : segs_of[j]) {
       Node seg = node(T_segment, seg_def[g]);
       if (!segs[g].name.empty()) seg.str("name", segs[g].name);
       if (segs[g].mass != 0.0) seg.sf("mass", num(segs[g].mass, 6));
-      if (segs[g].center_of_mass != Eigen::Vector3d::Zero()) seg.sf("centerOfMass", vec3(segs[g].center_of_mass));
+      if (segs[g].center_of_mass != Eigen::Vector3d::Zero()) seg.sf("centerOfMass", vec3_text(segs[g].center_of_mass));
       if (!placed) {
         for (auto& gn : geometry) seg.add(std::move(gn));
         placed = true;
@@ -553,8 +532,8 @@ struct SceneBuilder {
       // A Viewpoint looks along −Z; turn it about +Y to look back along −from.
       const double yaw = std::atan2(from.x(), from.z());
       Node v = node("Viewpoint");
-      v.str("description", description).sf("position", vec3(eye, 4)).sf("orientation", "0 1 0 " + num(yaw, 6));
-      if (x3d) v.sf("centerOfRotation", vec3(centre, 4));
+      v.str("description", description).sf("position", vec3_text(eye, 4)).sf("orientation", "0 1 0 " + num(yaw, 6));
+      if (x3d) v.sf("centerOfRotation", vec3_text(centre, 4));
       return v;
     };
     scene.push_back(std::move(node("NavigationInfo").strs("type", {"EXAMINE", "ANY"})));
@@ -584,9 +563,9 @@ struct SceneBuilder {
     values.reserve(n * euler.size() * 30);
     for (std::size_t f = 0; f < n; ++f) {
       for (std::size_t r = 0; r < euler.size(); ++r) {
-        if (kf.rotations[r].joint == s.root()) values += vec3(kf.root_translation.values[f]) + ' ';
-        values += num(euler[r][f].x() * kDeg, 5) + ' ' + num(euler[r][f].y() * kDeg, 5) + ' ' +
-                  num(euler[r][f].z() * kDeg, 5) + (f + 1 == n && r + 1 == euler.size() ? "" : " ");
+        if (kf.rotations[r].joint == s.root()) values += vec3_text(kf.root_translation.values[f]) + ' ';
+        values += num(euler[r][f].x() * kDegPerRad, 5) + ' ' + num(euler[r][f].y() * kDegPerRad, 5) + ' ' +
+                  num(euler[r][f].z() * kDegPerRad, 5) + (f + 1 == n && r + 1 == euler.size() ? "" : " ");
       }
     }
     Node motion = node("HAnimMotion", defs.make("rameno_motion"));
@@ -611,10 +590,10 @@ struct SceneBuilder {
   // The clock, the root's path, and an OrientationInterpolator per moving joint.
   void add_interpolators(const std::string& clock) {
     scene.push_back(time_sensor(clock));
-    const auto fractions = [](const std::vector<double>& k) { return numbers(k, 7); };
+    const auto fractions = [](const std::vector<double>& k) { return numbers_text(k, 7); };
     Node path = node("PositionInterpolator", defs.make("rameno_root_path"));
     std::string kv;
-    for (const auto& v : kf.root_translation.values) kv += (kv.empty() ? "" : ", ") + vec3(v);
+    for (const auto& v : kf.root_translation.values) kv += (kv.empty() ? "" : ", ") + vec3_text(v);
     path.mf("key", fractions(kf.root_translation.keys)).mf("keyValue", kv);
     routes.push_back({clock, "fraction_changed", path.def, "set_fraction"});
     routes.push_back({path.def, "value_changed", joint_def[0], "set_translation"});
@@ -636,11 +615,11 @@ struct SceneBuilder {
     if (hanim_motion) scene.push_back(time_sensor(clock));
     for (const auto& [name, pk] : kf.markers) {
       Node t = node("Transform", defs.make("rameno_marker_" + name));
-      t.sf("translation", vec3(pk.values.front())).add(shape(looks, looks.marker, kMarker, sphere(o.marker_radius_m)));
+      t.sf("translation", vec3_text(pk.values.front())).add(shape(looks, looks.marker, kMarker, sphere(o.marker_radius_m)));
       Node pi = node("PositionInterpolator", defs.make("rameno_marker_path_" + name));
       std::string kv;
-      for (const auto& v : pk.values) kv += (kv.empty() ? "" : ", ") + vec3(v);
-      pi.mf("key", numbers(pk.keys, 7)).mf("keyValue", kv);
+      for (const auto& v : pk.values) kv += (kv.empty() ? "" : ", ") + vec3_text(v);
+      pi.mf("key", numbers_text(pk.keys, 7)).mf("keyValue", kv);
       routes.push_back({clock, "fraction_changed", pi.def, "set_fraction"});
       routes.push_back({pi.def, "value_changed", t.def, "set_translation"});
       scene.push_back(std::move(t));
@@ -657,7 +636,7 @@ struct SceneBuilder {
            "xsd:noNamespaceSchemaLocation='https://www.web3d.org/specifications/x3d-4.0.xsd'>\n";
     out += "  <head>\n";
     out += std::string("    <component level='") + (hanim_motion ? "2" : "1") + "' name='HAnim'/>\n";
-    if (!o.title.empty()) out += "    <meta content='" + xml_escape(o.title) + "' name='title'/>\n";
+    if (!o.title.empty()) out += "    <meta content='" + escape_single_quoted(o.title) + "' name='title'/>\n";
     out += "    <meta content='rameno' name='generator'/>\n";
     out += "  </head>\n";
     out += "  <Scene>\n";

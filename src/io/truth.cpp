@@ -21,7 +21,7 @@ using math::rad_to_deg;
 
 constexpr std::string_view kFormatLine = "# rameno ground truth 1";
 constexpr std::string_view kUnits = "positions mm in lab axes; angles deg; quaternions w x y z";
-constexpr int kMm = 3, kDeg = 4, kQuat = 8;
+constexpr int kMm = 3, kDegDecimals = 4, kQuat = 8;
 
 // The fixed columns, in order (the DOF columns follow).
 const std::vector<std::string>& fixed_columns() {
@@ -123,19 +123,19 @@ std::string format_truth_csv(const sim::GroundTruth& t) {
     const Eigen::Vector3d root = to_lab * tf.root_translation * 1000.0;
     for (int k = 0; k < 3; ++k) put_number(out, root[k], kMm);
     put_quat(out, math::quat_from_matrix(to_lab * tf.root_rotation.toRotationMatrix()));
-    put_number(out, rad_to_deg(tf.humerothoracic.plane_of_elevation), kDeg);
-    put_number(out, rad_to_deg(tf.humerothoracic.elevation), kDeg);
-    put_number(out, rad_to_deg(tf.humerothoracic.axial_rotation), kDeg);
+    put_number(out, rad_to_deg(tf.humerothoracic.plane_of_elevation), kDegDecimals);
+    put_number(out, rad_to_deg(tf.humerothoracic.elevation), kDegDecimals);
+    put_number(out, rad_to_deg(tf.humerothoracic.axial_rotation), kDegDecimals);
     const auto& g = tf.girdle;
     for (double v : {g.clavicle.retraction, g.clavicle.elevation, g.clavicle.posterior_rotation, g.scapula.internal_rotation,
                      g.scapula.upward_rotation, g.scapula.posterior_tilt})
-      put_number(out, rad_to_deg(v), kDeg);
+      put_number(out, rad_to_deg(v), kDegDecimals);
     for (const auto& q : tf.joint_rotations) put_quat(out, q);
     for (const auto& p : tf.points) {
       const Eigen::Vector3d lab = to_lab * p * 1000.0;
       for (int k = 0; k < 3; ++k) put_number(out, lab[k], kMm);
     }
-    for (std::size_t d = 0; d < t.dof_labels.size(); ++d) put_number(out, rad_to_deg(t.dof_angle(f, d)), kDeg);
+    for (std::size_t d = 0; d < t.dof_labels.size(); ++d) put_number(out, rad_to_deg(t.dof_angle(f, d)), kDegDecimals);
     put("\n");
   }
   return fmt::to_string(out);

@@ -19,7 +19,7 @@ nlohmann::json stats(const std::optional<eval::Summary>& s, double scale) {
   if (!s) return nullptr;
   return stats(*s, scale);
 }
-constexpr double kDeg = 180.0 / math::kPi;
+using math::kDegPerRad;
 constexpr double kMm = 1000.0;
 
 // One statistic of an optional summary in the unit of its key; null where the model cannot give it.
@@ -42,11 +42,11 @@ nlohmann::json realism_json(const eval::RealismReport& r, double slide_tolerance
   nlohmann::json j;
   j["frames"] = s.frames;
   j["rhythm"] = std::string(anatomy::rhythm_model_name(s.rhythm));
-  j["scapula_protraction_err_deg"] = stats(s.scapula_protraction, kDeg);
-  j["scapula_upward_rotation_err_deg"] = stats(s.scapula_upward_rotation, kDeg);
-  j["scapula_tilt_err_deg"] = stats(s.scapula_posterior_tilt, kDeg);
-  j["clavicle_elevation_err_deg"] = stats(s.clavicle_elevation, kDeg);
-  j["clavicle_retraction_err_deg"] = stats(s.clavicle_retraction, kDeg);
+  j["scapula_protraction_err_deg"] = stats(s.scapula_protraction, kDegPerRad);
+  j["scapula_upward_rotation_err_deg"] = stats(s.scapula_upward_rotation, kDegPerRad);
+  j["scapula_tilt_err_deg"] = stats(s.scapula_posterior_tilt, kDegPerRad);
+  j["clavicle_elevation_err_deg"] = stats(s.clavicle_elevation, kDegPerRad);
+  j["clavicle_retraction_err_deg"] = stats(s.clavicle_retraction, kDegPerRad);
   j["ts_from_rhythm_mm"] = stats(s.ts_from_rhythm, kMm);
   j["ai_from_rhythm_mm"] = stats(s.ai_from_rhythm, kMm);
   j["ts_off_thorax_mm"] = stats(s.ts_off_thorax, kMm);
@@ -66,11 +66,11 @@ nlohmann::json realism_json(const eval::RealismReport& r, double slide_tolerance
   }
   if (s.truth_frames > 0) {
     j["truth"] = {{"frames", s.truth_frames},
-                  {"scapula_protraction_err_deg", stats(s.truth_scapula_protraction, kDeg)},
-                  {"scapula_upward_rotation_err_deg", stats(s.truth_scapula_upward_rotation, kDeg)},
-                  {"scapula_tilt_err_deg", stats(s.truth_scapula_posterior_tilt, kDeg)},
-                  {"clavicle_elevation_err_deg", stats(s.truth_clavicle_elevation, kDeg)},
-                  {"clavicle_retraction_err_deg", stats(s.truth_clavicle_retraction, kDeg)},
+                  {"scapula_protraction_err_deg", stats(s.truth_scapula_protraction, kDegPerRad)},
+                  {"scapula_upward_rotation_err_deg", stats(s.truth_scapula_upward_rotation, kDegPerRad)},
+                  {"scapula_tilt_err_deg", stats(s.truth_scapula_posterior_tilt, kDegPerRad)},
+                  {"clavicle_elevation_err_deg", stats(s.truth_clavicle_elevation, kDegPerRad)},
+                  {"clavicle_retraction_err_deg", stats(s.truth_clavicle_retraction, kDegPerRad)},
                   {"ts_error_mm", stats(s.truth_ts, kMm)},
                   {"ai_error_mm", stats(s.truth_ai, kMm)}};
   } else {
@@ -90,14 +90,14 @@ std::string realism_csv_header() {
 std::string realism_csv_fields(const eval::FrameRealism& f) {
   const auto& e = f.rhythm_error;
   std::string out = fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{}", num(f.humerothoracic.plane_of_elevation, kDeg),
-      num(f.humerothoracic.elevation, kDeg), num(e.scapula_protraction, kDeg), num(e.scapula_upward_rotation, kDeg),
-      num(e.scapula_posterior_tilt, kDeg), num(e.clavicle_elevation, kDeg), num(e.clavicle_retraction, kDeg),
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{}", num(f.humerothoracic.plane_of_elevation, kDegPerRad),
+      num(f.humerothoracic.elevation, kDegPerRad), num(e.scapula_protraction, kDegPerRad), num(e.scapula_upward_rotation, kDegPerRad),
+      num(e.scapula_posterior_tilt, kDegPerRad), num(e.clavicle_elevation, kDegPerRad), num(e.clavicle_retraction, kDegPerRad),
       num(f.ts_from_rhythm_m, kMm), num(f.ai_from_rhythm_m, kMm), num(f.ts_off_thorax_m, kMm),
       num(f.ai_off_thorax_m, kMm), num(f.ai_spine_m, kMm), num(f.ai_spine_reference_m, kMm), f.ai_spine_in_range ? 1 : 0);
   if (f.truth_error) {
-    out += fmt::format(",{},{},{},{},{}", num(f.truth_error->scapula_protraction, kDeg),
-                       num(f.truth_error->scapula_upward_rotation, kDeg), num(f.truth_error->scapula_posterior_tilt, kDeg),
+    out += fmt::format(",{},{},{},{},{}", num(f.truth_error->scapula_protraction, kDegPerRad),
+                       num(f.truth_error->scapula_upward_rotation, kDegPerRad), num(f.truth_error->scapula_posterior_tilt, kDegPerRad),
                        num(f.ts_truth_m, kMm), num(f.ai_truth_m, kMm));
   } else {
     out += ",,,,,";
@@ -110,20 +110,20 @@ nlohmann::json truth_errors_json(const eval::TruthErrors& e, const std::string& 
   using eval::ErrorStats;
   j["file"] = truth_file;
   j["frames"] = e.frames;
-  j["humerothoracic_rms_deg"] = scaled(e.humerothoracic, &ErrorStats::rms, kDeg);
-  j["humerothoracic_max_deg"] = scaled(e.humerothoracic, &ErrorStats::max, kDeg);
+  j["humerothoracic_rms_deg"] = scaled(e.humerothoracic, &ErrorStats::rms, kDegPerRad);
+  j["humerothoracic_max_deg"] = scaled(e.humerothoracic, &ErrorStats::max, kDegPerRad);
   const char* names[] = {"sc", "ac", "gh"};
   for (std::size_t k = 0; k < 3; ++k) {
-    j[std::string(names[k]) + "_angle_rms_deg"] = scaled(e.joints[k], &ErrorStats::rms, kDeg);
-    j[std::string(names[k]) + "_angle_max_deg"] = scaled(e.joints[k], &ErrorStats::max, kDeg);
+    j[std::string(names[k]) + "_angle_rms_deg"] = scaled(e.joints[k], &ErrorStats::rms, kDegPerRad);
+    j[std::string(names[k]) + "_angle_max_deg"] = scaled(e.joints[k], &ErrorStats::max, kDegPerRad);
   }
   j["ts_error_mm"] = scaled(e.ts, &ErrorStats::rms, kMm);
   j["ts_error_max_mm"] = scaled(e.ts, &ErrorStats::max, kMm);
   j["ai_error_mm"] = scaled(e.ai, &ErrorStats::rms, kMm);
   j["ai_error_max_mm"] = scaled(e.ai, &ErrorStats::max, kMm);
   j["gh_centre_error_mm"] = scaled(e.gh_centre, &ErrorStats::rms, kMm);
-  j["scapula_orientation_rms_deg"] = scaled(e.scapula_orientation, &ErrorStats::rms, kDeg);
-  j["clavicle_orientation_rms_deg"] = scaled(e.clavicle_orientation, &ErrorStats::rms, kDeg);
+  j["scapula_orientation_rms_deg"] = scaled(e.scapula_orientation, &ErrorStats::rms, kDegPerRad);
+  j["clavicle_orientation_rms_deg"] = scaled(e.clavicle_orientation, &ErrorStats::rms, kDegPerRad);
   j["root_position_rms_mm"] = 1000.0 * e.root_position.rms;
   j["root_rotation_rms_deg"] = math::rad_to_deg(e.root_rotation.rms);
   nlohmann::json dofs = nlohmann::json::object();

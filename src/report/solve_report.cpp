@@ -17,7 +17,7 @@
 namespace rameno::report {
 
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using math::kDegPerRad;
 
 bool is_excluded(const SolveRecord& r, std::size_t b) {
   return std::find(r.excluded.begin(), r.excluded.end(), b) != r.excluded.end();
@@ -156,7 +156,7 @@ std::string format_angles_csv(const SolveRecord& r) {
     const auto& fr = r.solution.frames[f];
     out += fmt::format("{},{:.6f}", fr.frame, fr.time);
     const auto q = r.solution.q_of(f);
-    for (auto d : dofs) out += "," + num(q[static_cast<std::size_t>(d.value)] * kDeg, 4);
+    for (auto d : dofs) out += "," + num(q[static_cast<std::size_t>(d.value)] * kDegPerRad, 4);
     out += "\n";
   }
   return out;

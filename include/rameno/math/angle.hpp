@@ -10,6 +10,8 @@ namespace rameno::math {
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 inline constexpr double kHalfPi = 0.5 * std::numbers::pi;
+/// Degrees in one radian (180/π), for the conversions at the edges.
+inline constexpr double kDegPerRad = 180.0 / kPi;
 
 /// Degrees -> radians.
 [[nodiscard]] constexpr double deg_to_rad(double degrees) noexcept { return degrees * (kPi / 180.0); }

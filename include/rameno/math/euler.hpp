@@ -46,6 +46,9 @@ enum class Axis : std::uint8_t { X = 0, Y = 1, Z = 2 };
 /// 'x', 'y' or 'z'.
 [[nodiscard]] constexpr char axis_letter(Axis a) noexcept { return static_cast<char>('x' + static_cast<int>(a)); }
 
+/// 0, 1 or 2 for the axis letter 'x', 'y' or 'z'; -1 for any other character.
+[[nodiscard]] constexpr int axis_index(char c) noexcept { return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1; }
+
 /// An Euler axis sequence: three axes, consecutive ones different.
 class EulerSequence {
  public:
