@@ -124,9 +124,17 @@ if(RAMENO_BUILD_APPS)
   install(TARGETS rameno_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+# The test suite and the benchmarks need GoogleTest and Google Benchmark, which `make demo` does not
+# install (scripts/bootstrap.sh demo): without them the suite is left out and configure says so;
+# `make test` installs them and configures again.
 if(RAMENO_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
+  find_package(GTest QUIET)
+  if(GTest_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(STATUS "rameno: GoogleTest not found, the test suite is not built (make test installs it)")
+  endif()
 endif()
 
 # The web viewer's page template (npm ci + esbuild; skipped without Node.js), for rameno view.
@@ -135,8 +143,12 @@ if(RAMENO_BUILD_APPS)
 endif()
 
 if(RAMENO_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "rameno: Google Benchmark not found, the benchmarks are not built (make bench installs it)")
+  endif()
 endif()
 
 # --- install and find_package(rameno) ---------------------------------------

@@ -5,26 +5,34 @@
 #   make trials  regenerate the bundled synthetic trials data/trials/synthetic (docs/SIMULATOR.md)
 BUILD   ?= build
 JOBS    ?= 2
-GEN     := $(shell command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
+# Ninja when it is there, looked for when the recipe runs (bootstrap may just have installed it).
+GEN      = $$(command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all bootstrap configure build demo test bench trials clean
+.PHONY: all bootstrap bootstrap-demo configure build demo test bench trials clean
 
 all: build
 
+# The test and benchmark tools come with `make test`; `make demo` installs only what it needs.
 bootstrap:
 	@bash scripts/bootstrap.sh
+bootstrap-demo:
+	@bash scripts/bootstrap.sh demo
 
-$(BUILD)/CMakeCache.txt: | bootstrap
-	cmake -S . -B $(BUILD) $(GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# The first run configures (generator and build type then live in the cache); later runs configure
+# again, which takes a second and finds what bootstrap installed since (GoogleTest after make demo).
+CONFIGURE = if [ -f $(BUILD)/CMakeCache.txt ]; then cmake -S . -B $(BUILD) > /dev/null; \
+            else cmake -S . -B $(BUILD) $(GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo; fi
 
-configure: bootstrap $(BUILD)/CMakeCache.txt
+configure: bootstrap
+	@$(CONFIGURE)
 
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
 # The demo needs only the command-line tool (and the viewer page it links); the test suite is
 # built by `make test`.
-demo: configure
+demo: bootstrap-demo
+	@$(CONFIGURE)
 	cmake --build $(BUILD) -j$(JOBS) --target rameno_cli
 	@bash scripts/demo.sh $(BUILD)
 
@@ -39,7 +47,8 @@ bench: bootstrap
 # The thesis's four motions (§9.1) with the simulator's defaults; a test checks that ABD regenerates
 # byte for byte, so rerun this (and commit the data) whenever the simulator changes.
 TRIALS := ABD FLX EX IN
-trials: configure
+trials: bootstrap-demo
+	@$(CONFIGURE)
 	cmake --build $(BUILD) -j$(JOBS) --target rameno_cli
 	@mkdir -p data/trials/synthetic
 	@for m in $(TRIALS); do $(BUILD)/bin/rameno simulate $$m -o data/trials/synthetic/$$m.tsv || exit 1; done

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # rameno's one list of system dependencies (Debian package names).
+#   scripts/bootstrap.sh demo   what `make demo` needs: the compiler, the libraries, Node.js for the viewer
+#   scripts/bootstrap.sh        all of it: the above, then the test and benchmark tools (`make test`, `make bench`)
 # Installs what is missing when run as root; otherwise prints the exact apt-get line and stops.
-# Idempotent: a second run with everything present does nothing and prints nothing but "ok".
+# Idempotent: a second run with everything present installs nothing and prints one line.
 set -euo pipefail
 
-PACKAGES=(
+DEMO_PACKAGES=(
   build-essential   # g++ (C++20), make
   cmake             # build system, CTest
   ninja-build       # fast generator (optional, falls back to make)
@@ -15,16 +17,24 @@ PACKAGES=(
   libpugixml-dev    # X3D / XML
   nlohmann-json3-dev # JSON reports
   libtbb-dev        # oneTBB: frames solved in parallel
+  nodejs            # the web viewer: npm ci + esbuild at build time
+)
+TEST_PACKAGES=(
   libgtest-dev      # GoogleTest
   libgmock-dev      # GoogleMock matchers
   libbenchmark-dev  # Google Benchmark (make bench)
-  nodejs            # the web viewer: npm ci + esbuild at build time
   chromium          # headless browser for the viewer and X3D (X_ITE) tests; tests skip without it
 )
 
 # Debian's nodejs comes without npm (its own package); NodeSource's nodejs carries npm and conflicts
 # with Debian's, so npm is asked for only when no npm command is there.
-command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+command -v npm >/dev/null 2>&1 || DEMO_PACKAGES+=(npm)
+
+case "${1:-all}" in
+  demo) PACKAGES=("${DEMO_PACKAGES[@]}") ;;
+  all)  PACKAGES=("${DEMO_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
+  *)    echo "usage: scripts/bootstrap.sh [demo|all]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,4 +1,4 @@
-find_package(GTest REQUIRED)
+find_package(GTest REQUIRED)  # found already by the top level (CMakeLists.txt)
 include(GoogleTest)
 
 # One test executable per module: tests/<module>/*_test.cpp -> rameno_<module>_tests.
