@@ -16,6 +16,9 @@ foreach(module math model anatomy mocap sim ik eval io report pipeline apps)
     endif()
     target_link_libraries(rameno_${module}_tests PRIVATE ${lib} GTest::gtest GTest::gmock GTest::gtest_main rameno_warnings)
     target_include_directories(rameno_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    # The test files themselves at -O1 (the library they test keeps the build type's -O2): compiling
+    # them is most of `make test`, and -O1 takes a quarter less (c3d_test.cpp: 10.5 s -> 8.1 s of CPU).
+    target_compile_options(rameno_${module}_tests PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O1>)
     target_compile_definitions(rameno_${module}_tests PRIVATE
       RAMENO_TEST_DATA_DIR="${RAMENO_TEST_DATA_DIR}"
       RAMENO_SHARED_DATA_DIR="${RAMENO_SHARED_DATA_DIR}"
