@@ -9,25 +9,40 @@ namespace rameno::cli {
 void add_solver_options(CLI::App& sub, SolverArgs& a) {
   sub.add_option("--solver", a.solver,
                  "IK method: ccd (Cyclic Coordinate Descent, thesis ch. 7), dls (damped least squares: small steps, "
-                 "stiffness-weighted columns, limits as an active set), jt (Jacobian transpose); docs/SOLVERS.md")
+                 "stiffness-weighted columns, limits as an active set), jt (Jacobian transpose), lm (every chain at once: "
+                 "whole-body Levenberg-Marquardt to the least-squares optimum); docs/SOLVERS.md")
       ->capture_default_str();
   sub.add_option("--rhythm", a.rhythm,
                  "dls: weight of the shoulder-rhythm secondary task, which moves the clavicle and scapula in the null "
-                 "space towards the published regression (0 = off; e.g. 0.5)")
+                 "space towards the published regression (0 = off; e.g. 0.5); lm: weight of the rhythm term, W x 5 cm "
+                 "of marker error per radian away from the regression")
       ->capture_default_str();
   sub.add_option("--rhythm-model", a.rhythm_model, "The regression of --rhythm: combined, de-groot-brand, ludewig")
       ->capture_default_str();
   sub.add_option("--max-step", a.max_step_deg, "dls, jt: largest change of one DOF per iteration, degrees")
       ->capture_default_str();
   sub.add_option("--damping", a.damping, "dls: largest damping near a singularity, metres")->capture_default_str();
+  sub.add_option("--loss", a.loss,
+                 "lm: loss of each marker's distance: none (least squares), huber or cauchy (an outlying marker "
+                 "pulls less)")
+      ->capture_default_str();
+  sub.add_option("--loss-scale", a.loss_scale, "lm: distance where --loss departs from least squares, metres")
+      ->capture_default_str();
+  sub.add_option("--temporal-weight", a.temporal_weight,
+                 "lm: pull toward the previous frame's angles, metres of marker error per radian (0 = off)")
+      ->capture_default_str();
 }
 
 void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt) {
   const auto kind = ik::parse_solver_kind(a.solver);
-  if (!kind) throw UsageError("--solver must be ccd, dls or jt, not \"" + a.solver + "\"");
+  if (!kind) throw UsageError("--solver must be ccd, dls, jt or lm, not \"" + a.solver + "\"");
   if (!(a.rhythm >= 0.0)) throw UsageError("--rhythm must be a weight >= 0");
-  if (a.rhythm > 0.0 && *kind != ik::SolverKind::dls)
-    throw UsageError("--rhythm needs --solver dls (the secondary task lives in the null space of the DLS step)");
+  if (a.rhythm > 0.0 && *kind != ik::SolverKind::dls && *kind != ik::SolverKind::lm)
+    throw UsageError("--rhythm needs --solver dls or lm (the CCD and transpose steps have no place for it)");
+  const auto loss = ik::parse_robust_loss(a.loss);
+  if (!loss) throw UsageError("--loss must be none, huber or cauchy, not \"" + a.loss + "\"");
+  if (!(a.loss_scale > 0.0)) throw UsageError("--loss-scale must be a positive distance in metres");
+  if (!(a.temporal_weight >= 0.0)) throw UsageError("--temporal-weight must be >= 0 (metres per radian)");
   const auto model = anatomy::parse_rhythm_model(a.rhythm_model);
   if (!model) throw UsageError("--rhythm-model must be combined, de-groot-brand or ludewig, not \"" + a.rhythm_model + "\"");
   if (!(a.max_step_deg > 0.0)) throw UsageError("--max-step must be a positive angle in degrees");
@@ -37,6 +52,13 @@ void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt) {
   opt.dls.max_step_rad = math::deg_to_rad(a.max_step_deg);
   opt.dls.damping_max = a.damping;
   opt.rhythm_model = *model;
+  opt.lm.loss = *loss;
+  opt.lm.loss_scale_m = a.loss_scale;
+  opt.lm.temporal_weight = a.temporal_weight;
+  if (*kind == ik::SolverKind::lm) {
+    opt.lm.rhythm_weight = a.rhythm * kRhythmMetresPerRadian;
+    opt.dls.rhythm_weight = 0.0;  // the warm start's chains run without the null-space task
+  }
 }
 
 }  // namespace rameno::cli

@@ -12,6 +12,7 @@ std::optional<SolverKind> parse_solver_kind(std::string_view name) {
   if (name == "ccd") return SolverKind::ccd;
   if (name == "dls") return SolverKind::dls;
   if (name == "jt") return SolverKind::jt;
+  if (name == "lm") return SolverKind::lm;
   return std::nullopt;
 }
 
@@ -20,6 +21,7 @@ std::string_view solver_kind_name(SolverKind kind) {
     case SolverKind::ccd: return "ccd";
     case SolverKind::dls: return "dls";
     case SolverKind::jt: return "jt";
+    case SolverKind::lm: return "lm";
   }
   return "ccd";
 }

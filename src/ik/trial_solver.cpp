@@ -76,8 +76,13 @@ std::vector<std::size_t> FrameSelection::pick(const mocap::MarkerTrial& trial) c
   return out;
 }
 
-FrameWorkspace::FrameWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan)
+FrameWorkspace::FrameWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
+                               const WholeBody* wb)
     : fk(s), pose(s) {
+  if (wb) {
+    whole_body.emplace(s, dm, *wb);
+    whole_body_targets.resize(wb->markers().size());
+  }
   ccd.resize(s, dm);
   dls.resize(s, dm);
   targets.resize(kMaxEffectors);
@@ -95,6 +100,65 @@ void check_room(std::size_t room, std::size_t wanted, const char* what) {
 }
 }  // namespace
 
+namespace {
+
+// The plan's chains in order, each from the posture its ancestors reached (ws.fk current for q on
+// entry, and on return). Adds the iterations; returns whether every chain converged.
+// `only`, when given, picks the chains to solve (the others are left as they are).
+bool solve_chains(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan, const mocap::MarkerTrial& trial,
+                  std::size_t f, std::span<double> q, const TrialSolveOptions& options, FrameWorkspace& ws,
+                  const FrameOutput& out, const RhythmTask* rhythm, int& iterations,
+                  const std::vector<bool>* only = nullptr) {
+  const bool jacobian = options.solver != SolverKind::ccd;
+  const DlsOptions dls_options = jacobian ? effective_dls_options(options) : DlsOptions{};
+  bool converged = true;
+  for (std::size_t c = 0; c < plan.chains.size(); ++c) {
+    if (only && !(*only)[c]) continue;
+    const Chain& chain = plan.chains[c];
+    const auto& bind = plan.effector_markers[c];
+    for (std::size_t e = 0; e < bind.size(); ++e) {
+      ws.targets[e].position = trial.at(f, plan.markers[bind[e]].marker);
+      ws.targets[e].orientation.reset();
+    }
+    const ParentFrame parent = parent_frame(s, ws.pose, ws.fk, chain.top);
+    const std::span<const Target> targets(ws.targets.data(), bind.size());
+    // The thorax stays where the chains before this one put it, unless this chain moves it.
+    const Eigen::Matrix3d* thorax =
+        rhythm ? &ws.fk.joint_rotation[static_cast<std::size_t>(rhythm->frames().thorax.value)] : nullptr;
+    const ChainReport rep =
+        jacobian ? solve_dls(s, dm, chain, targets, parent, q, options.common, dls_options, ws.dls, rhythm, thorax)
+                 : solve_ccd(s, dm, chain, targets, parent, q, options.common, options.ccd, ws.ccd);
+    if (!out.chain_reports.empty()) out.chain_reports[c] = rep;
+    iterations += rep.iterations;
+    converged = converged && rep.converged;
+    for (auto j : chain.joints) ws.pose.joint_rotations[static_cast<std::size_t>(j.value)] = dm.joint_rotation(j, q);
+    model::forward_kinematics_subtree(s, ws.pose, chain.top, ws.fk);
+  }
+  return converged;
+}
+
+// Chain reports after a whole-body solve: each chain's effector residuals; the joint solve's
+// iterations and verdict are the first chain's (the frame's total is in FrameResult).
+void report_chains(const Plan& plan, const mocap::MarkerTrial& trial, std::size_t f,
+                   const model::KinematicsWorkspace& fk, const WholeBodyReport& rep, const FrameOutput& out) {
+  if (out.chain_reports.empty()) return;
+  for (std::size_t c = 0; c < plan.chains.size(); ++c) {
+    ChainReport cr;
+    cr.iterations = c == 0 ? rep.iterations : 0;
+    cr.converged = rep.converged();
+    const auto& bind = plan.effector_markers[c];
+    cr.effector_count = bind.size();
+    for (std::size_t e = 0; e < bind.size(); ++e) {
+      const Eigen::Vector3d& m = trial.at(f, plan.markers[bind[e]].marker);
+      const auto site = static_cast<std::size_t>(plan.chains[c].effectors[e].site.value);
+      cr.residual_m[e] = m.allFinite() ? (fk.site_position[site] - m).norm() : std::numeric_limits<double>::quiet_NaN();
+    }
+    out.chain_reports[c] = cr;
+  }
+}
+
+}  // namespace
+
 DlsOptions effective_dls_options(const TrialSolveOptions& options) {
   DlsOptions d = options.dls;
   d.transpose = options.solver == SolverKind::jt;
@@ -104,11 +168,9 @@ DlsOptions effective_dls_options(const TrialSolveOptions& options) {
 FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                         const mocap::MarkerTrial& trial, std::size_t f, std::span<double> q,
                         const TrialSolveOptions& options, FrameWorkspace& ws, const FrameOutput& out,
-                        const RhythmTask* rhythm) {
+                        const RhythmTask* rhythm, const WholeBody* whole_body) {
   check_room(out.chain_reports.size(), plan.chains.size(), "chain reports");
   check_room(out.marker_errors_m.size(), plan.markers.size(), "marker errors");
-  const bool jacobian = options.solver != SolverKind::ccd;
-  const DlsOptions dls_options = jacobian ? effective_dls_options(options) : DlsOptions{};
   FrameResult r;
   r.frame = trial.frame_numbers[f];
   r.time = f < trial.times.size() ? trial.times[f] : 0.0;
@@ -166,30 +228,33 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
     return r;
   }
 
-  // 2. The chains in order, each from the posture its ancestors reached.
+  // 2. The chains in order, each from the posture its ancestors reached; or the whole body at once,
+  //    from there when the frame starts from rest.
   dm.to_pose(q, ws.pose);
   model::forward_kinematics(s, ws.pose, ws.fk);
-  r.converged = true;
-  for (std::size_t c = 0; c < plan.chains.size(); ++c) {
-    const Chain& chain = plan.chains[c];
-    const auto& bind = plan.effector_markers[c];
-    for (std::size_t e = 0; e < bind.size(); ++e) {
-      ws.targets[e].position = trial.at(f, plan.markers[bind[e]].marker);
-      ws.targets[e].orientation.reset();
-    }
-    const ParentFrame parent = parent_frame(s, ws.pose, ws.fk, chain.top);
-    const std::span<const Target> targets(ws.targets.data(), bind.size());
-    // The thorax stays where the chains before this one put it, unless this chain moves it.
-    const Eigen::Matrix3d* thorax =
-        rhythm ? &ws.fk.joint_rotation[static_cast<std::size_t>(rhythm->frames().thorax.value)] : nullptr;
-    const ChainReport rep =
-        jacobian ? solve_dls(s, dm, chain, targets, parent, q, options.common, dls_options, ws.dls, rhythm, thorax)
-                 : solve_ccd(s, dm, chain, targets, parent, q, options.common, options.ccd, ws.ccd);
-    if (!out.chain_reports.empty()) out.chain_reports[c] = rep;
+  if (options.solver != SolverKind::lm || plan.chains.empty()) {
+    r.converged = solve_chains(s, dm, plan, trial, f, q, options, ws, out, rhythm, r.iterations);
+    r.criterion = r.converged ? StopCriterion::tolerance : StopCriterion::iterations;
+  } else {
+    if (!whole_body || !ws.whole_body) throw std::invalid_argument("solve_frame: the whole-body solver needs its problem");
+    // The held chains on their own first (WholeBody); every chain when the frame starts from rest.
+    const bool from_rest = std::all_of(whole_body->dofs().begin(), whole_body->dofs().end(),
+                                       [&](anatomy::DofIndex d) { return q[static_cast<std::size_t>(d.value)] == 0.0; });
+    TrialSolveOptions first = options;
+    first.solver = SolverKind::dls;
+    const bool all = from_rest && options.lm.chain_warm_start;
+    solve_chains(s, dm, plan, trial, f, q, first, ws, {}, rhythm, r.iterations, all ? nullptr : &whole_body->held_chains());
+    for (std::size_t m = 0; m < whole_body->markers().size(); ++m)
+      ws.whole_body_targets[m] = trial.at(f, plan.markers[whole_body->markers()[m]].marker);
+    const WholeBodyReport rep =
+        solve_whole_body(s, dm, *whole_body, ws.whole_body_targets, ws.pose.root_rotation, ws.pose.root_translation, q,
+                         options.common, options.lm, *ws.whole_body, rhythm);
     r.iterations += rep.iterations;
-    r.converged = r.converged && rep.converged;
-    for (auto j : chain.joints) ws.pose.joint_rotations[static_cast<std::size_t>(j.value)] = dm.joint_rotation(j, q);
-    model::forward_kinematics_subtree(s, ws.pose, chain.top, ws.fk);
+    r.converged = rep.converged();
+    r.criterion = rep.criterion;
+    dm.to_pose(q, ws.pose);
+    model::forward_kinematics(s, ws.pose, ws.fk);
+    report_chains(plan, trial, f, ws.fk, rep, out);
   }
 
   // 3. Per-marker error (OpenSim-style report): every bound marker against its Site.
@@ -223,9 +288,13 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
   sol.marker_error_m.assign(n * plan.markers.size(), 0.0);
 
   std::optional<RhythmTask> rhythm;
-  if (options.solver == SolverKind::dls && options.dls.rhythm_weight > 0.0)
+  if ((options.solver == SolverKind::dls && options.dls.rhythm_weight > 0.0) ||
+      (options.solver == SolverKind::lm && options.lm.rhythm_weight > 0.0))
     rhythm.emplace(RhythmTask::for_skeleton(s, options.rhythm_model));
   const RhythmTask* task = rhythm ? &*rhythm : nullptr;
+  std::optional<WholeBody> whole_body;
+  if (options.solver == SolverKind::lm && !plan.chains.empty()) whole_body.emplace(s, dm, plan);
+  const WholeBody* wb = whole_body ? &*whole_body : nullptr;
 
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> done{0};
@@ -233,13 +302,13 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
     const FrameOutput out{std::span(sol.chain_reports).subspan(i * sol.chain_count, sol.chain_count),
                           std::span(sol.marker_error_m).subspan(i * sol.marker_count, sol.marker_count),
                           &sol.placement[i]};
-    sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws, out, task);
+    sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws, out, task, wb);
     const std::size_t d = ++done;
     if (progress) progress(d, n);
   };
 
   if (options.start == StartPose::previous || options.threads <= 1) {
-    FrameWorkspace ws(s, dm, plan);
+    FrameWorkspace ws(s, dm, plan, wb);
     std::vector<double> q(dm.size(), 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       if (options.start == StartPose::rest) std::fill(q.begin(), q.end(), 0.0);
@@ -248,7 +317,7 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
     }
   } else {
     tbb::task_arena arena(options.threads);
-    tbb::enumerable_thread_specific<FrameWorkspace> workspaces([&] { return FrameWorkspace(s, dm, plan); });
+    tbb::enumerable_thread_specific<FrameWorkspace> workspaces([&] { return FrameWorkspace(s, dm, plan, wb); });
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4), [&](const tbb::blocked_range<std::size_t>& r) {
         FrameWorkspace& ws = workspaces.local();

@@ -92,7 +92,8 @@ Result<ik::SolveProblem> assemble(const SolveJob& job, std::vector<Warning>& war
   }
   if (po.model_name.empty()) po.model_name = job.model_path;
   if (po.set_name.empty()) po.set_name = job.set_path;
-  if (job.solve.solver == ik::SolverKind::dls && job.solve.dls.rhythm_weight > 0.0) {
+  if ((job.solve.solver == ik::SolverKind::dls && job.solve.dls.rhythm_weight > 0.0) ||
+      (job.solve.solver == ik::SolverKind::lm && job.solve.lm.rhythm_weight > 0.0)) {
     std::string why;
     if (!anatomy::isb_shoulder_frames(*skel, &why))
       return ParseError{job.model_path, 0, 0, {}, "--rhythm needs the ISB shoulder landmarks of the model: " + why};

@@ -189,7 +189,19 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
   j["solver"] = std::string(ik::solver_kind_name(opt.solver));
   j["rhythm_weight"] = opt.dls.rhythm_weight;
   j["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));
-  if (opt.solver != ik::SolverKind::ccd) {
+  if (opt.solver == ik::SolverKind::lm) {
+    const ik::WholeBodyOptions& w = opt.lm;
+    j["rhythm_weight_m_per_rad"] = w.rhythm_weight;
+    j["lm"] = {{"cost_tolerance", w.cost_tolerance},
+               {"step_tolerance_deg", math::rad_to_deg(w.step_tolerance_rad)},
+               {"gradient_tolerance", w.gradient_tolerance},
+               {"initial_damping", w.initial_damping},
+               {"max_step_deg", math::rad_to_deg(w.max_step_rad)},
+               {"temporal_weight_m_per_rad", w.temporal_weight},
+               {"loss", std::string(ik::robust_loss_name(w.loss))},
+               {"loss_scale_m", w.loss_scale_m},
+               {"chain_warm_start", w.chain_warm_start}};
+  } else if (opt.solver != ik::SolverKind::ccd) {
     const ik::DlsOptions d = ik::effective_dls_options(opt);
     j["dls"] = {{"method", d.transpose ? "transpose" : "damped-least-squares"},
                 {"max_step_deg", math::rad_to_deg(d.max_step_rad)},

@@ -88,4 +88,25 @@ TEST(SolveSolver, RhythmTaskBringsTheScapulaNearerTheTruth) {
   EXPECT_LT(r["truth"]["scapula_orientation_rms_deg"].get<double>(), p["truth"]["scapula_orientation_rms_deg"].get<double>());
 }
 
+// The whole-body solver (ik/whole_body.hpp) with the README's shoulder chain: every frame reaches
+// its optimum, the settings are recorded, and against the chain-by-chain DLS solve of the same
+// frames the marker error (what it minimises) and the GH angle's error against the truth fall.
+TEST(SolveSolver, WholeBodyLeastSquaresReachesALowerMarkerErrorAndNearerGh) {
+  Tmp t;
+  const std::string common = "--markers thesis --chains " + std::string(RAMENO_DATA_DIR) +
+                             "/chains/sc-ac-gh.json --start previous --frames 1:1400:4 ";
+  ASSERT_EQ(cli(t.dir, "solve " + abd(common + "--solver dls --rhythm 0.2", t.dir / "dls")), 0);
+  ASSERT_EQ(cli(t.dir, "solve " + abd(common + "--solver lm --rhythm 1 --loss cauchy", t.dir / "lm")), 0);
+  const auto d = summary(t.dir / "dls"), l = summary(t.dir / "lm");
+  EXPECT_EQ(l["settings"]["solver"], "lm");
+  EXPECT_EQ(l["settings"]["lm"]["loss"], "cauchy");
+  EXPECT_NEAR(l["settings"]["rhythm_weight_m_per_rad"].get<double>(), 0.05, 1e-12);
+  EXPECT_EQ(l["converged"], l["frames"]);
+  EXPECT_LT(l["marker_error_m"]["rms"].get<double>(), d["marker_error_m"]["rms"].get<double>());
+  EXPECT_LT(l["truth"]["gh_angle_rms_deg"].get<double>(), d["truth"]["gh_angle_rms_deg"].get<double>());
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--solver lm --loss l1", t.dir / "bad")), 2);
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--solver lm --loss-scale 0", t.dir / "bad2")), 2);
+  EXPECT_FALSE(fs::exists(t.dir / "bad"));
+}
+
 }  // namespace

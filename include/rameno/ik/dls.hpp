@@ -44,8 +44,9 @@ enum class SolverKind {
   ccd,  ///< Cyclic Coordinate Descent (ik/ccd.hpp), the thesis's method
   dls,  ///< damped least squares with the null-space secondary task
   jt,   ///< Jacobian transpose (eq. 4.20)
+  lm,   ///< every chain at once: whole-body Levenberg–Marquardt (ik/whole_body.hpp)
 };
-/// "ccd", "dls", "jt"; nullopt otherwise.
+/// "ccd", "dls", "jt", "lm"; nullopt otherwise.
 [[nodiscard]] std::optional<SolverKind> parse_solver_kind(std::string_view name);
 [[nodiscard]] std::string_view solver_kind_name(SolverKind kind);
 

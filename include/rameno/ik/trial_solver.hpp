@@ -21,6 +21,7 @@
 #include "rameno/ik/plan.hpp"
 #include "rameno/ik/problem.hpp"
 #include "rameno/ik/solver_options.hpp"
+#include "rameno/ik/whole_body.hpp"
 #include "rameno/mocap/marker_trial.hpp"
 #include "rameno/mocap/placement.hpp"
 #include "rameno/model/pose.hpp"
@@ -48,8 +49,10 @@ struct TrialSolveOptions {
   SolverOptions common;                   ///< tolerance, iteration cap, limits, stiffness, weights: every solver
   CcdOptions ccd;                         ///< read with SolverKind::ccd
   /// Read with SolverKind::dls and jt; the kind, not dls.transpose, chooses the method (effective_dls_options).
+  /// Also the chain-by-chain warm start of SolverKind::lm.
   DlsOptions dls;
-  /// The regression the rhythm secondary task follows (solver dls with dls.rhythm_weight > 0).
+  WholeBodyOptions lm;                    ///< read with SolverKind::lm
+  /// The regression the rhythm follows (solver dls with dls.rhythm_weight > 0, lm with lm.rhythm_weight > 0).
   anatomy::RhythmModel rhythm_model = anatomy::RhythmModel::combined;
   StartPose start = StartPose::rest;
   std::optional<FrameSelection> frames;   ///< none = every frame
@@ -75,16 +78,22 @@ struct FrameWorkspace {
   std::vector<Target> targets;
   std::vector<Eigen::Vector3d> model_points, measured_points;
   std::vector<double> weights;
+  std::optional<WholeBodyWorkspace> whole_body;  ///< with a WholeBody problem (SolverKind::lm)
+  std::vector<Eigen::Vector3d> whole_body_targets;
   FrameWorkspace() = default;
-  FrameWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan);
+  FrameWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
+                 const WholeBody* whole_body = nullptr);
 };
 
 /// The result of one frame. Chain reports are stored per frame in TrialSolution::chain_reports.
 struct FrameResult {
   std::int64_t frame = 0;     ///< frame number as the file numbers it
   double time = 0.0;          ///< seconds
-  bool converged = false;     ///< every chain converged
-  int iterations = 0;         ///< sum over the chains
+  bool converged = false;     ///< every chain converged (lm: the whole-body solve converged)
+  /// What ended the solve: lm, the whole-body criterion; the chain solvers, tolerance when every
+  /// chain converged, else iterations.
+  StopCriterion criterion = StopCriterion::iterations;
+  int iterations = 0;         ///< sum over the chains (lm: the joint solve's, plus its warm start's)
   bool placed = false;        ///< the root placement had enough markers
   double placement_rms_m = 0.0;
 };
@@ -115,14 +124,16 @@ struct FrameOutput {
   mocap::RigidTransform* placement = nullptr;    ///< the root placement (§7.3.2) the chains started from
 };
 
-/// Solves one frame of the trial in place with the solver chosen by `options` (CCD, DLS or the
-/// transpose method): q holds the starting angles and receives the solution. `rhythm` is the
-/// secondary task of the DLS solver (null: none). Allocates nothing when `ws` was built for this
-/// model and plan. Throws std::invalid_argument when a non-empty span of `out` has the wrong size.
+/// Solves one frame of the trial in place with the solver chosen by `options` (CCD, DLS, the
+/// transpose method or the whole-body solve): q holds the starting angles and receives the
+/// solution. `rhythm` is the rhythm task of the DLS and whole-body solvers (null: none);
+/// `whole_body` the joint problem SolverKind::lm needs (built once per plan, as `ws` must be).
+/// Allocates nothing when `ws` was built for this model and plan. Throws std::invalid_argument
+/// when a non-empty span of `out` has the wrong size, or lm is asked for without a problem.
 FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                         const mocap::MarkerTrial& trial, std::size_t frame_index, std::span<double> q,
                         const TrialSolveOptions& options, FrameWorkspace& ws, const FrameOutput& out = {},
-                        const RhythmTask* rhythm = nullptr);
+                        const RhythmTask* rhythm = nullptr, const WholeBody* whole_body = nullptr);
 
 /// The options the Jacobian solvers run with for a trial: options.dls with the method its solver
 /// kind names (the transpose method for SolverKind::jt, DLS otherwise).
@@ -131,8 +142,8 @@ DlsOptions effective_dls_options(const TrialSolveOptions& options);
 /// Progress callback: frames done, frames in all. Called from the solving threads.
 using Progress = std::function<void(std::size_t, std::size_t)>;
 
-/// With SolverKind::dls and options.dls.rhythm_weight > 0 the rhythm task is built from the
-/// skeleton's ISB landmarks; std::invalid_argument when it lacks them.
+/// With SolverKind::dls and options.dls.rhythm_weight > 0 (lm: options.lm.rhythm_weight > 0) the
+/// rhythm task is built from the skeleton's ISB landmarks; std::invalid_argument when it lacks them.
 TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
                           const mocap::MarkerTrial& trial, const TrialSolveOptions& options,
                           const Progress& progress = {});

@@ -1,0 +1,179 @@
+#pragma once
+/// \file
+/// One least-squares problem over the whole body: every DOF of every chain of a plan at once, and
+/// every marker that drives one of them, solved by Levenberg–Marquardt (docs/SOLVERS.md,
+/// "Whole-body least squares"). The chain-by-chain solvers (ik/ccd.hpp, ik/dls.hpp) solve a chain
+/// from the posture its ancestors reached, so a forearm marker never informs the humerus and a
+/// hand marker never the elbow; here each marker informs every DOF above it.
+///
+/// The problem, for the DOFs q of the plan's chains (radians), the active markers i with targets
+/// x_i and model Sites p_i(q) (metres), marker weights w_i and a robust loss ρ (quadratic without):
+///   F(q) = Σ_i w_i ρ(|p_i(q) − x_i|)  +  ½ λ_t² |q − q₀|²  +  ½ σ² (|e_cl(q)|² + |e_sc(q)|²)
+/// with q₀ the starting posture (the previous frame's solution with a warm start: the optional
+/// temporal regularisation), and e_cl, e_sc the rotation vectors from the clavicle's and the
+/// scapula's ISB frames to where the shoulder rhythm puts them (ik/dls.hpp RhythmTask; optional).
+/// ρ is applied by iteratively reweighted least squares: the Gauss–Newton model of each iteration
+/// weights marker i by w_i ρ'(r_i)/r_i at the current residual r_i.
+///
+/// The Jacobian is block sparse: marker i's three rows are non-zero only in the columns of the DOFs
+/// of its Site's joint and that joint's ancestors, ∂p_i/∂q_k = a_k × (p_i − c_k) (ik/jacobian.hpp);
+/// JᵀΩJ is accumulated block by block over those columns. Dynamic stiffness w_k ∈ [0, 1] scales
+/// the columns as in the DLS solver (the step is taken in y with Δq = W y; a DOF of stiffness 0
+/// does not move); limits are kept by an active set (a DOF on its limit whose descent points out
+/// is held there for the iteration) and by projecting each step into the box.
+///
+/// A frame has converged when one of the optimality criteria holds, checked in this order:
+///   gradient: max_k |w_k g_k| over the free DOFs ≤ γ, g = ∇F;
+///   step:     |Δq|_∞ ≤ δ;
+///   cost:     an accepted step decreased F by less than ε F (relative).
+/// It stops without converging when the iteration cap is reached or the damping grows past any
+/// use (no step decreases F). F never increases.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "rameno/anatomy/dof_model.hpp"
+#include "rameno/ik/dls.hpp"
+#include "rameno/ik/plan.hpp"
+#include "rameno/model/pose.hpp"
+#include "rameno/model/skeleton.hpp"
+
+namespace rameno::ik {
+
+/// What ended a solve. The first four mean converged (`tolerance` is the thesis's criterion, every
+/// effector within SolverOptions::tolerance_m, used by the chain solvers).
+enum class StopCriterion : std::uint8_t {
+  gradient,    ///< the projected gradient vanished (≤ γ)
+  step,        ///< the step vanished (≤ δ)
+  cost,        ///< the relative decrease of the cost fell below ε
+  tolerance,   ///< every effector within the tolerance (thesis)
+  iterations,  ///< the iteration cap was reached first (not converged)
+  stalled,     ///< no step decreased the cost (not converged)
+  no_data,     ///< no active marker (not converged)
+};
+/// "gradient", "step", "cost", "tolerance", "iterations", "stalled", "no-data".
+[[nodiscard]] std::string_view stop_criterion_name(StopCriterion c);
+[[nodiscard]] constexpr bool converged(StopCriterion c) noexcept { return c <= StopCriterion::tolerance; }
+
+/// The loss ρ applied to each marker's distance r (metres).
+enum class RobustLoss : std::uint8_t {
+  none,    ///< ρ = r²/2: plain least squares
+  huber,   ///< r²/2 within the scale k, k(r − k/2) beyond it: an outlier pulls with a constant force
+  cauchy,  ///< (k²/2) ln(1 + r²/k²): an outlier's pull fades with its distance
+};
+/// "none", "huber", "cauchy"; parse returns nullopt otherwise.
+[[nodiscard]] std::string_view robust_loss_name(RobustLoss l);
+[[nodiscard]] std::optional<RobustLoss> parse_robust_loss(std::string_view name);
+
+/// The whole-body solver's own settings; the iteration cap, limits, stiffness and position weight
+/// are SolverOptions' (ik/solver_options.hpp). Defaults: docs/SOLVERS.md gives the reasons.
+struct WholeBodyOptions {
+  double cost_tolerance = 1e-10;      ///< ε: relative decrease of F
+  double step_tolerance_rad = 1e-8;   ///< δ: largest change of one DOF in a step
+  double gradient_tolerance = 1e-12;  ///< γ: |w_k ∂F/∂q_k| (m²/rad)
+  double initial_damping = 1e-3;      ///< μ₀, relative to the largest diagonal entry of JᵀΩJ
+  double max_step_rad = 0.5;          ///< a longer step is scaled down (trust region)
+  /// λ_t (metres per radian): pull toward the starting posture; 0 = none.
+  double temporal_weight = 0.0;
+  RobustLoss loss = RobustLoss::none;
+  double loss_scale_m = 0.01;         ///< k of the robust loss
+  /// σ (metres per radian) of the rhythm term; 0 = none. Needs a RhythmTask.
+  double rhythm_weight = 0.0;
+  /// A frame that starts from the rest pose is first solved chain by chain with DLS (the chain
+  /// hierarchy as warm start), so that the joint problem starts near the right basin.
+  bool chain_warm_start = true;
+};
+
+/// The plan's chains as one problem; immutable, built once per plan, shared by threads.
+///
+/// A chain with more DOFs than three per marker of its own and of every chain below it — as a spine
+/// of 51 DOFs under one vt1 marker and the arm's six — is *held*: it is solved first on its own, as
+/// the chain hierarchy does, and stays out of the joint problem. Otherwise the markers below it
+/// would turn it freely (the arm's own DOFs make up for any turn of the thorax):
+/// measured on a simulated abduction (thesis markers, no soft-tissue artefact), letting the arm's
+/// markers move the spine put the humerothoracic angle 11.9° RMS off the truth, holding it 1.4°.
+class WholeBody {
+ public:
+  /// Throws std::invalid_argument when the plan has no chain.
+  WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan);
+
+  /// Per chain of the plan: held (solved on its own before the joint problem).
+  [[nodiscard]] const std::vector<bool>& held_chains() const { return held_; }
+
+  /// The DOFs solved for, ascending (pre-order: a parent's DOFs before its children's).
+  [[nodiscard]] const std::vector<anatomy::DofIndex>& dofs() const { return dofs_; }
+  /// The markers that drive them: indices into Plan::markers, each once.
+  [[nodiscard]] const std::vector<std::size_t>& markers() const { return markers_; }
+  /// Columns (indices into dofs()) of the DOFs that move marker m (an index into markers()).
+  [[nodiscard]] std::span<const std::int32_t> columns_of(std::size_t m) const {
+    return {columns_.data() + column_start_[m], column_start_[m + 1] - column_start_[m]};
+  }
+  [[nodiscard]] model::JointId dof_joint(std::size_t column) const { return dof_joint_[column]; }
+  /// Column of DOF d, −1 when it is not solved for.
+  [[nodiscard]] std::int32_t column_of(anatomy::DofIndex d) const { return column_of_[static_cast<std::size_t>(d.value)]; }
+  /// The joints that carry solved DOFs, ascending.
+  [[nodiscard]] const std::vector<std::int32_t>& joints() const { return joints_; }
+  [[nodiscard]] model::SiteId site(std::size_t m) const { return site_[m]; }
+  [[nodiscard]] double weight(std::size_t m) const { return weight_[m]; }
+  /// Columns that turn the clavicle's (0) or the scapula's (1) frame relative to the thorax, when
+  /// the skeleton has the ISB shoulder landmarks (empty otherwise).
+  [[nodiscard]] const std::vector<std::int32_t>& rhythm_columns(int bone) const { return rhythm_columns_[bone]; }
+
+ private:
+  std::vector<bool> held_;
+  std::vector<anatomy::DofIndex> dofs_;
+  std::vector<model::JointId> dof_joint_;        // per column
+  std::vector<std::int32_t> column_of_;          // per DOF of the model
+  std::vector<std::int32_t> joints_;             // joints with solved DOFs, ascending
+  std::vector<std::size_t> markers_;
+  std::vector<model::SiteId> site_;              // per marker
+  std::vector<double> weight_;                   // per marker
+  std::vector<std::int32_t> columns_;            // concatenated per marker
+  std::vector<std::size_t> column_start_;        // markers + 1
+  std::vector<std::int32_t> rhythm_columns_[2];  // clavicle, scapula: columns below the thorax
+};
+
+/// Per-thread scratch; sized once for a problem, a solve then allocates nothing.
+struct WholeBodyWorkspace {
+  model::Pose pose;
+  model::KinematicsWorkspace fk;
+  std::vector<Eigen::Vector3d> axis, pivot;      ///< per column, world
+  std::vector<Eigen::Vector3d> residual;         ///< per marker
+  std::vector<double> irls;                      ///< per marker: w_i ρ'(r)/r
+  std::vector<double> q_start, q_trial, w;
+  std::vector<std::uint8_t> state;               ///< per column: free, fixed, held on a limit
+  Eigen::MatrixXd A, A_free;                     ///< JᵀΩJ (+ regularisation); the damped, scaled system
+  Eigen::VectorXd g, g_free, y, y_free;          ///< ∇F; scaled; the step Δq; the scaled solution
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  std::vector<std::int32_t> free_columns;
+  WholeBodyWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const WholeBody& wb);
+};
+
+struct WholeBodyReport {
+  StopCriterion criterion = StopCriterion::no_data;
+  int iterations = 0;
+  double cost = 0.0;             ///< F at the solution
+  double marker_rms_m = 0.0;     ///< RMS distance of the active markers from their Sites
+  double gradient = 0.0;         ///< max_k |w_k ∂F/∂q_k| at the solution
+  std::size_t active_markers = 0;
+  [[nodiscard]] bool converged() const { return ik::converged(criterion); }
+};
+
+/// Solves the frame in place: q (every DOF of the skeleton, radians) holds the start and receives
+/// the solution; only wb.dofs() change. targets[m] is the measured position of wb.markers()[m]
+/// (world, metres; not finite = missing). `root` places the humanoid (pose root rotation and
+/// translation). `rhythm` is used when options.rhythm_weight > 0. Throws std::invalid_argument for
+/// wrong sizes.
+WholeBodyReport solve_whole_body(const model::Skeleton& s, const anatomy::DofModel& dm, const WholeBody& wb,
+                                 std::span<const Eigen::Vector3d> targets, const Eigen::Quaterniond& root_rotation,
+                                 const Eigen::Vector3d& root_translation, std::span<double> q,
+                                 const SolverOptions& common, const WholeBodyOptions& options, WholeBodyWorkspace& ws,
+                                 const RhythmTask* rhythm = nullptr);
+
+}  // namespace rameno::ik

@@ -1,0 +1,406 @@
+#include "rameno/ik/whole_body.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "rameno/anatomy/isb_frames.hpp"
+
+namespace rameno::ik {
+
+namespace {
+
+constexpr std::uint8_t kWbFree = 0, kWbFixed = 1, kWbHeld = 2;
+
+// ρ(r) and the IRLS weight ρ'(r)/r of the robust loss with scale k.
+double wb_loss(RobustLoss l, double r, double k) {
+  switch (l) {
+    case RobustLoss::huber: return r <= k ? 0.5 * r * r : k * (r - 0.5 * k);
+    case RobustLoss::cauchy: return 0.5 * k * k * std::log1p((r * r) / (k * k));
+    case RobustLoss::none: break;
+  }
+  return 0.5 * r * r;
+}
+double wb_irls_weight(RobustLoss l, double r, double k) {
+  switch (l) {
+    case RobustLoss::huber: return r <= k ? 1.0 : k / r;
+    case RobustLoss::cauchy: return 1.0 / (1.0 + (r * r) / (k * k));
+    case RobustLoss::none: break;
+  }
+  return 1.0;
+}
+
+constexpr std::pair<StopCriterion, std::string_view> kStopNames[] = {
+    {StopCriterion::gradient, "gradient"},     {StopCriterion::step, "step"},
+    {StopCriterion::cost, "cost"},             {StopCriterion::tolerance, "tolerance"},
+    {StopCriterion::iterations, "iterations"}, {StopCriterion::stalled, "stalled"},
+    {StopCriterion::no_data, "no-data"}};
+constexpr std::pair<RobustLoss, std::string_view> kLossNames[] = {
+    {RobustLoss::none, "none"}, {RobustLoss::huber, "huber"}, {RobustLoss::cauchy, "cauchy"}};
+
+}  // namespace
+
+std::string_view stop_criterion_name(StopCriterion c) {
+  for (const auto& [v, n] : kStopNames)
+    if (v == c) return n;
+  return "?";
+}
+std::string_view robust_loss_name(RobustLoss l) {
+  for (const auto& [v, n] : kLossNames)
+    if (v == l) return n;
+  return "?";
+}
+std::optional<RobustLoss> parse_robust_loss(std::string_view name) {
+  for (const auto& [v, n] : kLossNames)
+    if (n == name) return v;
+  return std::nullopt;
+}
+
+WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan) {
+  if (plan.chains.empty()) throw std::invalid_argument("whole-body solve: the plan has no chain");
+  column_of_.assign(dm.size(), -1);
+  held_.assign(plan.chains.size(), false);
+  for (std::size_t c = 0; c < plan.chains.size(); ++c) {
+    const Chain& chain = plan.chains[c];
+    // Its markers and those of every chain below it: three coordinates each.
+    std::size_t below = 0;
+    for (const Chain& d : plan.chains)
+      if (s.is_ancestor(chain.top, d.top)) below += d.effectors.size();
+    held_[c] = chain.dofs.size() > 3 * below;
+    if (held_[c]) continue;
+    for (const auto d : chain.dofs) column_of_[static_cast<std::size_t>(d.value)] = 0;
+  }
+  for (std::size_t d = 0; d < dm.size(); ++d) {
+    if (column_of_[d] < 0) continue;
+    column_of_[d] = static_cast<std::int32_t>(dofs_.size());
+    dofs_.push_back(anatomy::DofIndex{static_cast<std::int32_t>(d)});
+    dof_joint_.push_back(dm.dofs()[d].joint);
+    const std::int32_t j = dm.dofs()[d].joint.value;
+    if (joints_.empty() || joints_.back() != j) joints_.push_back(j);
+  }
+  std::vector<bool> used(plan.markers.size(), false);
+  for (std::size_t c = 0; c < plan.chains.size(); ++c)
+    if (!held_[c])
+      for (const auto b : plan.effector_markers[c]) used[b] = true;
+  column_start_.push_back(0);
+  for (std::size_t b = 0; b < plan.markers.size(); ++b) {
+    if (!used[b]) continue;
+    markers_.push_back(b);
+    site_.push_back(plan.markers[b].site);
+    weight_.push_back(plan.markers[b].weight);
+    const model::JointId carrier = s.site(plan.markers[b].site).joint;
+    for (std::size_t k = 0; k < dofs_.size(); ++k)
+      if (s.is_ancestor(dof_joint_[k], carrier)) columns_.push_back(static_cast<std::int32_t>(k));
+    column_start_.push_back(columns_.size());
+  }
+  // The rhythm's errors are relative to the thorax: only the DOFs between it and the bone turn them.
+  if (const auto f = anatomy::isb_shoulder_frames(s)) {
+    const model::JointId bones[2] = {f->clavicle, f->scapula};
+    for (int b = 0; b < 2; ++b)
+      for (std::size_t k = 0; k < dofs_.size(); ++k)
+        if (s.is_ancestor(dof_joint_[k], bones[b]) && !s.is_ancestor(dof_joint_[k], f->thorax))
+          rhythm_columns_[b].push_back(static_cast<std::int32_t>(k));
+  }
+}
+
+WholeBodyWorkspace::WholeBodyWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const WholeBody& wb)
+    : pose(s), fk(s) {
+  const std::size_t n = wb.dofs().size(), m = wb.markers().size();
+  axis.assign(n, Eigen::Vector3d::Zero());
+  pivot.assign(n, Eigen::Vector3d::Zero());
+  residual.assign(m, Eigen::Vector3d::Zero());
+  irls.assign(m, 0.0);
+  q_start.assign(n, 0.0);
+  q_trial.assign(dm.size(), 0.0);
+  w.assign(n, 1.0);
+  state.assign(n, kWbFree);
+  free_columns.reserve(n);
+  const auto nn = static_cast<Eigen::Index>(n);
+  A.setZero(nn, nn);
+  A_free.setZero(nn, nn);
+  g.setZero(nn);
+  g_free.setZero(nn);
+  y.setZero(nn);
+  y_free.setZero(nn);
+  ldlt = Eigen::LDLT<Eigen::MatrixXd>(nn);
+}
+
+namespace {
+
+// One frame's solve: the cost, its Gauss–Newton model and the Levenberg–Marquardt iteration.
+struct WbSolve {
+  const model::Skeleton& s;
+  const anatomy::DofModel& dm;
+  const WholeBody& wb;
+  std::span<const Eigen::Vector3d> targets;
+  std::span<double> q;
+  const SolverOptions& common;
+  const WholeBodyOptions& o;
+  WholeBodyWorkspace& ws;
+  const RhythmTask* rhythm;
+  Eigen::Vector3d rhythm_error[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::size_t active = 0;
+  double sum_sq = 0.0;
+
+  [[nodiscard]] std::size_t n() const { return wb.dofs().size(); }
+  [[nodiscard]] double& q_of(std::size_t k) const { return q[static_cast<std::size_t>(wb.dofs()[k].value)]; }
+  [[nodiscard]] bool use_rhythm() const { return rhythm && o.rhythm_weight > 0.0; }
+
+  // Forward kinematics of q; residuals, IRLS weights and the rhythm errors; returns F.
+  double evaluate() {
+    dm.to_pose(q, ws.pose);
+    model::forward_kinematics(s, ws.pose, ws.fk);
+    double f = 0.0;
+    active = 0;
+    sum_sq = 0.0;
+    for (std::size_t m = 0; m < wb.markers().size(); ++m) {
+      if (!targets[m].allFinite()) {
+        ws.irls[m] = 0.0;
+        continue;
+      }
+      ws.residual[m] = ws.fk.site_position[static_cast<std::size_t>(wb.site(m).value)] - targets[m];
+      const double r = ws.residual[m].norm();
+      const double wm = wb.weight(m) * common.position_weight;
+      f += wm * wb_loss(o.loss, r, o.loss_scale_m);
+      ws.irls[m] = wm * wb_irls_weight(o.loss, r, o.loss_scale_m);
+      ++active;
+      sum_sq += r * r;
+    }
+    if (o.temporal_weight > 0.0) {
+      double d2 = 0.0;
+      for (std::size_t k = 0; k < n(); ++k) d2 += (q_of(k) - ws.q_start[k]) * (q_of(k) - ws.q_start[k]);
+      f += 0.5 * o.temporal_weight * o.temporal_weight * d2;
+    }
+    if (use_rhythm()) {
+      const auto& fr = rhythm->frames();
+      auto rot = [&](model::JointId j) -> const Eigen::Matrix3d& { return ws.fk.joint_rotation[static_cast<std::size_t>(j.value)]; };
+      rhythm->errors(rot(fr.thorax), rot(fr.clavicle), rot(fr.scapula), rot(fr.humerus), rhythm_error[0], rhythm_error[1]);
+      f += 0.5 * o.rhythm_weight * o.rhythm_weight * (rhythm_error[0].squaredNorm() + rhythm_error[1].squaredNorm());
+    }
+    return f;
+  }
+
+  // World axis and pivot of every column (§8.1.1: R = R(a3, q3) R(a2, q2) R(a1, q1)).
+  void update_axes() {
+    for (const std::int32_t ji : wb.joints()) {
+      const model::Joint& joint = s.joints()[static_cast<std::size_t>(ji)];
+      const Eigen::Matrix3d rp = joint.parent ? ws.fk.joint_rotation[static_cast<std::size_t>(joint.parent->value)]
+                                              : ws.pose.root_rotation.toRotationMatrix();
+      const auto& jd = dm.joint(model::JointId{ji});
+      Eigen::Matrix3d running = rp;
+      for (std::int32_t k = jd.count; k-- > 0;) {
+        const auto d = static_cast<std::size_t>(jd.first + k);
+        const std::int32_t c = wb.column_of(anatomy::DofIndex{static_cast<std::int32_t>(d)});
+        if (c >= 0) {
+          ws.axis[static_cast<std::size_t>(c)] = running * dm.dofs()[d].axis;
+          ws.pivot[static_cast<std::size_t>(c)] = ws.fk.joint_position[static_cast<std::size_t>(ji)];
+        }
+        running = running * Eigen::AngleAxisd(q[d], dm.dofs()[d].axis).toRotationMatrix();
+      }
+    }
+  }
+
+  // A = JᵀΩJ (+ λ_t² I + σ² J_rᵀJ_r) and g = ∇F, block by block over each marker's columns.
+  void build_normal_equations() {
+    update_axes();
+    ws.A.setZero();
+    ws.g.setZero();
+    for (std::size_t m = 0; m < wb.markers().size(); ++m) {
+      if (ws.irls[m] == 0.0) continue;
+      const auto cols = wb.columns_of(m);
+      const Eigen::Vector3d& p = ws.fk.site_position[static_cast<std::size_t>(wb.site(m).value)];
+      for (std::size_t a = 0; a < cols.size(); ++a) {
+        const auto ka = static_cast<std::size_t>(cols[a]);
+        const Eigen::Vector3d ja = ws.axis[ka].cross(p - ws.pivot[ka]);
+        ws.g[cols[a]] += ws.irls[m] * ja.dot(ws.residual[m]);
+        for (std::size_t b = 0; b <= a; ++b) {
+          const auto kb = static_cast<std::size_t>(cols[b]);
+          ws.A(cols[a], cols[b]) += ws.irls[m] * ja.dot(ws.axis[kb].cross(p - ws.pivot[kb]));
+        }
+      }
+    }
+    if (o.temporal_weight > 0.0) {
+      const double l2 = o.temporal_weight * o.temporal_weight;
+      for (std::size_t k = 0; k < n(); ++k) {
+        ws.A(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)) += l2;
+        ws.g[static_cast<Eigen::Index>(k)] += l2 * (q_of(k) - ws.q_start[k]);
+      }
+    }
+    if (use_rhythm()) {
+      // ∂e/∂q_k ≈ −a_k for the DOFs between the thorax and the bone (the desired frame held).
+      const double s2 = o.rhythm_weight * o.rhythm_weight;
+      for (int bone = 0; bone < 2; ++bone) {
+        const auto& cols = wb.rhythm_columns(bone);
+        for (std::size_t a = 0; a < cols.size(); ++a) {
+          const Eigen::Vector3d& aa = ws.axis[static_cast<std::size_t>(cols[a])];
+          ws.g[cols[a]] -= s2 * aa.dot(rhythm_error[bone]);
+          for (std::size_t b = 0; b <= a; ++b) ws.A(cols[a], cols[b]) += s2 * aa.dot(ws.axis[static_cast<std::size_t>(cols[b])]);
+        }
+      }
+    }
+    ws.A.triangularView<Eigen::StrictlyUpper>() = ws.A.transpose();
+  }
+
+  // Stiffness and the active set of limits: which columns move in this iteration. Returns the
+  // projected, stiffness-scaled gradient's largest entry.
+  double choose_free_columns() {
+    ws.free_columns.clear();
+    double gmax = 0.0;
+    for (std::size_t k = 0; k < n(); ++k) {
+      const anatomy::DofIndex d = wb.dofs()[k];
+      ws.w[k] = common.stiffness ? std::clamp(dm.stiffness(d, q), 0.0, 1.0) : 1.0;
+      ws.state[k] = ws.w[k] > 0.0 ? kWbFree : kWbFixed;
+      const double gk = ws.g[static_cast<Eigen::Index>(k)];
+      if (ws.state[k] == kWbFree && common.limits) {
+        const anatomy::Range r = dm.range(d, q);
+        const double v = q_of(k);
+        if ((v >= r.upper && gk < 0.0) || (v <= r.lower && gk > 0.0)) ws.state[k] = kWbHeld;
+      }
+      if (ws.state[k] != kWbFree) continue;
+      ws.free_columns.push_back(static_cast<std::int32_t>(k));
+      gmax = std::max(gmax, std::abs(ws.w[k] * gk));
+    }
+    return gmax;
+  }
+
+  // Δq for damping μ into ws.y (by column; zero for the columns that do not move). The system keeps
+  // its full size (a column that does not move is an identity row), so no solve reallocates.
+  void damped_step(double mu) {
+    const auto nn = static_cast<Eigen::Index>(n());
+    for (Eigen::Index a = 0; a < nn; ++a) {
+      const auto ka = static_cast<std::size_t>(a);
+      const bool fa = ws.state[ka] == kWbFree;
+      ws.g_free[a] = fa ? ws.w[ka] * ws.g[a] : 0.0;
+      for (Eigen::Index b = 0; b < nn; ++b) {
+        const auto kb = static_cast<std::size_t>(b);
+        ws.A_free(a, b) = fa && ws.state[kb] == kWbFree ? ws.w[ka] * ws.A(a, b) * ws.w[kb] : 0.0;
+      }
+      ws.A_free(a, a) += fa ? mu : 1.0;
+    }
+    ws.ldlt.compute(ws.A_free);
+    ws.y_free = ws.ldlt.solve(ws.g_free);
+    for (Eigen::Index a = 0; a < nn; ++a) ws.y[a] = -ws.w[static_cast<std::size_t>(a)] * ws.y_free[a];
+    const double largest = ws.y.cwiseAbs().maxCoeff();
+    if (largest > o.max_step_rad) ws.y *= o.max_step_rad / largest;
+  }
+
+  // Largest diagonal entry of the scaled normal matrix over the free columns (the damping's unit).
+  [[nodiscard]] double damping_unit() const {
+    double d = 0.0;
+    for (const auto k : ws.free_columns) {
+      const auto kk = static_cast<std::size_t>(k);
+      d = std::max(d, ws.w[kk] * ws.w[kk] * ws.A(k, k));
+    }
+    return d > 0.0 ? d : 1.0;
+  }
+
+  WholeBodyReport run() {
+    WholeBodyReport rep;
+    for (std::size_t k = 0; k < n(); ++k) ws.q_start[k] = q_of(k);
+    double f = evaluate();
+    if (active == 0) {
+      rep.criterion = StopCriterion::no_data;
+      return rep;
+    }
+    rep.criterion = StopCriterion::iterations;
+    double mu = -1.0, nu = 2.0;
+    bool fresh = true;  // the normal equations belong to the current q
+    while (rep.iterations < common.max_iterations) {
+      if (fresh) {
+        build_normal_equations();
+        rep.gradient = choose_free_columns();
+        if (rep.gradient <= o.gradient_tolerance || ws.free_columns.empty()) {
+          rep.criterion = StopCriterion::gradient;
+          break;
+        }
+        if (mu < 0.0) mu = o.initial_damping * damping_unit();
+        fresh = false;
+      }
+      ++rep.iterations;
+      damped_step(mu);
+      std::copy(q.begin(), q.end(), ws.q_trial.begin());
+      for (std::size_t k = 0; k < n(); ++k) {
+        const auto d = static_cast<std::size_t>(wb.dofs()[k].value);
+        ws.q_trial[d] += ws.y[static_cast<Eigen::Index>(k)];
+      }
+      double step = 0.0;
+      for (std::size_t k = 0; k < n(); ++k) {
+        const auto d = static_cast<std::size_t>(wb.dofs()[k].value);
+        if (common.limits) dm.clamp(wb.dofs()[k], ws.q_trial);
+        step = std::max(step, std::abs(ws.q_trial[d] - q[d]));
+      }
+      // The model's predicted decrease, ½ yᵀ(μ y − g) in the scaled variables (Nielsen).
+      double predicted = 0.0;
+      for (const auto k : ws.free_columns) {
+        const auto kk = static_cast<std::size_t>(k);
+        const double yk = ws.y[k] / ws.w[kk];
+        predicted += 0.5 * yk * (mu * yk - ws.w[kk] * ws.g[k]);
+      }
+      std::swap_ranges(q.begin(), q.end(), ws.q_trial.begin());  // q = trial, q_trial = old
+      const double f_new = evaluate();
+      if (f_new < f) {
+        const double decrease = f - f_new;
+        const double gain = predicted > 0.0 ? decrease / predicted : 0.0;
+        f = f_new;
+        fresh = true;
+        mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3));
+        nu = 2.0;
+        if (step <= o.step_tolerance_rad) {
+          rep.criterion = StopCriterion::step;
+          break;
+        }
+        if (decrease <= o.cost_tolerance * f) {
+          rep.criterion = StopCriterion::cost;
+          break;
+        }
+      } else {
+        std::swap_ranges(q.begin(), q.end(), ws.q_trial.begin());  // back to the old q
+        if (step <= o.step_tolerance_rad) {
+          rep.criterion = StopCriterion::step;
+          f = evaluate();
+          break;
+        }
+        mu *= nu;
+        nu *= 2.0;
+        if (!(mu < 1e30 * damping_unit())) {
+          rep.criterion = StopCriterion::stalled;
+          f = evaluate();
+          break;
+        }
+      }
+    }
+    if (!fresh || rep.criterion == StopCriterion::iterations) f = evaluate();
+    rep.cost = f;
+    rep.active_markers = active;
+    rep.marker_rms_m = active ? std::sqrt(sum_sq / static_cast<double>(active)) : 0.0;
+    return rep;
+  }
+};
+
+}  // namespace
+
+WholeBodyReport solve_whole_body(const model::Skeleton& s, const anatomy::DofModel& dm, const WholeBody& wb,
+                                 std::span<const Eigen::Vector3d> targets, const Eigen::Quaterniond& root_rotation,
+                                 const Eigen::Vector3d& root_translation, std::span<double> q,
+                                 const SolverOptions& common, const WholeBodyOptions& options, WholeBodyWorkspace& ws,
+                                 const RhythmTask* rhythm) {
+  if (targets.size() != wb.markers().size())
+    throw std::invalid_argument("solve_whole_body: " + std::to_string(targets.size()) + " targets for " +
+                                std::to_string(wb.markers().size()) + " markers");
+  if (q.size() != dm.size())
+    throw std::invalid_argument("solve_whole_body: q has " + std::to_string(q.size()) + " angles, the model " +
+                                std::to_string(dm.size()) + " DOFs");
+  if (ws.axis.size() != wb.dofs().size() || ws.residual.size() != wb.markers().size() || ws.q_trial.size() != q.size())
+    throw std::invalid_argument("solve_whole_body: the workspace was sized for another problem");
+  if (!(options.loss_scale_m > 0.0) || !(options.max_step_rad > 0.0))
+    throw std::invalid_argument("solve_whole_body: the loss scale and the step cap must be positive");
+  ws.pose.root_rotation = root_rotation;
+  ws.pose.root_translation = root_translation;
+  WbSolve solve{s, dm, wb, targets, q, common, options, ws, rhythm};
+  return solve.run();
+}
+
+}  // namespace rameno::ik
