@@ -2,6 +2,20 @@ find_package(GTest REQUIRED)  # found already by the top level (CMakeLists.txt)
 include(GoogleTest)
 
 # One test executable per module: tests/<module>/*_test.cpp -> rameno_<module>_tests.
+# The test files are compiled in unity batches like the library (RAMENO_UNITY): one parse of
+# GoogleTest, Eigen and the module's headers a batch. These files define file-local fixtures or
+# helpers under a name another file of their module uses too (Fixture, kData, run, rad, …), and
+# are compiled on their own instead; a new clash shows as a redefinition error in a unity build.
+set(RAMENO_TESTS_OUTSIDE_UNITY
+  anatomy/stiffness_test.cpp
+  apps/experiment_test.cpp apps/labfiles_test.cpp apps/simulate_test.cpp apps/solve_limits_test.cpp
+  apps/solve_solver_test.cpp apps/view_test.cpp
+  ik/dls_test.cpp ik/jacobian_test.cpp
+  io/hanim_errors_test.cpp io/hanim_test.cpp io/joint_description_test.cpp io/qualisys_tsv_test.cpp io/trc_test.cpp
+  mocap/probe_test.cpp model/skeleton_test.cpp report/bvh_export_test.cpp report/motion_x3d_test.cpp)
+foreach(f ${RAMENO_TESTS_OUTSIDE_UNITY})
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${f} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endforeach()
 set(RAMENO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 get_filename_component(RAMENO_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
@@ -16,6 +30,8 @@ foreach(module math model anatomy mocap sim ik eval io report pipeline apps)
     endif()
     target_link_libraries(rameno_${module}_tests PRIVATE ${lib} GTest::gtest GTest::gmock GTest::gtest_main rameno_warnings)
     target_include_directories(rameno_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_target_properties(rameno_${module}_tests PROPERTIES
+                          UNITY_BUILD ${RAMENO_UNITY} UNITY_BUILD_BATCH_SIZE ${RAMENO_UNITY_BATCH})
     # The test files themselves at -O1 (the library they test keeps the build type's -O2): compiling
     # them is most of `make test`, and -O1 takes a quarter less (c3d_test.cpp: 10.5 s -> 8.1 s of CPU).
     target_compile_options(rameno_${module}_tests PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O1>)
