@@ -223,6 +223,7 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
   }
   if (!r.placed) {
     // Too few root markers in this frame: nothing to solve from; the frame is reported as failed.
+    r.criterion = StopCriterion::no_data;
     std::fill(out.chain_reports.begin(), out.chain_reports.end(), ChainReport{});
     std::fill(out.marker_errors_m.begin(), out.marker_errors_m.end(), std::numeric_limits<double>::quiet_NaN());
     return r;

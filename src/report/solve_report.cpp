@@ -195,6 +195,25 @@ std::string format_residuals_csv(const SolveRecord& r, const SolveReport& report
   return out;
 }
 
+namespace {
+// What ended each frame's solve (ik::StopCriterion), counted over the frames; with the verdict,
+// the iterations and the marker RMS the solve reached.
+nlohmann::json convergence_json(const ik::TrialSolution& sol, const SolveStats& st) {
+  constexpr ik::StopCriterion kAll[] = {ik::StopCriterion::gradient,   ik::StopCriterion::step,
+                                        ik::StopCriterion::cost,       ik::StopCriterion::tolerance,
+                                        ik::StopCriterion::iterations, ik::StopCriterion::stalled,
+                                        ik::StopCriterion::no_data};
+  nlohmann::json by = nlohmann::json::object();
+  for (const auto c : kAll) {
+    const auto n = std::count_if(sol.frames.begin(), sol.frames.end(), [&](const ik::FrameResult& f) { return f.criterion == c; });
+    by[std::string(ik::stop_criterion_name(c))] = n;
+  }
+  return {{"criterion", by}, {"converged", st.converged}, {"failed", st.failed},
+          {"iterations", {{"mean", st.iterations_mean}, {"min", st.iterations_min}, {"max", st.iterations_max}}},
+          {"marker_rms_m", st.marker_rms_m}};
+}
+}  // namespace
+
 nlohmann::json summary_json(const SolveRecord& r, const SolveReport& report, const SolveSettings& settings) {
   const SolveStats& st = report.stats;
   nlohmann::json j;
@@ -204,6 +223,7 @@ nlohmann::json summary_json(const SolveRecord& r, const SolveReport& report, con
   j["converged"] = st.converged;
   j["failed"] = st.failed;
   j["iterations"] = {{"mean", st.iterations_mean}, {"min", st.iterations_min}, {"max", st.iterations_max}};
+  j["convergence"] = convergence_json(r.solution, st);
   j["marker_error_m"] = {{"rms", st.marker_rms_m}, {"max", st.marker_max_m}, {"median", st.median_marker_error_m},
                          {"worst_marker", st.worst_marker}, {"worst_marker_rms", st.worst_marker_rms_m},
                          {"worst_frame", st.worst_frame}};
