@@ -195,7 +195,8 @@ Result<MarkerBinding> for_solve(const MarkerBinding& binding, const std::vector<
   return out;
 }
 
-std::vector<RigidGroup> rigid_groups_of(const MarkerBinding& binding, const model::Skeleton& skeleton) {
+std::vector<RigidGroup> rigid_groups_of(const MarkerBinding& binding, const model::Skeleton& skeleton,
+                                        std::size_t min_markers) {
   std::map<std::int32_t, RigidGroup> by_joint;
   std::vector<std::int32_t> order;
   for (const auto& bm : binding.markers) {
@@ -205,7 +206,7 @@ std::vector<RigidGroup> rigid_groups_of(const MarkerBinding& binding, const mode
   }
   std::vector<RigidGroup> out;
   for (auto j : order)
-    if (by_joint[j].markers.size() >= 4) out.push_back(by_joint[j]);
+    if (by_joint[j].markers.size() >= min_markers) out.push_back(by_joint[j]);
   return out;
 }
 

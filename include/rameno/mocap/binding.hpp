@@ -85,8 +85,11 @@ Result<MarkerBinding> for_solve(const MarkerBinding& binding, const std::vector<
                                 const std::string& trial_path = {});
 
 /// Markers that share a segment: the bound markers whose Sites hang on the same joint (they move
-/// rigidly with it), in binding order. Only groups of four or more are returned: rigid gap filling
-/// needs three donors seen besides the missing marker (mocap/gaps.hpp).
-std::vector<RigidGroup> rigid_groups_of(const MarkerBinding& binding, const model::Skeleton& skeleton);
+/// rigidly with it), in binding order. Only groups of `min_markers` or more are returned: four for
+/// rigid gap filling, which needs three donors seen besides the missing marker (mocap/gaps.hpp);
+/// three for the rigidity and swap checks (mocap/outliers.hpp), where one bad marker of three
+/// breaks both its distances.
+std::vector<RigidGroup> rigid_groups_of(const MarkerBinding& binding, const model::Skeleton& skeleton,
+                                        std::size_t min_markers = 4);
 
 }  // namespace rameno::mocap
