@@ -117,14 +117,17 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
   const auto& pb = plan.placement.bindings;
   if (plan.placement.method == PlacementMethod::none) {
     r.placed = true;
-  } else if (plan.placement.method == PlacementMethod::rigid) {
+  } else if (plan.placement.method == PlacementMethod::rigid || plan.placement.method == PlacementMethod::robust) {
     for (std::size_t i = 0; i < pb.size(); ++i) {
       const BoundMarker& m = plan.markers[pb[i]];
       ws.model_points[i] = s.site(m.site).position;
       ws.measured_points[i] = trial.at(f, m.marker);
       ws.weights[i] = m.weight;
     }
-    if (auto res = mocap::register_rigid(ws.model_points, ws.measured_points, ws.weights)) {
+    const auto res = plan.placement.method == PlacementMethod::robust
+                         ? mocap::register_rigid_robust(ws.model_points, ws.measured_points, ws.weights)
+                         : mocap::register_rigid(ws.model_points, ws.measured_points, ws.weights);
+    if (res) {
       ws.pose.root_rotation = res->transform.rotation;
       ws.pose.root_translation = res->transform.translation;
       r.placed = true;
@@ -275,7 +278,10 @@ constexpr std::pair<MultiEffector, std::string_view> kEffectorNames[] = {{MultiE
                                                                          {MultiEffector::least_squares, "least-squares"}};
 constexpr std::pair<StartPose, std::string_view> kStartNames[] = {{StartPose::rest, "rest"}, {StartPose::previous, "previous"}};
 constexpr std::pair<PlacementMethod, std::string_view> kPlacementNames[] = {
-    {PlacementMethod::rigid, "rigid"}, {PlacementMethod::thesis_pelvis, "thesis"}, {PlacementMethod::none, "none"}};
+    {PlacementMethod::rigid, "rigid"},
+    {PlacementMethod::robust, "robust"},
+    {PlacementMethod::thesis_pelvis, "thesis"},
+    {PlacementMethod::none, "none"}};
 
 template <class E, std::size_t N>
 std::string_view name_of(const std::pair<E, std::string_view> (&table)[N], E e) {

@@ -3,19 +3,26 @@
 #include <Eigen/SVD>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace rameno::mocap {
 
-std::optional<PlacementResult> register_rigid(std::span<const Eigen::Vector3d> model,
-                                              std::span<const Eigen::Vector3d> measured,
-                                              std::span<const double> weights) {
-  if (model.size() != measured.size() || (!weights.empty() && weights.size() != model.size())) return std::nullopt;
+namespace {
+
+// Weighted Kabsch over the points not in `skip` (bit i: point i, for the first 64 points).
+std::optional<PlacementResult> kabsch(std::span<const Eigen::Vector3d> model, std::span<const Eigen::Vector3d> measured,
+                                      std::span<const double> weights, std::uint64_t skip) {
+  auto weight_of = [&](std::size_t i) {
+    if (i < 64 && (skip >> i & 1u)) return 0.0;
+    const double w = weights.empty() ? 1.0 : weights[i];
+    return (w > 0.0 && measured[i].allFinite() && model[i].allFinite()) ? w : 0.0;
+  };
   double wsum = 0.0;
   Eigen::Vector3d cm = Eigen::Vector3d::Zero(), cx = Eigen::Vector3d::Zero();
   int used = 0;
   for (std::size_t i = 0; i < model.size(); ++i) {
-    const double w = weights.empty() ? 1.0 : weights[i];
-    if (!(w > 0.0) || !measured[i].allFinite() || !model[i].allFinite()) continue;
+    const double w = weight_of(i);
+    if (!(w > 0.0)) continue;
     wsum += w;
     cm += w * model[i];
     cx += w * measured[i];
@@ -26,8 +33,8 @@ std::optional<PlacementResult> register_rigid(std::span<const Eigen::Vector3d> m
   cx /= wsum;
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < model.size(); ++i) {
-    const double w = weights.empty() ? 1.0 : weights[i];
-    if (!(w > 0.0) || !measured[i].allFinite() || !model[i].allFinite()) continue;
+    const double w = weight_of(i);
+    if (!(w > 0.0)) continue;
     h += w * (model[i] - cm) * (measured[i] - cx).transpose();
   }
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -45,14 +52,54 @@ std::optional<PlacementResult> register_rigid(std::span<const Eigen::Vector3d> m
   res.points_used = used;
   double sq = 0.0;
   for (std::size_t i = 0; i < model.size(); ++i) {
-    const double w = weights.empty() ? 1.0 : weights[i];
-    if (!(w > 0.0) || !measured[i].allFinite() || !model[i].allFinite()) continue;
+    if (!(weight_of(i) > 0.0)) continue;
     const double e = (r * model[i] + res.transform.translation - measured[i]).norm();
     sq += e * e;
     res.max_residual_m = std::max(res.max_residual_m, e);
   }
   res.rms_residual_m = std::sqrt(sq / used);
   return res;
+}
+
+}  // namespace
+
+std::optional<PlacementResult> register_rigid(std::span<const Eigen::Vector3d> model,
+                                              std::span<const Eigen::Vector3d> measured,
+                                              std::span<const double> weights) {
+  if (model.size() != measured.size() || (!weights.empty() && weights.size() != model.size())) return std::nullopt;
+  return kabsch(model, measured, weights, 0);
+}
+
+std::optional<PlacementResult> register_rigid_robust(std::span<const Eigen::Vector3d> model,
+                                                     std::span<const Eigen::Vector3d> measured,
+                                                     std::span<const double> weights,
+                                                     const RobustPlacementOptions& options) {
+  auto all = register_rigid(model, measured, weights);
+  if (!all || all->points_used < 4) return all;
+  const std::size_t n = std::min<std::size_t>(model.size(), 64);
+  std::uint64_t skip = 0;
+  std::optional<PlacementResult> current = all;
+  for (int dropped = 0; dropped < options.max_dropped && current->points_used >= 4; ++dropped) {
+    // Leave each point out in turn; the fit whose points agree best says which point is worst.
+    std::optional<PlacementResult> best;
+    std::size_t worst = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (skip >> i & 1u) continue;
+      auto fit = kabsch(model, measured, weights, skip | (std::uint64_t{1} << i));
+      if (!fit || fit->points_used != current->points_used - 1) continue;  // i was not used anyway
+      if (!best || fit->rms_residual_m < best->rms_residual_m) {
+        best = fit;
+        worst = i;
+      }
+    }
+    // The worst point is an outlier only if the others put it farther than the threshold away.
+    if (!best || !((best->transform.apply(model[worst]) - measured[worst]).norm() > options.outlier_threshold_m)) break;
+    skip |= std::uint64_t{1} << worst;
+    best->points_dropped = dropped + 1;
+    current = best;
+    if (!(current->max_residual_m > options.outlier_threshold_m)) return current;  // the rest agree
+  }
+  return all;  // no point is off, or dropping max_dropped does not make the rest agree: every point
 }
 
 std::optional<PelvisCoefficients> PelvisCoefficients::from_model(const Eigen::Vector3d& rp, const Eigen::Vector3d& lp,

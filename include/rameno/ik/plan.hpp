@@ -26,6 +26,7 @@ using model::ChainSpec;
 
 enum class PlacementMethod {
   rigid,          ///< least-squares rigid registration of every root marker (default)
+  robust,         ///< the same, dropping a root marker that disagrees with the others (mocap::register_rigid_robust)
   thesis_pelvis,  ///< the thesis's pelvis triangle r_pelvis, l_pelvis, sacrum_cra (§7.3.2)
   none,           ///< keep the model where it stands (the root is placed by the caller)
 };

@@ -21,6 +21,7 @@ struct PlacementResult {
   double rms_residual_m = 0.0;  ///< RMS distance of the transformed model points from the measured ones
   double max_residual_m = 0.0;
   int points_used = 0;
+  int points_dropped = 0;       ///< register_rigid_robust: points left out as outliers
 };
 
 /// Weighted least-squares rigid registration (Kabsch / Horn): minimises Σ w_i |R m_i + t − x_i|².
@@ -30,6 +31,28 @@ struct PlacementResult {
 std::optional<PlacementResult> register_rigid(std::span<const Eigen::Vector3d> model,
                                               std::span<const Eigen::Vector3d> measured,
                                               std::span<const double> weights = {});
+
+struct RobustPlacementOptions {
+  /// A point farther than this from where the fit puts it is an outlier, metres. Skin markers of
+  /// the pelvis and thorax move 1–2 cm against each other (soft-tissue artefact); a ghost or a
+  /// swapped label moves one by far more.
+  double outlier_threshold_m = 0.03;
+  /// Most points dropped; at least three always remain, and a point is dropped only from four or
+  /// more.
+  int max_dropped = 2;
+};
+
+/// register_rigid made robust to a bad point ("drop the worst"). With four or more points, each is
+/// left out in turn; the point whose leaving out gives the smallest RMS is the worst, and it is
+/// dropped when the fit of the others puts it more than outlier_threshold_m from where it was
+/// measured; again, up to max_dropped, until the remaining points all lie within the threshold of
+/// their fit. Otherwise — no point that far off, fewer than four points, or the rest still not
+/// agreeing — it is exactly register_rigid's fit of all points (points_dropped 0), bit for bit.
+/// Only the first 64 points can be dropped. Allocates nothing.
+std::optional<PlacementResult> register_rigid_robust(std::span<const Eigen::Vector3d> model,
+                                                     std::span<const Eigen::Vector3d> measured,
+                                                     std::span<const double> weights = {},
+                                                     const RobustPlacementOptions& options = {});
 
 /// The thesis's pelvis-triangle coefficients (eq. 7.1): X = V3·t + V2·s + V1·r + SA with
 /// V1 = LP − SA, V2 = RP − SA, V3 = V2 × V1. The thesis's model gave t = 0.4299, s = r = 0.2368.
