@@ -23,8 +23,14 @@ Result<CleaningReport> clean_markers(MarkerTrial& trial, const CleaningOptions& 
                                         trial.source_path, trial.rate_hz / 2.0, trial.rate_hz));
     r.lowpass_options.cutoff_hz = hz;
   }
+  if (options.outliers) {
+    auto found = detect_outliers(trial, *options.outliers, groups, warnings);
+    if (!found.ok()) return found.error();
+    r.outliers = std::move(found).value();
+  }
   if (r.fill_options.method == FillMethod::rigid) {
-    r.groups = std::move(groups);
+    for (auto& g : groups)
+      if (g.markers.size() >= 4) r.groups.push_back(std::move(g));
     if (r.groups.empty() && warnings)
       warnings->push_back(warning("--fill rigid: no segment carries four or more markers of " + trial.source_path +
                                   " (three donors besides the missing marker are needed), so no gap can be filled rigidly"));
@@ -35,7 +41,7 @@ Result<CleaningReport> clean_markers(MarkerTrial& trial, const CleaningOptions& 
 }
 
 std::string format_cleaning_summary(const CleaningReport& r) {
-  std::string s;
+  std::string s = r.outliers ? format_outlier_summary(*r.outliers) : std::string();
   if (r.fill_requested()) {
     const auto& t = r.fill.total;
     s += fmt::format("gap fill ({}, --max-gap {}): filled {} ({})", to_string(r.fill_options.method), r.fill_options.max_gap,

@@ -8,6 +8,7 @@
 
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/marker_set.hpp"
+#include "rameno/mocap/binding.hpp"
 #include "rameno/mocap/probe.hpp"
 
 namespace rameno::pipeline {
@@ -199,6 +200,16 @@ void add_job_warnings(const CalibrationJob& job, CalibrationOutcome& o) {
                                      "model; the report evaluates how it fits the static trial");
 }
 
+// Outlier detection on one trial, with the segments the set's markers hang on in the base model.
+Result<void> find_outliers(const CalibrationJob& job, const Inputs& in, mocap::MarkerTrial& trial,
+                           const std::string& path, CalibrationOutcome& o, std::vector<Warning>& warnings) {
+  const mocap::MarkerBinding binding = mocap::resolve_marker_set(in.set, in.base, trial);  // its remarks are the calibration's
+  auto found = mocap::detect_outliers(trial, *job.outliers, mocap::rigid_groups_of(binding, in.base, 3), &warnings);
+  if (!found.ok()) return found.error();
+  o.outliers.push_back(TrialOutliers{path, std::move(found).value()});
+  return {};
+}
+
 report::CalibrationSettings settings_of(const CalibrationJob& job) {
   report::CalibrationSettings s;
   s.static_trial = job.static_trial_path;
@@ -248,12 +259,18 @@ Result<CalibrationOutcome> run_calibration(const CalibrationJob& job, std::vecto
   auto in = read_inputs(job, warnings);
   if (!in.ok()) return in.error();
   CalibrationOutcome o;
+  if (job.outliers)
+    if (auto e = find_outliers(job, *in, in->stat, job.static_trial_path, o, warnings); !e) return e.error();
   for (const auto& spec : job.probing) {
     auto p = add_probed(job, spec, *in, o.probed, warnings);
     if (!p.ok()) return p.error();
     o.probed.push_back(std::move(p).value());
   }
   if (auto e = read_functional(job, *in, warnings); !e) return e.error();
+  if (job.outliers)
+    for (std::size_t i = 0; i < in->functional.size(); ++i)
+      if (auto e = find_outliers(job, *in, in->functional[i], job.functional[i].trial_path, o, warnings); !e)
+        return e.error();
   auto calibration = calibrate(job, *in);
   if (!calibration.ok()) return calibration.error();
   o.calibration = std::move(calibration).value();
@@ -273,7 +290,9 @@ Result<CalibrationOutcome> run_calibration(const CalibrationJob& job, std::vecto
 }
 
 std::string format_outcome(const CalibrationOutcome& o) {
-  return report::format_calibration_text(o.record(), /*with_warnings=*/false) +
+  std::string s;
+  for (const auto& t : o.outliers) s += t.trial_path + ": " + mocap::format_outlier_summary(t.report);
+  return s + report::format_calibration_text(o.record(), /*with_warnings=*/false) +
          fmt::format("wrote {}, {}, {}\n", o.subject_path, o.reports.json, o.reports.text);
 }
 

@@ -123,9 +123,10 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
   if (!problem.ok()) return problem.error();
   SolveOutcome o;
   o.problem = std::move(problem).value();
-  // Gap filling (rigid: donors on the same segment, from the binding) and low-pass, before solving.
+  // Outliers (when asked; rigidity and swaps within each segment's markers), gap filling (rigid:
+  // donors on the same segment, from the binding) and low-pass, before solving.
   auto cleaning = mocap::clean_markers(o.problem.trial, job.cleaning,
-                                       mocap::rigid_groups_of(o.problem.binding, o.problem.skeleton), &warnings);
+                                       mocap::rigid_groups_of(o.problem.binding, o.problem.skeleton, 3), &warnings);
   if (!cleaning.ok()) return cleaning.error();
   o.cleaning = std::move(cleaning).value();
 

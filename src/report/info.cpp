@@ -83,7 +83,7 @@ std::string format_model_info_json(const model::Skeleton& s, const std::string& 
   return j.dump(2) + "\n";
 }
 
-std::string format_trial_info(const mocap::MarkerTrial& t, const std::string& path) {
+std::string format_trial_info(const mocap::MarkerTrial& t, const std::string& path, const mocap::OutlierReport* suspects) {
   std::string out = fmt::format("trial     {}\nformat    {}\n", path, t.format);
   out += fmt::format("frames    {} ({} to {}) at {:.6g} Hz, {:.3f} s\n", t.frame_count(),
                      t.frame_count() ? t.frame_numbers.front() : 0, t.frame_count() ? t.frame_numbers.back() : 0,
@@ -99,10 +99,20 @@ std::string format_trial_info(const mocap::MarkerTrial& t, const std::string& pa
     out += fmt::format("  {:<{}}  {:>6}  {:>5}  {:>7}  {:>7.1f}%\n", t.marker_names[m], width, g.gap_frames, g.gap_runs,
                        g.longest_gap, g.percent_missing(t.frame_count()));
   }
+  if (suspects) {
+    std::string line = mocap::format_outlier_summary(*suspects);
+    if (line.rfind("outliers: ", 0) == 0) line.erase(0, 10);
+    out += "outliers  " + line;
+    if (!suspects->empty())
+      out += mocap::format_outlier_runs(*suspects, t, 10) +
+             "  (coordinates and motion checked; rameno clean IN OUT --markers SET also checks each segment's "
+             "rigidity and swapped labels, and writes the trial without them)\n";
+  }
   return out;
 }
 
-std::string format_trial_info_json(const mocap::MarkerTrial& t, const std::string& path) {
+std::string format_trial_info_json(const mocap::MarkerTrial& t, const std::string& path,
+                                   const mocap::OutlierReport* suspects) {
   nlohmann::json j;
   j["kind"] = "trial";
   j["file"] = path;
@@ -121,6 +131,7 @@ std::string format_trial_info_json(const mocap::MarkerTrial& t, const std::strin
                        {"longest_gap", g.longest_gap}, {"percent_missing", g.percent_missing(t.frame_count())}});
   }
   j["markers"] = markers;
+  if (suspects) j["suspects"] = outliers_json(*suspects, t);
   return j.dump(2) + "\n";
 }
 

@@ -175,6 +175,42 @@ nlohmann::json lowpass_json(const mocap::CleaningReport& r) {
   return j;
 }
 
+nlohmann::json outliers_json(const mocap::OutlierReport& r, const mocap::MarkerTrial& trial) {
+  nlohmann::json by = nlohmann::json::object();
+  for (std::size_t k = 0; k < mocap::kOutlierReasonCount; ++k)
+    by[mocap::to_string(static_cast<mocap::OutlierReason>(k))] = r.removed_by_reason[k];
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& run : r.runs) {
+    nlohmann::json j = {{"marker", trial.marker_names[run.marker]},
+                        {"first_frame", trial.frame_numbers[run.first]},
+                        {"last_frame", trial.frame_numbers[run.last]},
+                        {"frames", run.frames()},
+                        {"reason", mocap::to_string(run.reason)},
+                        {"repaired", run.repaired},
+                        {"detail", run.detail}};
+    if (run.partner) j["partner"] = trial.marker_names[*run.partner];
+    runs.push_back(std::move(j));
+  }
+  const mocap::OutlierOptions& o = r.options;
+  return {{"samples_checked", r.samples_checked},
+          {"samples_removed", r.samples_removed},
+          {"samples_swapped", r.samples_swapped},
+          {"removed_by_reason", by},
+          {"groups_checked", r.groups_checked},
+          {"runs", runs},
+          {"options",
+           {{"max_abs_coordinate_m", o.max_abs_coordinate_m},
+            {"check_motion", o.check_motion},
+            {"max_speed_m_s", o.max_speed_m_s},
+            {"max_acceleration_m_s2", o.max_acceleration_m_s2},
+            {"noise_factor", o.noise_factor},
+            {"max_ghost_s", o.max_ghost_s},
+            {"check_rigidity", o.check_rigidity},
+            {"rigidity_tolerance_m", o.rigidity_tolerance_m},
+            {"rigidity_noise_factor", o.rigidity_noise_factor},
+            {"swaps", mocap::to_string(o.swaps)}}}};
+}
+
 nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial) {
   const ik::TrialSolveOptions& opt = s.options;
   nlohmann::json j = {{"model", s.model}, {"markers", s.markers}, {"chains", s.chains}, {"effectors", s.effectors},
@@ -186,6 +222,7 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
                       {"limits_option", s.limits_option}};
   j["fill"] = fill_json(s.cleaning, trial);
   j["lowpass"] = lowpass_json(s.cleaning);
+  if (s.cleaning.outliers) j["outliers"] = outliers_json(*s.cleaning.outliers, trial);
   j["solver"] = std::string(ik::solver_kind_name(opt.solver));
   j["rhythm_weight"] = opt.dls.rhythm_weight;
   j["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));

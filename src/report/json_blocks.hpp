@@ -51,6 +51,11 @@ namespace rameno::report {
 /// settings.lowpass: {"cutoff_hz" (null when off), and when applied "order", "zero_lag",
 ///  "segments_filtered", "segments_too_short", "frames_unfiltered"}.
 [[nodiscard]] nlohmann::json lowpass_json(const mocap::CleaningReport& r);
+/// The outlier checks' findings (settings.outliers of summary.json, "suspects" of `rameno info
+/// --json`): samples_checked, samples_removed, samples_swapped, removed_by_reason {reason: n},
+/// groups_checked, runs [{marker, partner (swaps), first_frame, last_frame, frames, reason,
+/// repaired, detail}] with the file's frame numbers, and the options (metres, seconds, m/s, m/s²).
+[[nodiscard]] nlohmann::json outliers_json(const mocap::OutlierReport& r, const mocap::MarkerTrial& trial);
 /// summary.json's "settings" block.
 [[nodiscard]] nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial);
 

@@ -6,12 +6,14 @@
 /// functional trials; calibrate (ik/calibrate.hpp); write the subject model SUBJECT.x3d and its
 /// report, SUBJECT.calibration.json and .txt (report/calibration.hpp), each once and atomically.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rameno/core/result.hpp"
 #include "rameno/ik/calibrate.hpp"
 #include "rameno/io/marker_file.hpp"
+#include "rameno/mocap/outliers.hpp"
 #include "rameno/report/calibration.hpp"
 
 namespace rameno::pipeline {
@@ -46,8 +48,17 @@ struct CalibrationJob {
   std::vector<FunctionalSpec> functional;
   io::MarkerFileOptions read;        ///< for every trial: static, probing and functional
   ik::CalibrationOptions options;    ///< the static frames, scaling, marker placement
+  /// Outlier detection on the static and functional trials before anything is fitted
+  /// (mocap/outliers.hpp; segments from the marker set bound to the model); none: off.
+  std::optional<mocap::OutlierOptions> outliers;
   std::string frames_text = ":";     ///< the frame selection as given, for the settings
   std::string subject_path;          ///< SUBJECT.x3d; the reports go next to it
+};
+
+/// What outlier detection found in one trial of a calibration.
+struct TrialOutliers {
+  std::string trial_path;
+  mocap::OutlierReport report;
 };
 
 struct CalibrationOutcome {
@@ -58,6 +69,7 @@ struct CalibrationOutcome {
   report::CalibrationSettings settings;
   std::string subject_path;                ///< the subject model written
   report::CalibrationReportPaths reports;  ///< the report files written next to it
+  std::vector<TrialOutliers> outliers;     ///< static, then functional trials, when detection was asked
 
   [[nodiscard]] report::CalibrationRecord record() const;
 };
@@ -68,7 +80,8 @@ struct CalibrationOutcome {
 /// that cannot be made (ik::calibrate's reasons).
 Result<CalibrationOutcome> run_calibration(const CalibrationJob& job, std::vector<Warning>& warnings);
 
-/// What `rameno calibrate` prints: the text report without its warnings, and the files written.
+/// What `rameno calibrate` prints: the outliers found (when detection was asked), the text report
+/// without its warnings, and the files written.
 [[nodiscard]] std::string format_outcome(const CalibrationOutcome& outcome);
 
 }  // namespace rameno::pipeline

@@ -7,11 +7,13 @@
 /// tree, also tree [{name, parent (null for the root), center_m}] and site_list [{name, joint,
 /// position_m}] (model space at rest, metres).
 /// Trial JSON: kind "trial", file, format, frames, rate_hz, duration_s, first_frame, last_frame,
-/// units_in_file, lab_axes, markers [{name, gap_frames, gaps, longest_gap, percent_missing}].
+/// units_in_file, lab_axes, markers [{name, gap_frames, gaps, longest_gap, percent_missing}], and
+/// with the outlier checks' findings "suspects" (the block of summary.json's settings.outliers).
 
 #include <string>
 
 #include "rameno/mocap/marker_trial.hpp"
+#include "rameno/mocap/outliers.hpp"
 #include "rameno/model/skeleton.hpp"
 
 namespace rameno::report {
@@ -21,8 +23,11 @@ namespace rameno::report {
 [[nodiscard]] std::string format_model_info(const model::Skeleton& skeleton, const std::string& path, bool tree);
 [[nodiscard]] std::string format_model_info_json(const model::Skeleton& skeleton, const std::string& path, bool tree);
 
-/// The trial read from `path`: format, frames, rate, units, lab axes, and each marker's gaps.
-[[nodiscard]] std::string format_trial_info(const mocap::MarkerTrial& trial, const std::string& path);
-[[nodiscard]] std::string format_trial_info_json(const mocap::MarkerTrial& trial, const std::string& path);
+/// The trial read from `path`: format, frames, rate, units, lab axes, each marker's gaps, and with
+/// `suspects` (the outlier checks run on a copy of it) their summary and the first runs.
+[[nodiscard]] std::string format_trial_info(const mocap::MarkerTrial& trial, const std::string& path,
+                                            const mocap::OutlierReport* suspects = nullptr);
+[[nodiscard]] std::string format_trial_info_json(const mocap::MarkerTrial& trial, const std::string& path,
+                                                 const mocap::OutlierReport* suspects = nullptr);
 
 }  // namespace rameno::report
