@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
+#include "marker_cleaning.hpp"
 #include "rameno/pipeline/calibrate.hpp"
 
 namespace rameno::cli {
@@ -15,7 +16,7 @@ namespace {
 struct CalibrateArgs {
   std::string trial, model = "default", markers = "thesis", output, frames, axes;
   std::vector<std::string> functional, probing;
-  bool no_scale = false, no_place = false, quiet = false;
+  bool no_scale = false, no_place = false, clean = false, quiet = false;
 };
 
 pipeline::CalibrationJob calibration_job(const CalibrateArgs& a) {
@@ -42,6 +43,7 @@ pipeline::CalibrationJob calibration_job(const CalibrateArgs& a) {
     if (!f.ok()) throw_error(f.error());
     job.functional.push_back(*f);
   }
+  if (a.clean) job.outliers = mocap::OutlierOptions{};
   job.subject_path = a.output;
   return job;
 }
@@ -79,6 +81,7 @@ const bool calibrate_registered = register_command(Command{
       sub.add_option("--axes", a->axes, "Lab axes as model x,y,z, e.g. x,z,-y (default: the format's)");
       sub.add_flag("--no-scale", a->no_scale, "Keep the model's size; only place markers (and fit joint centres)");
       sub.add_flag("--no-place", a->no_place, "Keep every Site where the (scaled) model has it");
+      sub.add_flag("--clean", a->clean, kCleanFlagHelp);
       sub.add_flag("--quiet", a->quiet, "Print nothing but errors");
       sub.add_option("-o,--output", a->output,
                      "Subject model to write, SUBJECT.x3d; SUBJECT.calibration.json and .txt go next to it")

@@ -15,6 +15,7 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "marker_cleaning.hpp"
+#include "marker_output.hpp"
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/io/c3d.hpp"
@@ -33,36 +34,13 @@ struct ConvertArgs {
   // joint descriptions
   std::string to, model;
   // marker data
-  std::string axes, out_axes, units, tsv_layout = "frame-time";
-  int decimals = -1;
+  std::string axes;
+  MarkerWriteArgs write;
   bool strip_prefix = false, keep_zero = false;
   CleaningArgs clean;
   bool quiet = false;
   CLI::App* sub = nullptr;
 };
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
-std::optional<io::MarkerFileFormat> marker_format_of_extension(const std::string& path) {
-  const std::string ext = lower_extension(path);
-  if (ext == ".tsv") return io::MarkerFileFormat::qualisys_tsv;
-  if (ext == ".trc") return io::MarkerFileFormat::opensim_trc;
-  if (ext == ".c3d") return io::MarkerFileFormat::c3d;
-  return std::nullopt;
-}
-
-const char* format_name(io::MarkerFileFormat f) {
-  switch (f) {
-    case io::MarkerFileFormat::qualisys_tsv: return "Qualisys TSV";
-    case io::MarkerFileFormat::opensim_trc: return "OpenSim TRC";
-    case io::MarkerFileFormat::c3d: return "C3D";
-  }
-  return "?";
-}
 
 enum class InputKind { markers, joints };
 
@@ -82,12 +60,6 @@ InputKind input_kind(const std::string& in) {
                                "(.tsv Qualisys, .trc OpenSim, .c3d) and joint descriptions (.xml, or the thesis's "
                                "<joint_coords> syntax)",
                                in, lower_extension(in)));
-}
-
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  if (fs::exists(b, ec) && fs::equivalent(a, b, ec)) return true;
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
 }
 
 // Options of one kind of conversion given to the other: bad usage.
@@ -141,109 +113,18 @@ void convert_joints(const ConvertArgs& a) {
 
 // ---- marker data ----------------------------------------------------------------------------
 
-// The unit written: --units, else the input's own when the target can state it, else mm.
-std::string target_units(const ConvertArgs& a, const mocap::MarkerTrial& t, io::MarkerFileFormat to) {
-  auto normal = [](std::string u) {
-    std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (u == "millimeters" || u == "millimetres") return std::string("mm");
-    if (u == "centimeters" || u == "centimetres") return std::string("cm");
-    if (u == "meters" || u == "metres") return std::string("m");
-    return u;
-  };
-  auto allowed = [&](const std::string& u) {
-    switch (to) {
-      case io::MarkerFileFormat::qualisys_tsv: return u == "mm";
-      case io::MarkerFileFormat::opensim_trc: return u == "mm" || u == "cm" || u == "m";
-      case io::MarkerFileFormat::c3d: return u == "mm" || u == "m";
-    }
-    return false;
-  };
-  if (!a.units.empty()) {
-    const std::string u = normal(a.units);
-    if (!allowed(u))
-      throw UsageError(fmt::format("--units {}: {} states {}", a.units, format_name(to),
-                                   to == io::MarkerFileFormat::qualisys_tsv ? "millimetres only"
-                                   : to == io::MarkerFileFormat::c3d       ? "mm or m"
-                                                                           : "mm, cm or m"));
-    return u;
-  }
-  const std::string own = normal(t.source_units);
-  return allowed(own) ? own : std::string("mm");
-}
-
 void convert_markers(const ConvertArgs& a) {
   refuse_options(a, {"--to", "--model"}, "marker files");
-  const auto to = marker_format_of_extension(a.out);
-  if (!to)
-    throw UsageError(fmt::format("{}: unknown extension \"{}\"; marker data converts to .tsv (Qualisys), .trc (OpenSim) "
-                                 "or .c3d",
-                                 a.out, lower_extension(a.out)));
   const io::MarkerFileOptions fopt = marker_file_options(a.strip_prefix, a.keep_zero, a.axes);
-  std::optional<mocap::LabAxes> out_axes;
-  if (!a.out_axes.empty()) out_axes = parse_axes_option("--out-axes", a.out_axes);
-  if (a.decimals != -1 && (a.decimals < 0 || a.decimals > (*to == io::MarkerFileFormat::opensim_trc ? 12 : 9)))
-    throw UsageError(*to == io::MarkerFileFormat::opensim_trc ? "--decimals must be 0 to 12 for TRC"
-                                                              : "--decimals must be 0 to 9 for TSV");
-  if (a.decimals != -1 && *to == io::MarkerFileFormat::c3d)
-    throw UsageError("--decimals does not apply to C3D (coordinates are stored as 32-bit floats)");
-  if (a.tsv_layout != "frame-time" && a.tsv_layout != "2005")
-    throw UsageError("--tsv-layout must be frame-time or 2005, not \"" + a.tsv_layout + "\"");
-
+  const MarkerWritePlan plan = plan_marker_write(a.out, a.write);
   mocap::MarkerTrial trial = load_trial(a.in, fopt, a.quiet);
   const mocap::CleaningReport clean = clean_with_rigid_groups(trial, a.clean, a.quiet);
-  if (out_axes) trial.lab_axes = *out_axes;  // the writers map model space back with trial.lab_axes
-  const std::string units = target_units(a, trial, *to);
-  const std::vector<std::string> inputs{a.in};
-
-  Result<void> err;
-  std::string detail;
-  switch (*to) {
-    case io::MarkerFileFormat::qualisys_tsv: {
-      io::TsvWriteOptions o;
-      o.layout = a.tsv_layout == "2005" ? io::TsvLayout::qtm_2005 : io::TsvLayout::qtm_frame_time;
-      o.gaps = o.layout == io::TsvLayout::qtm_2005 ? io::TsvGapStyle::zeros : io::TsvGapStyle::empty;
-      if (a.decimals != -1) o.decimals = a.decimals;
-      if (o.layout == io::TsvLayout::qtm_2005) {
-        for (std::size_t f = 0; f < trial.frame_count(); ++f)
-          if (trial.frame_numbers[f] != static_cast<std::int64_t>(f) + 1)
-            throw Failure(fmt::format("{}: frame {} of the trial is numbered {}; the 2005 TSV layout has no Frame column "
-                                      "and would renumber the frames 1, 2, 3… (use --tsv-layout frame-time)",
-                                      a.in, f + 1, trial.frame_numbers[f]));
-      }
-      if (auto why = io::tsv_unwritable_reason(trial, o)) throw Failure(a.in + ": cannot be written as TSV: " + *why);
-      err = io::write_qualisys_tsv(a.out, trial, o, inputs);
-      detail = fmt::format("mm, {} decimals, {} layout", o.decimals, a.tsv_layout);
-      break;
-    }
-    case io::MarkerFileFormat::opensim_trc: {
-      io::TrcWriteOptions o;
-      o.units = units == "m" ? io::TrcUnits::m : units == "cm" ? io::TrcUnits::cm : io::TrcUnits::mm;
-      if (a.decimals != -1) o.decimals = a.decimals;
-      if (auto why = io::trc_unwritable_reason(trial, o)) throw Failure(a.in + ": cannot be written as TRC: " + *why);
-      err = io::write_trc(a.out, trial, o, inputs);
-      const int dec = o.decimals.value_or(units == "m" ? 7 : units == "cm" ? 5 : 4);
-      detail = fmt::format("{}, {} decimals", units, dec);
-      break;
-    }
-    case io::MarkerFileFormat::c3d: {
-      io::C3dWriteOptions o;
-      o.units = units;
-      err = io::write_c3d(a.out, trial, o, inputs);
-      detail = fmt::format("{}, 32-bit float", units);
-      break;
-    }
-  }
-  if (!err) {
-    const std::string why = err.error().to_string();
-    throw Failure(why.find(a.out) != std::string::npos
-                      ? why
-                      : fmt::format("{}: cannot write {} as {}: {}", a.out, a.in, format_name(*to), why));
-  }
+  const std::string detail = write_marker_file(a.in, a.out, trial, a.write, plan);
   std::size_t gap_samples = 0;
   for (std::size_t m = 0; m < trial.marker_count(); ++m) gap_samples += mocap::gap_stats(trial, m).gap_frames;
   if (!a.quiet) std::cout << mocap::format_cleaning_summary(clean);
   std::cout << fmt::format("wrote {} ({}, {}; {} markers, {} frames from {} at {} Hz, {} gap samples; lab axes {})\n", a.out,
-                           format_name(*to), detail, trial.marker_count(), trial.frame_count(),
+                           marker_format_name(plan.to), detail, trial.marker_count(), trial.frame_count(),
                            trial.frame_numbers.empty() ? 0 : trial.frame_numbers.front(), trial.rate_hz, gap_samples,
                            trial.lab_axes.to_string());
 }
@@ -269,23 +150,10 @@ const bool convert_registered = register_command(Command{
       sub.add_option("OUT", a->out, "Output file; its extension chooses the format (.tsv, .trc, .c3d; .xml or other for joints)")
           ->required();
       auto* markers = "Marker files";
-      sub.add_option("--units", a->units,
-                     "Length unit written: TRC mm, cm or m; C3D mm or m; TSV is always mm (default: the input's own "
-                     "unit when the target can state it, else mm)")
-          ->group(markers);
-      sub.add_option("--decimals", a->decimals, "TSV/TRC: digits after the decimal point (default TSV 3, TRC 0.1 µm)")
-          ->group(markers);
+      add_marker_write_options(sub, a->write, markers);
       sub.add_option("--axes", a->axes,
                      "Lab axes of IN as model x,y,z, e.g. x,z,-y (default: the format's: TSV and C3D +Z up, TRC +Y up); "
                      "matters only with --out-axes")
-          ->group(markers);
-      sub.add_option("--out-axes", a->out_axes,
-                     "Lab axes to write in, as model x,y,z (default: IN's own, the coordinates as measured; x,y,z writes "
-                     "model space, +Y up, OpenSim's convention)")
-          ->group(markers);
-      sub.add_option("--tsv-layout", a->tsv_layout,
-                     "TSV output: frame-time (Frame and Time columns, keeps frame numbers) or 2005 (the thesis's QTM layout)")
-          ->capture_default_str()
           ->group(markers);
       sub.add_flag("--strip-prefix", a->strip_prefix, "C3D: drop \"Subject:\" prefixes of marker labels")->group(markers);
       sub.add_flag("--keep-zero", a->keep_zero, "A marker at exactly 0 0 0 is a real point, not a gap")->group(markers);

@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "common.hpp"
+#include "rameno/mocap/outliers.hpp"
 #include "rameno/report/info.hpp"
 
 namespace rameno::cli {
@@ -30,7 +31,11 @@ const bool info_registered = register_command(Command{
           return;
         }
         const mocap::MarkerTrial t = load_trial(*file, marker_file_options(false, *keep_zero, *axes));
-        std::cout << (*json ? report::format_trial_info_json(t, *file) : report::format_trial_info(t, *file));
+        // The suspects: rameno clean's checks without a marker set (coordinates and motion), on a copy.
+        mocap::MarkerTrial checked = t;
+        const auto suspects = mocap::detect_outliers(checked, mocap::OutlierOptions{});
+        const mocap::OutlierReport* s = suspects.ok() ? &*suspects : nullptr;
+        std::cout << (*json ? report::format_trial_info_json(t, *file, s) : report::format_trial_info(t, *file, s));
       };
     }});
 

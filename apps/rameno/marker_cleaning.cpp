@@ -41,8 +41,14 @@ mocap::FillMethod parse_fill(const std::string& s) {
 
 }  // namespace
 
+const char* const kCleanFlagHelp =
+    "Before anything else, find suspect marker samples — absurd coordinates, ghost jumps faster than a human "
+    "moves, markers breaking their segment's rigidity, swapped labels — and make them gaps (swaps are swapped "
+    "back), with rameno clean's defaults (docs/CLEANING.md); --fill then fills them";
+
 mocap::CleaningOptions cleaning_options(const CleaningArgs& a) {
   mocap::CleaningOptions o;
+  if (a.outliers) o.outliers = mocap::OutlierOptions{};
   o.fill.method = parse_fill(a.fill);
   if (a.max_gap < 1) throw UsageError("--max-gap must be at least 1 frame");
   o.fill.max_gap = a.max_gap;

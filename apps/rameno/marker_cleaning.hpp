@@ -13,6 +13,7 @@
 namespace rameno::cli {
 
 struct CleaningArgs {
+  bool outliers = false;                   ///< --clean: outlier detection before filling
   std::string fill = "none";
   std::size_t max_gap = 10;
   double lowpass_hz = 0.0;                 ///< 0 = off
@@ -22,6 +23,9 @@ struct CleaningArgs {
 /// Adds --fill, --max-gap, --lowpass; with `rigid_group_option` also --rigid-group (for a command
 /// that has no marker set to tell which markers share a segment).
 void add_cleaning_options(CLI::App& sub, CleaningArgs& a, bool rigid_group_option);
+
+/// The help text of --clean, for the commands that take it (solve, calibrate).
+extern const char* const kCleanFlagHelp;
 
 /// The parsed options; UsageError for a bad value.
 mocap::CleaningOptions cleaning_options(const CleaningArgs& a);

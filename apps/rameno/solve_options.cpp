@@ -39,7 +39,8 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
   sub.add_option("--exclude-markers", a.exclude, "Markers left out of the solve and reported for validation, A,B,…");
-  sub.add_option("--placement", a.placement, "Root placement: rigid (least squares), thesis (§7.3.2), none")
+  sub.add_option("--placement", a.placement, "Root placement: rigid (least squares), robust (least squares, a root marker that disagrees with "
+                  "the others by more than 3 cm left out when there are four or more), thesis (§7.3.2), none")
       ->capture_default_str();
   sub.add_option("--axes", a.axes, "Lab axes as model x,y,z, e.g. x,z,-y (default: the format's)");
   sub.add_flag("--strip-prefix", a.strip_prefix, "C3D: drop \"Subject:\" prefixes of marker labels");
@@ -49,6 +50,7 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("-o,--output", a.outdir, "Output folder (angles.csv, residuals.csv, summary.json)")->required();
   add_export_options(sub, a.exports);
   add_cleaning_options(sub, a.clean, false);
+  sub.add_flag("--clean", a.clean.outliers, kCleanFlagHelp);
   add_solver_options(sub, a.solver);
 }
 
@@ -89,7 +91,7 @@ pipeline::SolveJob solve_job(const SolveArgs& a) {
   ik::ProblemOptions& p = job.problem;
   p.effector_order = split_list(a.order);
   p.excluded_markers = split_list(a.exclude);
-  p.placement = parse_choice(ik::parse_placement_method(a.placement), "--placement", a.placement, "rigid, thesis or none");
+  p.placement = parse_choice(ik::parse_placement_method(a.placement), "--placement", a.placement, "rigid, robust, thesis or none");
   if (a.limits == "on") p.joints.limits = true;
   else if (a.limits == "off") p.joints.limits = false;
   else if (a.limits != "auto") throw UsageError("--limits must be auto, on or off, not \"" + a.limits + "\"");
