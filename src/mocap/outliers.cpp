@@ -37,12 +37,12 @@ constexpr double kMadToSigma = 1.4826;   // MAD of a normal distribution times t
 constexpr std::size_t kStepWindow = 3;   // steps on each side whose median a step is compared with
 constexpr std::size_t kMinGhostFrames = 5;
 constexpr std::size_t kMinPairFrames = 10;  // frames a pair must be seen in to have a reference distance
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 
 // Median of v (reordered); NaN when empty. The upper median for an even count: a robust scale
 // needs no interpolation.
 double median_of(std::vector<double>& v) {
-  if (v.empty()) return kNaN;
+  if (v.empty()) return kNotMeasured;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
@@ -164,14 +164,14 @@ void OutlierScan::coordinates() {
 
 void OutlierScan::distances(GroupTable& g) const {
   const std::size_t k = g.cols.size(), np = k * (k - 1) / 2;
-  g.dist.assign(nf_ * np, kNaN);
+  g.dist.assign(nf_ * np, kNotMeasured);
   for (std::size_t f = 0; f < nf_; ++f)
     for (std::size_t i = 0; i < k; ++i)
       for (std::size_t j = i + 1; j < k; ++j)
         if (present(f, g.cols[i]) && present(f, g.cols[j]))
           g.dist[f * np + g.pair(i, j)] = (t_.at(f, g.cols[i]) - t_.at(f, g.cols[j])).norm();
-  g.ref.assign(np, kNaN);
-  g.tol.assign(np, kNaN);
+  g.ref.assign(np, kNotMeasured);
+  g.tol.assign(np, kNotMeasured);
   std::vector<double> v;
   v.reserve(nf_);
   for (std::size_t p = 0; p < np; ++p) {
@@ -313,7 +313,7 @@ void OutlierScan::rigidity(GroupTable& g) {
 // the marker's own noise, whichever is larger. Fills step_ and departure_.
 double OutlierScan::jump_threshold(std::size_t m) {
   step_.assign(nf_, Eigen::Vector3d::Zero());
-  departure_.assign(nf_, kNaN);
+  departure_.assign(nf_, kNotMeasured);
   has_.assign(nf_, 0);
   for (std::size_t f = 1; f < nf_; ++f)
     if (present(f, m) && present(f - 1, m)) {
@@ -369,7 +369,7 @@ void OutlierScan::cut_pieces(std::size_t m, double threshold) {
 // The velocity (metres a frame) at a piece's end or start, from up to three steps.
 Eigen::Vector3d OutlierScan::velocity_at(std::size_t m, const Piece& p, bool at_end) const {
   const std::size_t k = std::min<std::size_t>(3, p.length() - 1);
-  if (k == 0) return Eigen::Vector3d::Constant(kNaN);
+  if (k == 0) return Eigen::Vector3d::Constant(kNotMeasured);
   const double kd = static_cast<double>(k);
   return at_end ? Eigen::Vector3d((t_.at(p.last, m) - t_.at(p.last - k, m)) / kd)
                 : Eigen::Vector3d((t_.at(p.first + k, m) - t_.at(p.first, m)) / kd);
@@ -536,7 +536,7 @@ void OutlierScan::runs() {
   });
 }
 
-Result<void> check_options(const OutlierOptions& o) {
+Result<void> check_outlier_options(const OutlierOptions& o) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(o.max_abs_coordinate_m)) return argument_error("the coordinate bound must be a positive length in metres");
   if (!positive(o.max_speed_m_s)) return argument_error("the speed bound must be a positive speed in m/s");
@@ -553,7 +553,7 @@ Result<void> check_options(const OutlierOptions& o) {
 
 Result<OutlierReport> detect_outliers(MarkerTrial& trial, const OutlierOptions& options, std::span<const RigidGroup> groups,
                                       std::vector<Warning>* warnings) {
-  if (auto e = check_options(options); !e) return e.error();
+  if (auto e = check_outlier_options(options); !e) return e.error();
   if (trial.positions.size() != trial.frame_count() * trial.marker_count())
     throw std::invalid_argument("detect_outliers: positions do not match frames x markers");
   std::vector<GroupTable> tables;
