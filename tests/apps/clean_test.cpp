@@ -52,7 +52,7 @@ Corrupted corrupted() {
 // The corrupted trial as a TSV file; the 1e300 is written by hand (a writer writes no such number).
 fs::path write_corrupted(const Corrupted& c, const fs::path& dir) {
   mocap::MarkerTrial t = c.bad;
-  t.at(700, c.hand).x() = 0.123;  // a placeholder, replaced in the text below
+  t.at(700, c.hand).x() = 0.123;  // a marker value the text edit below swaps for 1e300
   const fs::path p = dir / "ghosts.tsv";
   io::TsvWriteOptions o;
   o.layout = io::TsvLayout::qtm_frame_time;  // Frame and Time columns

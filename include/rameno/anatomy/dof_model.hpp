@@ -89,7 +89,7 @@ struct JointDofSpec {
 
 class DofModel {
  public:
-  /// A model without joints or DOFs (a placeholder to assign a built model to).
+  /// A model without joints or DOFs (empty until a built model is assigned to it).
   DofModel() = default;
 
   /// Every joint with three DOFs about the model axes in the application order `sequence`
