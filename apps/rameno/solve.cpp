@@ -24,7 +24,7 @@ void run(const SolveArgs& a) {
 }
 
 const bool solve_registered = register_command(Command{
-    "solve", "Solve joint angles from a marker trial by inverse kinematics (CCD, thesis ch. 7, or damped least squares)",
+    "solve", "Solve joint angles from a marker trial by inverse kinematics (CCD, thesis ch. 7; damped least squares; or whole-body least squares, --solver lm)",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<SolveArgs>();
       add_solve_options(sub, *a);
