@@ -16,10 +16,9 @@ echo "== rameno info $TRIAL"
 echo
 SUBJECT=data/trials/synthetic/ABD.subject.x3d
 [ -f "$SUBJECT" ] || SUBJECT=$MODEL
-# The recommended shoulder settings (README): one SC-AC-GH chain on the humerus markers, damped
-# least squares from the previous frame, the published rhythm as a secondary task.
-SOLVE=(solve "$TRIAL" --model "$SUBJECT" --markers thesis --chains data/chains/sc-ac-gh.json
-       --solver dls --start previous --rhythm 0.2
+# The defaults (README): whole-body least squares to the optimum from the previous frame, the
+# published rhythm where the shoulder is underdetermined, the markers cleaned first.
+SOLVE=(solve "$TRIAL" --model "$SUBJECT"
        --format all --reduce-rotation 0.5 --reduce-position 0.001 -o "$OUT")
 echo "== rameno ${SOLVE[*]}"
 "$RAMENO" "${SOLVE[@]}"

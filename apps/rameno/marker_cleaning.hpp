@@ -13,8 +13,8 @@
 namespace rameno::cli {
 
 struct CleaningArgs {
-  bool outliers = false;                   ///< --clean: outlier detection before filling
-  std::string fill = "none";
+  bool outliers = false;                   ///< --clean: outlier detection before filling (solve: on by default)
+  std::string fill = "none";               ///< solve: spline by default
   std::size_t max_gap = 10;
   double lowpass_hz = 0.0;                 ///< 0 = off
   std::vector<std::string> rigid_groups;   ///< --rigid-group A,B,C,D (convert only)

@@ -1,5 +1,6 @@
 #include "solve_options.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <system_error>
@@ -9,8 +10,18 @@
 
 namespace rameno::cli {
 
+bool SolveArgs::was_given(const std::string& option) const {
+  return std::find(given.begin(), given.end(), option) != given.end();
+}
+
 void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("TRIAL", a.trial, "Marker trial: Qualisys .tsv, OpenSim .trc or .c3d")->required();
+  sub.add_option("--protocol", a.protocol,
+                 "recommended: whole-body least squares to the optimum, warm start, shoulder rhythm, robust loss and "
+                 "placement, markers cleaned and gaps filled (the defaults shown here); thesis: the thesis's protocol "
+                 "(§9) — CCD over the chain hierarchy until every effector is within --tolerance (2 cm), at most 1000 "
+                 "iterations, each frame from rest, markers as measured. Options given explicitly override either")
+      ->capture_default_str();
   sub.add_option("--model", a.model, "H-Anim model file, or \"default\" (the bundled anatomical humanoid)")
       ->capture_default_str();
   sub.add_option("--markers", a.markers, "Marker set file, or a bundled set: thesis, isb, thesis-scapula, ktk-wheelchair")->capture_default_str();
@@ -50,8 +61,13 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("-o,--output", a.outdir, "Output folder (angles.csv, residuals.csv, summary.json)")->required();
   add_export_options(sub, a.exports);
   add_cleaning_options(sub, a.clean, false);
-  sub.add_flag("--clean", a.clean.outliers, kCleanFlagHelp);
+  sub.add_flag("--clean,!--no-clean", a.clean.outliers, std::string(kCleanFlagHelp) + " (on by default; --no-clean: off)");
   add_solver_options(sub, a.solver);
+  sub.parse_complete_callback([&a, &sub] {
+    a.given.clear();
+    for (const CLI::Option* o : sub.get_options())
+      if (o->count() > 0) a.given.push_back(o->get_name());
+  });
 }
 
 namespace {
@@ -77,8 +93,37 @@ E parse_choice(std::optional<E> parsed, const char* option, const std::string& v
 
 }  // namespace
 
-pipeline::SolveJob solve_job(const SolveArgs& a) {
+// The protocol's settings for every option of it the command line did not give (SolveArgs' own
+// defaults are the recommended protocol's), and the rhythm weight that suits the solver.
+SolveArgs with_protocol(const SolveArgs& given, pipeline::Protocol p) {
+  SolveArgs a = given;
+  auto unless = [&](const char* option, auto& field, const auto& value) {
+    if (!a.was_given(option)) field = value;
+  };
+  if (p == pipeline::Protocol::thesis) {
+    unless("--solver", a.solver.solver, std::string("ccd"));
+    unless("--loss", a.solver.loss, std::string("none"));
+    unless("--start", a.start, std::string("rest"));
+    unless("--placement", a.placement, std::string("rigid"));
+    unless("--clean", a.clean.outliers, false);
+    unless("--fill", a.clean.fill, std::string("none"));
+  }
+  // --rhythm not given: the protocol's for lm (recommended 1, thesis 0), the README's 0.2 for dls
+  // under the recommended protocol, none for the solvers that have no place for it.
+  const double lm_rhythm = p == pipeline::Protocol::thesis ? 0.0 : 1.0;
+  const double dls_rhythm = p == pipeline::Protocol::thesis ? 0.0 : 0.2;
+  unless("--rhythm", a.solver.rhythm,
+         a.solver.solver == "lm" ? lm_rhythm : a.solver.solver == "dls" ? dls_rhythm : 0.0);
+  return a;
+}
+
+pipeline::SolveJob solve_job(const SolveArgs& given) {
+  const auto protocol = pipeline::parse_protocol(given.protocol);
+  if (!protocol) throw UsageError("--protocol must be recommended or thesis, not \"" + given.protocol + "\"");
+  const SolveArgs a = with_protocol(given, *protocol);
   pipeline::SolveJob job;
+  job.set_protocol(*protocol);
+  job.rhythm_if_available = !a.was_given("--rhythm");
   job.trial_path = a.trial;
   job.model_path = resolve_model_path(a.model);
   job.set_path = resolve_markerset_path(a.markers);

@@ -3,6 +3,7 @@
 // everything solve.cpp needs besides the one call that runs the job.
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "export_options.hpp"
 #include "marker_cleaning.hpp"
@@ -11,17 +12,22 @@
 
 namespace rameno::cli {
 
+/// Defaults: the recommended protocol (pipeline::Protocol::recommended); with `--protocol thesis`,
+/// solve_job replaces the protocol's settings that were not given on the command line.
 struct SolveArgs {
   std::string trial, model = "default", markers = "thesis", chains = "auto", effectors = "least-squares";
-  std::string order, frames, start = "previous", exclude, placement = "rigid", axes, outdir, limit_stage = "after";
+  std::string protocol = "recommended";
+  std::string order, frames, start = "previous", exclude, placement = "robust", axes, outdir, limit_stage = "after";
   std::string stiffness = "none", limits = "auto";
   double tolerance = 0.02;
   int max_iterations = 1000;
   int threads = 1;
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
   ExportArgs exports;  // --format, --reduce-*, --smooth… (export_options.hpp)
-  CleaningArgs clean;  // --fill, --max-gap, --lowpass (marker_cleaning.hpp)
+  CleaningArgs clean{.outliers = true, .fill = "spline"};  // --clean, --fill, --max-gap, --lowpass (marker_cleaning.hpp)
   SolverArgs solver;   // --solver, --rhythm, … (solver_options.hpp)
+  std::vector<std::string> given;  ///< the options given on the command line ("--solver", …), set by the parser
+  [[nodiscard]] bool was_given(const std::string& option) const;
 };
 
 /// Registers every option of `rameno solve` on `sub`.

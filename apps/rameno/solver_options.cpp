@@ -56,7 +56,7 @@ void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt) {
   opt.lm.loss_scale_m = a.loss_scale;
   opt.lm.temporal_weight = a.temporal_weight;
   if (*kind == ik::SolverKind::lm) {
-    opt.lm.rhythm_weight = a.rhythm * kRhythmMetresPerRadian;
+    opt.lm.rhythm_weight = a.rhythm * ik::kRhythmMetresPerRadian;
     opt.dls.rhythm_weight = 0.0;  // the warm start's chains run without the null-space task
   }
 }

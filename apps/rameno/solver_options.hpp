@@ -10,20 +10,19 @@
 
 namespace rameno::cli {
 
+/// The defaults are the recommended protocol's (pipeline::Protocol::recommended; `--protocol
+/// thesis` replaces those the user did not give, solve_options.cpp).
 struct SolverArgs {
-  std::string solver = "ccd";
-  double rhythm = 0.0;                 ///< weight of the rhythm secondary task (dls only); 0 = off
+  std::string solver = "lm";
+  double rhythm = 1.0;                 ///< weight of the rhythm task (dls: null-space task; lm: cost term); 0 = off
   std::string rhythm_model = "combined";
   double max_step_deg = 5.7295779513;  ///< DLS/JT: largest change of one DOF per iteration (0.1 rad)
   double damping = 0.02;               ///< DLS: largest damping λ_max, metres
-  std::string loss = "none";           ///< lm: robust loss of the marker distances
+  std::string loss = "cauchy";         ///< lm: robust loss of the marker distances
   double loss_scale = 0.01;            ///< lm: its scale, metres
   double temporal_weight = 0.0;        ///< lm: pull toward the previous frame, metres per radian
 };
 
-/// lm: the rhythm term's σ (metres per radian) for `--rhythm W`: W × this. With W = 0.2, a 10°
-/// deviation from the rhythm costs as much as a marker 1.7 mm off its Site.
-inline constexpr double kRhythmMetresPerRadian = 0.05;
 
 void add_solver_options(CLI::App& sub, SolverArgs& a);
 

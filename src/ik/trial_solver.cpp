@@ -157,6 +157,19 @@ void report_chains(const Plan& plan, const mocap::MarkerTrial& trial, std::size_
   }
 }
 
+// The first of `frames` (an index into it) with enough root markers for the plan's placement;
+// frames.size() when none has.
+std::size_t first_placeable(const Plan& plan, const mocap::MarkerTrial& trial, const std::vector<std::size_t>& frames) {
+  if (plan.placement.method == PlacementMethod::none) return 0;
+  const auto& pb = plan.placement.bindings;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    std::size_t seen = 0;
+    for (auto b : pb) seen += trial.at(frames[i], plan.markers[b].marker).allFinite() && plan.markers[b].weight > 0.0;
+    if (seen >= 3) return i;
+  }
+  return frames.size();
+}
+
 }  // namespace
 
 DlsOptions effective_dls_options(const TrialSolveOptions& options) {
@@ -194,6 +207,27 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
       ws.pose.root_translation = res->transform.translation;
       r.placed = true;
       r.placement_rms_m = res->rms_residual_m;
+    } else if (options.start == StartPose::previous && ws.has_placement) {
+      // Fewer than three root markers: with a warm start, the previous frame's orientation is kept
+      // and the translation refitted to the root markers still seen (at least one).
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double w = 0.0;
+      for (std::size_t i = 0; i < pb.size(); ++i)
+        if (ws.measured_points[i].allFinite() && ws.weights[i] > 0.0) {
+          sum += ws.weights[i] * (ws.measured_points[i] - ws.pose.root_rotation * ws.model_points[i]);
+          w += ws.weights[i];
+        }
+      if (w > 0.0) {
+        ws.pose.root_translation = sum / w;
+        r.placed = true;
+        r.placement_held = true;
+        double se = 0.0;
+        for (std::size_t i = 0; i < pb.size(); ++i)
+          if (ws.measured_points[i].allFinite() && ws.weights[i] > 0.0)
+            se += ws.weights[i] * (ws.pose.root_rotation * ws.model_points[i] + ws.pose.root_translation -
+                                   ws.measured_points[i]).squaredNorm();
+        r.placement_rms_m = std::sqrt(se / w);
+      }
     }
   } else {
     // The thesis's pelvis triangle: bindings must be r_pelvis, l_pelvis, sacrum_cra (by site name).
@@ -220,6 +254,7 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
       }
     }
   }
+  if (r.placed) ws.has_placement = true;
   if (out.placement) {
     out.placement->rotation = ws.pose.root_rotation;
     out.placement->translation = ws.pose.root_translation;
@@ -314,10 +349,20 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
   if (options.start == StartPose::previous || options.threads <= 1) {
     FrameWorkspace ws(s, dm, plan, wb);
     std::vector<double> q(dm.size(), 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
+    // With a warm start, frames before the first one whose root can be placed are solved last,
+    // backwards from it, so that they too can keep its placement (above).
+    const std::size_t first = options.start == StartPose::previous ? first_placeable(plan, trial, frames) : 0;
+    auto solve_at = [&](std::size_t i) {
       if (options.start == StartPose::rest) std::fill(q.begin(), q.end(), 0.0);
       solve_one(i, ws, q);
       std::copy(q.begin(), q.end(), sol.q.begin() + static_cast<std::ptrdiff_t>(i * dm.size()));
+    };
+    for (std::size_t i = first; i < n; ++i) solve_at(i);
+    if (first > 0 && first < n) {
+      ws.pose.root_rotation = sol.placement[first].rotation;
+      ws.pose.root_translation = sol.placement[first].translation;
+      std::copy_n(sol.q.begin() + static_cast<std::ptrdiff_t>(first * dm.size()), dm.size(), q.begin());
+      for (std::size_t i = first; i-- > 0;) solve_at(i);
     }
   } else {
     tbb::task_arena arena(options.threads);

@@ -54,6 +54,7 @@ report::SolveSettings settings_of(const SolveJob& job, const SolveOutcome& o) {
   s.effectors = std::string(ik::multi_effector_name(job.solve.ccd.mode));
   for (const auto& k : job.problem.effector_order) s.order += (s.order.empty() ? "" : ",") + k;
   s.frames = job.frames_text;
+  s.protocol = std::string(protocol_name(job.protocol));
   s.start = std::string(ik::start_pose_name(job.solve.start));
   s.placement = std::string(ik::placement_method_name(job.problem.placement));
   s.exclude_markers = job.problem.excluded_markers;
@@ -71,7 +72,12 @@ bool wants(const report::ExportOptions& o, report::ExportFormat f) {
   return std::find(o.formats.begin(), o.formats.end(), f) != o.formats.end();
 }
 
-Result<ik::SolveProblem> assemble(const SolveJob& job, std::vector<Warning>& warnings) {
+bool uses_rhythm(const ik::TrialSolveOptions& o) {
+  return (o.solver == ik::SolverKind::dls && o.dls.rhythm_weight > 0.0) ||
+         (o.solver == ik::SolverKind::lm && o.lm.rhythm_weight > 0.0);
+}
+
+Result<ik::SolveProblem> assemble(const SolveJob& job, std::vector<Warning>& warnings, bool* rhythm_dropped) {
   auto skel = read_with_warnings<model::Skeleton>(
       warnings, [&](std::vector<Warning>* w) { return io::read_hanim(job.model_path, {}, w); });
   if (!skel.ok()) return skel.error();
@@ -92,11 +98,16 @@ Result<ik::SolveProblem> assemble(const SolveJob& job, std::vector<Warning>& war
   }
   if (po.model_name.empty()) po.model_name = job.model_path;
   if (po.set_name.empty()) po.set_name = job.set_path;
-  if ((job.solve.solver == ik::SolverKind::dls && job.solve.dls.rhythm_weight > 0.0) ||
-      (job.solve.solver == ik::SolverKind::lm && job.solve.lm.rhythm_weight > 0.0)) {
+  if (uses_rhythm(job.solve)) {
     std::string why;
-    if (!anatomy::isb_shoulder_frames(*skel, &why))
-      return ParseError{job.model_path, 0, 0, {}, "--rhythm needs the ISB shoulder landmarks of the model: " + why};
+    if (!anatomy::isb_shoulder_frames(*skel, &why)) {
+      if (!job.rhythm_if_available)
+        return ParseError{job.model_path, 0, 0, {}, "--rhythm needs the ISB shoulder landmarks of the model: " + why};
+      warnings.push_back({job.model_path, 0,
+                          "solving without the shoulder rhythm: the model lacks the ISB shoulder landmarks it needs (" +
+                              why + ")"});
+      *rhythm_dropped = true;
+    }
   }
   auto problem = ik::make_solve_problem(std::move(skel).value(), *set, std::move(trial).value(), *joints, po);
   if (problem.ok()) warnings.insert(warnings.end(), problem->diagnostics.begin(), problem->diagnostics.end());
@@ -120,8 +131,11 @@ report::SolveRecord SolveOutcome::record() const {
 }
 
 Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnings, const ik::Progress& progress) {
-  auto problem = assemble(job, warnings);
+  bool rhythm_dropped = false;
+  auto problem = assemble(job, warnings, &rhythm_dropped);
   if (!problem.ok()) return problem.error();
+  ik::TrialSolveOptions solve = job.solve;
+  if (rhythm_dropped) solve.dls.rhythm_weight = solve.lm.rhythm_weight = 0.0;
   SolveOutcome o;
   o.problem = std::move(problem).value();
   // Outliers (when asked; rigidity and swaps within each segment's markers), gap filling (rigid:
@@ -131,7 +145,7 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
   if (!cleaning.ok()) return cleaning.error();
   o.cleaning = std::move(cleaning).value();
 
-  o.solution = ik::solve_trial(o.problem, job.solve, progress);
+  o.solution = ik::solve_trial(o.problem, solve, progress);
   if (o.solution.frames.empty())
     return ParseError{job.trial_path, 0, 0, {}, "the frame selection " + job.frames_text + " picks no frame of the trial"};
   if (std::none_of(o.solution.frames.begin(), o.solution.frames.end(), [](const ik::FrameResult& f) { return f.placed; }))
@@ -147,8 +161,65 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
   o.report = report::make_solve_report(o.record(), truth ? &*truth : nullptr,
                                        truth ? io::truth_path_for(job.trial_path) : std::string());
   o.settings = settings_of(job, o);
+  o.settings.options = solve;
   if (auto e = write_outputs(job, o, inputs); !e) return e.error();
   return o;
+}
+
+namespace {
+constexpr std::pair<Protocol, std::string_view> kProtocolNames[] = {{Protocol::recommended, "recommended"},
+                                                                    {Protocol::thesis, "thesis"}};
+}  // namespace
+
+std::string_view protocol_name(Protocol p) {
+  for (const auto& [v, n] : kProtocolNames)
+    if (v == p) return n;
+  return "?";
+}
+
+std::optional<Protocol> parse_protocol(std::string_view name) {
+  for (const auto& [v, n] : kProtocolNames)
+    if (n == name) return v;
+  return std::nullopt;
+}
+
+ik::TrialSolveOptions protocol_solve_options(Protocol p) {
+  ik::TrialSolveOptions o;
+  o.ccd.mode = ik::MultiEffector::least_squares;  // several effectors on a CCD chain (§7.3.4): as `rameno solve`
+  if (p == Protocol::thesis) {
+    o.solver = ik::SolverKind::ccd;
+    o.common.tolerance_m = 0.02;
+    o.common.max_iterations = 1000;
+    o.start = ik::StartPose::rest;
+    return o;
+  }
+  o.solver = ik::SolverKind::lm;
+  o.start = ik::StartPose::previous;
+  o.lm.rhythm_weight = 1.0 * ik::kRhythmMetresPerRadian;  // --rhythm 1
+  o.lm.loss = ik::RobustLoss::cauchy;
+  o.lm.loss_scale_m = 0.01;
+  return o;
+}
+
+ik::PlacementMethod protocol_placement(Protocol p) {
+  return p == Protocol::thesis ? ik::PlacementMethod::rigid : ik::PlacementMethod::robust;
+}
+
+mocap::CleaningOptions protocol_cleaning(Protocol p) {
+  mocap::CleaningOptions c;
+  if (p == Protocol::recommended) {
+    c.outliers = mocap::OutlierOptions{};
+    c.fill.method = mocap::FillMethod::spline;
+  }
+  return c;
+}
+
+void SolveJob::set_protocol(Protocol p) {
+  protocol = p;
+  solve = protocol_solve_options(p);
+  problem.placement = protocol_placement(p);
+  cleaning = protocol_cleaning(p);
+  rhythm_if_available = true;
 }
 
 std::string format_outcome(const SolveOutcome& o, bool every_frame) {

@@ -213,7 +213,7 @@ nlohmann::json outliers_json(const mocap::OutlierReport& r, const mocap::MarkerT
 
 nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial) {
   const ik::TrialSolveOptions& opt = s.options;
-  nlohmann::json j = {{"model", s.model}, {"markers", s.markers}, {"chains", s.chains}, {"effectors", s.effectors},
+  nlohmann::json j = {{"protocol", s.protocol}, {"model", s.model}, {"markers", s.markers}, {"chains", s.chains}, {"effectors", s.effectors},
                       {"order", s.order}, {"tolerance_m", opt.common.tolerance_m},
                       {"max_iterations", opt.common.max_iterations}, {"frames", s.frames}, {"start", s.start},
                       {"threads", opt.threads}, {"placement", s.placement}, {"exclude_markers", s.exclude_markers},

@@ -111,6 +111,7 @@ SolveStats solve_stats(const SolveRecord& r) {
     st.iterations_min = std::min(st.iterations_min, fr.iterations);
     st.iterations_max = std::max(st.iterations_max, fr.iterations);
     st.any_placed = st.any_placed || fr.placed;
+    st.placements_held += fr.placement_held;
     for (std::size_t b = 0; b < sol.marker_count; ++b) {
       if (is_excluded(r, b)) continue;
       const double e = sol.marker_error_m[f * sol.marker_count + b];
@@ -209,6 +210,7 @@ nlohmann::json convergence_json(const ik::TrialSolution& sol, const SolveStats& 
     by[std::string(ik::stop_criterion_name(c))] = n;
   }
   return {{"criterion", by}, {"converged", st.converged}, {"failed", st.failed},
+          {"placements_held", st.placements_held},
           {"iterations", {{"mean", st.iterations_mean}, {"min", st.iterations_min}, {"max", st.iterations_max}}},
           {"marker_rms_m", st.marker_rms_m}};
 }
@@ -309,6 +311,10 @@ std::string format_solve_summary(const SolveReport& report) {
   s += fmt::format("solved {} frames: {} converged, {} failed; iterations per frame (summed over the chains) mean {:.1f} "
                    "(min {}, max {})\n",
                    st.frames, st.converged, st.failed, st.iterations_mean, st.iterations_min, st.iterations_max);
+  if (st.placements_held)
+    s += fmt::format("root: {} frame(s) with fewer than three root markers kept the orientation of the frame solved "
+                     "before them (summary.json convergence.placements_held)\n",
+                     st.placements_held);
   if (st.worst_marker.empty() && st.marker_max_m == 0.0)
     s += "marker error: none measured (no frame had a placed root and a tracked marker)\n";
   else

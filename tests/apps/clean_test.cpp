@@ -189,14 +189,47 @@ TEST(CleanCli, SolveWithCleanFindsThemBeforeFilling) {
   EXPECT_EQ(s["settings"]["outliers"]["samples_swapped"], 120);
   EXPECT_EQ(s["settings"]["fill"]["frames_filled"], 5);  // the new gaps, filled
   EXPECT_EQ(s["failed"], 0);
-  // Off by default: without --clean no outlier block, and the ghost is solved as measured.
-  const CliResult d = cli(dir.path, "solve " + in.string() + " --model " + kAbdModel + " --markers thesis --frames 290:310 -o " +
-                                        (dir.path / "d").string());
+  // --no-clean: no outlier block, and the ghost is solved as measured.
+  const CliResult d = cli(dir.path, "solve " + in.string() + " --model " + kAbdModel +
+                                        " --markers thesis --no-clean --frames 290:310 -o " + (dir.path / "d").string());
   ASSERT_EQ(d.code, 0) << d.err;
   const auto sd = nlohmann::json::parse(slurp(dir.path / "d" / "summary.json"));
   EXPECT_FALSE(sd["settings"].contains("outliers"));
   EXPECT_GT(sd["marker_error_m"]["max"].get<double>(), 0.1);
   EXPECT_LT(s["marker_error_m"]["max"].get<double>(), 0.05);
+}
+
+// The defaults (no option but the model): the ghost, the 1e300 and the swap are each found, and
+// each costs only its own samples. Frames 695–705 hold the 1e300 (frame 701), 895–905 the start
+// of the swap (frames 901–960), 298–306 the ghost (frames 301–304).
+TEST(CleanCli, TheDefaultsLoseOnlyTheBadSamples) {
+  TempDir dir("clean-defaults");
+  const Corrupted c = corrupted();
+  const fs::path in = write_corrupted(c, dir.path);
+  for (const char* frames : {"298:306", "695:705", "895:905"}) {
+    SCOPED_TRACE(frames);
+    const fs::path o = dir.path / (std::string("out-") + frames[0]);
+    const CliResult r = cli(dir.path, "solve " + in.string() + " --model " + kAbdModel + " --frames " + frames +
+                                          " -o " + o.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto s = nlohmann::json::parse(slurp(o / "summary.json"));
+    EXPECT_EQ(s["settings"]["protocol"], "recommended");
+    EXPECT_EQ(s["failed"], 0);                   // every frame solved and converged
+    EXPECT_EQ(s["convergence"]["converged"], s["frames"]);
+    EXPECT_LT(s["marker_error_m"]["max"].get<double>(), 0.03);  // no marker solved where a bad sample put it
+    EXPECT_EQ(s["settings"]["outliers"]["samples_swapped"], 120);  // the swap is found (and swapped back)
+    EXPECT_EQ(s["settings"]["outliers"]["samples_removed"], 5);    // four ghost samples and the 1e300
+    // residuals.csv: every marker has an error in every frame (the bad samples were filled).
+    std::istringstream csv(slurp(o / "residuals.csv"));
+    std::string header, line;
+    std::getline(csv, header);
+    std::size_t rows = 0;
+    while (std::getline(csv, line)) {
+      ++rows;
+      EXPECT_EQ(line.find(",,"), std::string::npos) << line;  // no empty cell: no marker lost
+    }
+    EXPECT_GE(rows, 9u);
+  }
 }
 
 TEST(CleanCli, CalibrateWithCleanIsNotMisledByGhostsInTheStaticTrial) {

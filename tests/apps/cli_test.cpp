@@ -112,7 +112,7 @@ TEST_F(Cli, InfoJsonForAModelAndATrial) {
 TEST_F(Cli, SolveWritesAnglesResidualsAndSummary) {
   const fs::path t = synthetic_trial(dir);
   const fs::path out = dir / "out";
-  const CliRun r = run("solve " + t.string() + " --markers thesis --frames 3:39:2 --threads 2 -o " + out.string());
+  const CliRun r = run("solve " + t.string() + " --markers thesis --protocol thesis --frames 3:39:2 --threads 2 -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("marker error: RMS"), std::string::npos);
   const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));

@@ -41,22 +41,25 @@ std::vector<Case> cases() {
   return {
       {"demo",
        {"solve {D}/trials/synthetic/ABD.tsv --model {D}/trials/synthetic/ABD.subject.x3d --markers "
-        "{D}/markersets/thesis.json --chains {D}/chains/sc-ac-gh.json --solver dls --start previous --rhythm 0.2 "
+        "{D}/markersets/thesis.json --chains {D}/chains/sc-ac-gh.json --protocol thesis --solver dls --start previous --rhythm 0.2 "
         "--format all --reduce-rotation 0.5 --reduce-position 0.001 --quiet -o {O}"}},
+      {"recommended",
+       {"solve {D}/trials/synthetic/ABD.tsv --model {D}/trials/synthetic/ABD.subject.x3d --frames 1:1400:5 "
+        "--format csv,mot,bvh --quiet -o {O}"}},
       {"ccd-defaults",
        {"solve {D}/trials/synthetic/FLX.tsv --model {D}/models/rameno-humanoid.x3d --markers {D}/markersets/thesis.json "
-        "--frames 1:1400:7 --quiet -o {O}"}},
+        "--protocol thesis --start previous --frames 1:1400:7 --quiet -o {O}"}},
       {"ccd-model1-rest",
        {"solve {D}/trials/synthetic/EX.tsv --model {D}/trials/synthetic/EX.subject.x3d --markers "
-        "{D}/markersets/thesis.json --stiffness {D}/joints/shoulder-model1.xml --frames 80:1200:10 --start rest "
+        "{D}/markersets/thesis.json --stiffness {D}/joints/shoulder-model1.xml --protocol thesis --frames 80:1200:10 --start rest "
         "--threads 2 --format csv,mot,bvh --quiet -o {O}"}},
       {"ccd-averaging-limits",
        {"solve {D}/trials/synthetic/ABD.tsv --model {D}/trials/synthetic/ABD.subject.x3d --markers "
         "{D}/markersets/thesis.json --chains {D}/chains/sc-ac-gh.json --effectors averaging --limits on "
-        "--limit-stage before --frames 80:1200:20 --quiet -o {O}"}},
+        "--limit-stage before --protocol thesis --start previous --frames 80:1200:20 --quiet -o {O}"}},
       {"jt-cleaning-excluded",
        {"solve {D}/trials/synthetic/IN.tsv --model {D}/trials/synthetic/IN.subject.x3d --markers "
-        "{D}/markersets/thesis.json --solver jt --fill spline --max-gap 20 --lowpass 6 --exclude-markers D "
+        "{D}/markersets/thesis.json --protocol thesis --start previous --solver jt --fill spline --max-gap 20 --lowpass 6 --exclude-markers D "
         "--format csv,mot,sites,json --smooth=8 --quiet -o {O}"}},
       {"ktk-calibrate-solve",
        {"calibrate " + kK + "/kinematics_racing_static.c3d --markers {D}/markersets/ktk-wheelchair.json --model "
@@ -64,7 +67,7 @@ std::vector<Case> cases() {
         "medial_epicondyle_R.c3d:MedialEpicondyleR --probing " + kP + "olecrane_R.c3d:OlecraneR --probing " + kP +
         "radial_styloid_R.c3d:RadialStyloidR --probing " + kP + "ulnar_styloid_R.c3d:UlnarStyloidR -o {O}/subject.x3d",
         "solve " + kK + "/kinematics_racing_propulsion.c3d --model {O}/subject.x3d --markers "
-        "{D}/markersets/ktk-wheelchair.json --solver dls --frames 1:700:3 --format csv,x3d --quiet -o {O}/dls"}},
+        "{D}/markersets/ktk-wheelchair.json --protocol thesis --start previous --solver dls --frames 1:700:3 --format csv,x3d --quiet -o {O}/dls"}},
       {"experiment-9.2",
        {"experiment {D}/trials/synthetic/ABD.tsv {D}/trials/synthetic/FLX.tsv --model subject --markers "
         "{D}/markersets/thesis.json --series 9.2 --threads 2 --quiet -o {O}"}},

@@ -396,7 +396,7 @@ TEST_F(SimulatedGaps, SolveFlagsTheFilledSamplesAndCountsThem) {
   const mocap::MarkerTrial g = read(gappy), truth = read(clean);
   const std::string subject = (dir / "gappy.subject.x3d").string();
   const std::string base = "solve --model " + subject + " --quiet -o ";
-  const CliResult none = cli(dir, "solve " + gappy.string() + " --model " + subject + " --quiet -o " + (dir / "none").string());
+  const CliResult none = cli(dir, "solve " + gappy.string() + " --model " + subject + " --fill none --quiet -o " + (dir / "none").string());
   ASSERT_EQ(none.code, 0) << none.err;
   const Csv res_none = read_csv(dir / "none" / "residuals.csv");
   EXPECT_FALSE(res_none.has("filled")) << "no filled columns without --fill";

@@ -147,9 +147,11 @@ TEST_F(SolveLimits, Model1NeverOutputsAnAngleOutsideItsLimits) {
 
 TEST_F(SolveLimits, Model2GivesOtherAnglesThanNoStiffness) {
   const fs::path trial = synthetic_trial(dir, 20);
-  const CliResult m2 = cli(dir, "solve " + trial.string() + " --stiffness model2 --quiet -o " + (dir / "m2").string());
+  // CCD: stiffness changes the path of its steps, so the posture it stops at (the whole-body
+  // solve's optimum of a determined problem does not depend on the path).
+  const CliResult m2 = cli(dir, "solve " + trial.string() + " --solver ccd --stiffness model2 --quiet -o " + (dir / "m2").string());
   ASSERT_EQ(m2.code, 0) << m2.err;
-  const CliResult none = cli(dir, "solve " + trial.string() + " --stiffness none --quiet -o " + (dir / "none").string());
+  const CliResult none = cli(dir, "solve " + trial.string() + " --solver ccd --stiffness none --quiet -o " + (dir / "none").string());
   ASSERT_EQ(none.code, 0) << none.err;
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "m2" / "summary.json"))["settings"]["limits"], "off");
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "none" / "summary.json"))["settings"]["joints"], "builtin:none");

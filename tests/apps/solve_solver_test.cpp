@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rameno/pipeline/solve.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -50,17 +52,65 @@ TEST(SolveSolver, DlsAndJtAreRecordedInTheSettings) {
   EXPECT_EQ(d["settings"]["solver"], "dls");
   EXPECT_EQ(d["settings"]["dls"]["method"], "damped-least-squares");
   EXPECT_NEAR(d["settings"]["dls"]["max_step_deg"].get<double>(), 5.7295779513, 1e-9);
-  EXPECT_EQ(d["settings"]["rhythm_weight"], 0.0);
+  EXPECT_EQ(d["settings"]["rhythm_weight"], 0.2);  // --solver dls without --rhythm: the README's DLS weight
   EXPECT_EQ(d["frames"], 14);
   ASSERT_EQ(cli(t.dir, "solve " + abd("--solver jt --frames 1:1400:100", t.dir / "jt")), 0);
   const auto j = summary(t.dir / "jt");
   EXPECT_EQ(j["settings"]["solver"], "jt");
   EXPECT_EQ(j["settings"]["dls"]["method"], "transpose");
   EXPECT_EQ(j["converged"], 14);
-  ASSERT_EQ(cli(t.dir, "solve " + abd("--frames 1:1400:100", t.dir / "ccd")), 0);
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--solver ccd --frames 1:1400:100", t.dir / "ccd")), 0);
   const auto c = summary(t.dir / "ccd");
   EXPECT_EQ(c["settings"]["solver"], "ccd");
+  EXPECT_EQ(c["settings"]["rhythm_weight"], 0.0);  // CCD has no place for the rhythm
   EXPECT_FALSE(c["settings"].contains("dls"));
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--frames 1:1400:100", t.dir / "default")), 0);
+  const auto l = summary(t.dir / "default");
+  EXPECT_EQ(l["settings"]["solver"], "lm");
+  EXPECT_EQ(l["settings"]["protocol"], "recommended");
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--protocol thesis --frames 1:1400:100", t.dir / "thesis")), 0);
+  const auto th = summary(t.dir / "thesis");
+  EXPECT_EQ(th["settings"]["protocol"], "thesis");
+  EXPECT_EQ(th["settings"]["solver"], "ccd");
+  EXPECT_EQ(th["settings"]["start"], "rest");
+  EXPECT_EQ(th["settings"]["fill"]["method"], "none");
+  EXPECT_FALSE(th["settings"].contains("outliers"));
+  // An option given explicitly wins over the protocol's.
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--protocol thesis --solver dls --start previous --frames 1:1400:100", t.dir / "mix")), 0);
+  const auto mx = summary(t.dir / "mix");
+  EXPECT_EQ(mx["settings"]["solver"], "dls");
+  EXPECT_EQ(mx["settings"]["start"], "previous");
+  EXPECT_EQ(mx["settings"]["rhythm_weight"], 0.0);  // the thesis had no rhythm
+}
+
+// `rameno solve TRIAL` and a default-constructed pipeline::SolveJob (what the Python binding and
+// batch runs start from) are the same recommended protocol: every setting in summary.json agrees
+// but the paths.
+TEST(SolveSolver, TheCliDefaultsAreTheLibrarysDefaultJob) {
+  Tmp t;
+  ASSERT_EQ(cli(t.dir, "solve " + kTrials + "ABD.tsv --model " + kTrials + "ABD.subject.x3d --markers " +
+                           std::string(RAMENO_DATA_DIR) + "/markersets/thesis.json --frames 1:1400:50 --quiet -o " +
+                           (t.dir / "cli").string()),
+            0);
+  rameno::pipeline::SolveJob job;
+  job.trial_path = kTrials + "ABD.tsv";
+  job.model_path = kTrials + "ABD.subject.x3d";
+  job.set_path = std::string(RAMENO_DATA_DIR) + "/markersets/thesis.json";
+  job.solve.frames = rameno::ik::FrameSelection::parse("1:1400:50");
+  job.frames_text = "1:1400:50";
+  job.exports.formats = {rameno::report::ExportFormat::csv};
+  job.outdir = (t.dir / "lib").string();
+  std::vector<rameno::Warning> w;
+  ASSERT_TRUE(rameno::pipeline::run_solve(job, w).ok());
+  auto a = summary(t.dir / "cli")["settings"], b = summary(t.dir / "lib")["settings"];
+  for (auto* j : {&a, &b}) {
+    ASSERT_TRUE(j->contains("model") && j->contains("markers"));
+    j->erase("model");
+    j->erase("markers");
+  }
+  EXPECT_EQ(a, b) << a.dump(1) << "\n" << b.dump(1);
+  EXPECT_EQ(a["solver"], "lm");
+  EXPECT_EQ(a["placement"], "robust");
 }
 
 TEST(SolveSolver, BadSolverOptionsAreUsageErrors) {

@@ -164,6 +164,37 @@ TEST(SolveTrial, MissingMarkersAreLeftOutAndMissingRootFailsTheFrame) {
   EXPECT_TRUE(sol.frames[8].converged);
 }
 
+// With a warm start, a frame with one or two root markers keeps the orientation of the frame
+// solved before it (frames before the first placeable one: after it) and refits the translation;
+// without any root marker, or starting from rest, it stays unplaced. The subject turns 0.8 rad
+// over 60 frames: holding the orientation one frame costs 0.013 rad.
+TEST(SolveTrial, AWarmStartHoldsTheRootThroughFramesWithTooFewRootMarkers) {
+  Synthetic syn(60);
+  const auto nan = mocap::MarkerTrial::gap();
+  for (std::size_t f : {0u, 1u, 30u, 59u}) syn.trial.at(f, 1) = nan;  // l_pelvis
+  for (std::size_t m = 0; m < 3; ++m) syn.trial.at(45, m) = nan;      // no root marker at all
+  const Plan plan = syn.plan();
+  TrialSolveOptions warm;
+  warm.solver = SolverKind::lm;
+  warm.start = StartPose::previous;
+  const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, warm);
+  for (std::size_t f = 0; f < 60; ++f) {
+    const bool held = f == 0 || f == 1 || f == 30 || f == 59;
+    EXPECT_EQ(sol.frames[f].placement_held, held) << f;
+    EXPECT_EQ(sol.frames[f].placed, f != 45) << f;
+    if (f == 45) continue;
+    const double t = static_cast<double>(f) / 60.0;
+    const Eigen::Quaterniond truth(Eigen::AngleAxisd(0.8 * t, Eigen::Vector3d::UnitY()));
+    EXPECT_LT(sol.placement[f].rotation.angularDistance(truth), held ? 2.5 * 0.8 / 60.0 : 1e-6) << f;
+    EXPECT_LT((sol.placement[f].translation - Eigen::Vector3d(0.5 * t, 0.0, 1.0 - t)).norm(), held ? 0.01 : 1e-6) << f;
+    EXPECT_TRUE(sol.frames[f].converged) << f;
+  }
+  TrialSolveOptions cold = warm;
+  cold.start = StartPose::rest;
+  const TrialSolution c = solve_trial(syn.s, syn.dm, plan, syn.trial, cold);
+  for (std::size_t f : {0u, 1u, 30u, 45u, 59u}) EXPECT_FALSE(c.frames[f].placed) << f;
+}
+
 // solve_frame writes what FrameOutput asks for, the same as solve_trial stores it, and nothing else.
 TEST(SolveFrame, FillsTheOutputItIsGivenAndChecksItsSize) {
   Synthetic syn(20);

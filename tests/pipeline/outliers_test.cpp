@@ -203,15 +203,12 @@ TEST(OutliersOnTrials, TheDefaultsFlagAlmostNothingOnCleanRealTrials) {
 
 // ---- the solve -------------------------------------------------------------------------------
 
+// The defaults (a default-constructed job: the recommended protocol, which cleans the markers).
 pipeline::SolveJob abd_job(const std::string& trial, const std::string& out) {
   pipeline::SolveJob job;
   job.trial_path = trial;
   job.model_path = kAbdModel;
   job.set_path = kThesis;
-  job.chains_path = std::string(RAMENO_DATA_DIR) + "/chains/sc-ac-gh.json";
-  job.solve.solver = ik::SolverKind::dls;
-  job.solve.start = ik::StartPose::previous;
-  job.solve.dls.rhythm_weight = 0.2;
   job.exports.formats = {};
   job.outdir = out;
   return job;
@@ -223,7 +220,7 @@ double rms_deg(const ik::TrialSolution& a, const ik::TrialSolution& b) {
   return std::sqrt(sq / static_cast<double>(a.q.size())) * 180.0 / M_PI;
 }
 
-TEST(OutliersOnTrials, ASolveWithCleanAndFillIgnoresTheGhosts) {
+TEST(OutliersOnTrials, TheDefaultsSolveATrialWithGhostsAsTheCleanTrial) {
   const fs::path dir = fs::temp_directory_path() / ("rameno-outliers-solve-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   mocap::MarkerTrial t = read_trial(kAbd);
@@ -234,21 +231,25 @@ TEST(OutliersOnTrials, ASolveWithCleanAndFillIgnoresTheGhosts) {
   std::vector<Warning> w;
   auto clean = pipeline::run_solve(abd_job(kAbd, (dir / "clean").string()), w);
   ASSERT_TRUE(clean.ok()) << clean.error().to_string();
-  pipeline::SolveJob job = abd_job(ghosts, (dir / "cleaned").string());
-  job.cleaning.outliers = mocap::OutlierOptions{};
-  job.cleaning.fill.method = mocap::FillMethod::spline;
-  auto cleaned = pipeline::run_solve(job, w);
+  auto cleaned = pipeline::run_solve(abd_job(ghosts, (dir / "cleaned").string()), w);
   ASSERT_TRUE(cleaned.ok()) << cleaned.error().to_string();
-  auto raw = pipeline::run_solve(abd_job(ghosts, (dir / "raw").string()), w);
+  pipeline::SolveJob raw_job = abd_job(ghosts, (dir / "raw").string());
+  raw_job.cleaning = {};  // the same solve without the cleaning
+  auto raw = pipeline::run_solve(raw_job, w);
   ASSERT_TRUE(raw.ok()) << raw.error().to_string();
   fs::remove_all(dir);
 
   ASSERT_EQ(cleaned->solution.frames.size(), clean->solution.frames.size());
-  std::size_t lost = 0;
-  for (const auto& f : cleaned->solution.frames) lost += !f.placed;
-  EXPECT_EQ(lost, 0u);  // every ghost sample gap-filled, so every frame placed and solved
+  std::size_t lost = 0, unconverged = 0;
+  for (const auto& f : cleaned->solution.frames) {
+    lost += !f.placed;
+    unconverged += !f.converged;
+  }
+  EXPECT_EQ(lost, 0u);  // no frame lost
+  EXPECT_EQ(unconverged, 0u);
   const double with = rms_deg(cleaned->solution, clean->solution), without = rms_deg(raw->solution, clean->solution);
-  std::cout << "angles against the clean trial's solve: " << with << " deg RMS cleaned, " << without << " deg raw\n";
+  std::cout << "angles against the clean trial's solve: " << with << " deg RMS with the defaults, " << without
+            << " deg without cleaning\n";
   EXPECT_LT(with, 1.0);
   EXPECT_GT(without, 3.0 * with);
   ASSERT_TRUE(cleaned->cleaning.outliers.has_value());

@@ -78,6 +78,7 @@ struct FrameWorkspace {
   std::vector<Target> targets;
   std::vector<Eigen::Vector3d> model_points, measured_points;
   std::vector<double> weights;
+  bool has_placement = false;                    ///< a frame was placed with this workspace (pose has its root)
   std::optional<WholeBodyWorkspace> whole_body;  ///< with a WholeBody problem (SolverKind::lm)
   std::vector<Eigen::Vector3d> whole_body_targets;
   FrameWorkspace() = default;
@@ -94,7 +95,11 @@ struct FrameResult {
   /// chain converged, else iterations.
   StopCriterion criterion = StopCriterion::iterations;
   int iterations = 0;         ///< sum over the chains (lm: the joint solve's, plus its warm start's)
-  bool placed = false;        ///< the root placement had enough markers
+  bool placed = false;        ///< the root was placed (from its markers, or held: below)
+  /// Fewer than three root markers, so (warm start only) the root kept the orientation of the
+  /// frame solved before it (the next frame, for frames before the first with three) and its
+  /// translation was refitted to the root markers seen. A frame without any root marker is not placed.
+  bool placement_held = false;
   double placement_rms_m = 0.0;
 };
 

@@ -71,6 +71,10 @@ enum class RobustLoss : std::uint8_t {
 [[nodiscard]] std::string_view robust_loss_name(RobustLoss l);
 [[nodiscard]] std::optional<RobustLoss> parse_robust_loss(std::string_view name);
 
+/// The rhythm term's σ (metres per radian) per unit of rhythm weight W (`rameno solve --rhythm W`):
+/// with W = 1, a 10° deviation from the rhythm costs as much as a marker 8.7 mm off its Site.
+inline constexpr double kRhythmMetresPerRadian = 0.05;
+
 /// The whole-body solver's own settings; the iteration cap, limits, stiffness and position weight
 /// are SolverOptions' (ik/solver_options.hpp). Defaults: docs/SOLVERS.md gives the reasons.
 struct WholeBodyOptions {

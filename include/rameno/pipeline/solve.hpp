@@ -7,7 +7,10 @@
 /// with the simulator's truth when TRIAL.truth.csv sits next to the trial; write angles.csv,
 /// residuals.csv, summary.json and the chosen animation files, each once and atomically.
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rameno/anatomy/joint_model.hpp"
@@ -21,6 +24,28 @@
 
 namespace rameno::pipeline {
 
+/// The two ways rameno solves a trial when nothing else is said (docs/SOLVERS.md, "Defaults and
+/// the thesis's protocol"):
+/// - `recommended` (rameno's default): the whole-body least-squares solve (ik::SolverKind::lm) to
+///   the optimum, each frame warm-started from the previous one, the shoulder rhythm as a cost term
+///   (σ = 5 cm of marker error per radian), a Cauchy loss of scale 1 cm, the root placed by robust
+///   least squares, and the markers cleaned first (outliers made gaps, gaps up to 10 frames filled
+///   by spline);
+/// - `thesis` (§9, what `rameno experiment` runs): CCD over the thesis's chain hierarchy until every
+///   end effector is within 2 cm, at most 1000 iterations, each frame from the rest pose, the
+///   markers as measured.
+enum class Protocol : std::uint8_t { recommended, thesis };
+/// "recommended", "thesis"; parse returns nullopt otherwise.
+[[nodiscard]] std::string_view protocol_name(Protocol p);
+[[nodiscard]] std::optional<Protocol> parse_protocol(std::string_view name);
+
+/// The solver settings, placement and cleaning of a protocol (the rest of a SolveJob is the same).
+[[nodiscard]] ik::TrialSolveOptions protocol_solve_options(Protocol p);
+[[nodiscard]] ik::PlacementMethod protocol_placement(Protocol p);
+[[nodiscard]] mocap::CleaningOptions protocol_cleaning(Protocol p);
+
+/// A default-constructed job solves with the recommended protocol; set_protocol switches the
+/// solver settings, the placement and the cleaning to another.
 struct SolveJob {
   std::string trial_path, model_path, set_path;
   std::string chains_path;              ///< a chain file (docs/CHAINS.md); empty: the automatic plan
@@ -29,12 +54,23 @@ struct SolveJob {
   std::string joints_path;
   std::string stiffness_name = "none";  ///< how the user named the joint model (for the settings)
   io::MarkerFileOptions read;
-  ik::ProblemOptions problem;           ///< chains and primary bases come from chains_path
-  ik::TrialSolveOptions solve;
-  mocap::CleaningOptions cleaning;
+  ik::ProblemOptions problem = [] {     ///< chains and primary bases come from chains_path
+    ik::ProblemOptions p;
+    p.placement = protocol_placement(Protocol::recommended);
+    return p;
+  }();
+  Protocol protocol = Protocol::recommended;  ///< what the settings started from (for summary.json)
+  ik::TrialSolveOptions solve = protocol_solve_options(Protocol::recommended);
+  /// The model lacks the ISB shoulder landmarks the rhythm needs: true solves without the rhythm
+  /// (a warning says so), false fails. True when the rhythm came from the protocol, not the user.
+  bool rhythm_if_available = true;
+  mocap::CleaningOptions cleaning = protocol_cleaning(Protocol::recommended);
   report::ExportOptions exports;        ///< csv among the formats: angles.csv, residuals.csv, summary.json
   std::string frames_text = ":";        ///< the frame selection as given, for the settings
   std::string outdir;
+
+  /// Sets protocol, solve, problem.placement, cleaning and rhythm_if_available to the protocol's.
+  void set_protocol(Protocol p);
 };
 
 struct SolveOutcome {

@@ -51,6 +51,7 @@ struct SolveRecord {
 /// Summary statistics, as summary.json reports them.
 struct SolveStats {
   std::size_t frames = 0, converged = 0, failed = 0;
+  std::size_t placements_held = 0;    ///< frames whose root kept a neighbour's orientation (FrameResult::placement_held)
   double iterations_mean = 0.0;
   int iterations_min = 0, iterations_max = 0;
   double marker_rms_m = 0.0, marker_max_m = 0.0;
@@ -68,6 +69,7 @@ struct SolveStats {
 /// What the solve was asked, for summary.json's "settings" block (the names and values a user
 /// gave; degrees where angles are shown).
 struct SolveSettings {
+  std::string protocol = "recommended";  ///< pipeline::Protocol the settings started from
   std::string model, markers, chains = "auto", effectors, order, frames = ":", start, placement, stiffness = "none";
   std::string joints = "builtin:none", limits_option = "auto", lab_axes;
   std::vector<std::string> exclude_markers;
