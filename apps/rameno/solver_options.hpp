@@ -18,7 +18,7 @@ struct SolverArgs {
   std::string rhythm_model = "combined";
   double max_step_deg = 5.7295779513;  ///< DLS/JT: largest change of one DOF per iteration (0.1 rad)
   double damping = 0.02;               ///< DLS: largest damping λ_max, metres
-  std::string loss = "cauchy";         ///< lm: robust loss of the marker distances
+  std::string loss = "huber";          ///< lm: robust loss of the marker distances
   double loss_scale = 0.01;            ///< lm: its scale, metres
   double temporal_weight = 0.0;        ///< lm: pull toward the previous frame, metres per radian
 };

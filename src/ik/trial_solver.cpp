@@ -337,11 +337,16 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
 
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> done{0};
-  auto solve_one = [&](std::size_t i, FrameWorkspace& ws, std::span<double> q) {
+  auto solve_one = [&](std::size_t i, FrameWorkspace& ws, std::span<double> q, int passes = 1) {
     const FrameOutput out{std::span(sol.chain_reports).subspan(i * sol.chain_count, sol.chain_count),
                           std::span(sol.marker_error_m).subspan(i * sol.marker_count, sol.marker_count),
                           &sol.placement[i]};
-    sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws, out, task, wb);
+    int iterations = 0;
+    for (int p = 0; p < passes; ++p) {
+      sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws, out, task, wb);
+      iterations += sol.frames[i].iterations;
+    }
+    sol.frames[i].iterations = iterations;
     const std::size_t d = ++done;
     if (progress) progress(d, n);
   };
@@ -352,9 +357,14 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
     // With a warm start, frames before the first one whose root can be placed are solved last,
     // backwards from it, so that they too can keep its placement (above).
     const std::size_t first = options.start == StartPose::previous ? first_placeable(plan, trial, frames) : 0;
+    // The whole-body solve's first frame with a warm start starts from rest, far from its solution
+    // (its held chains by DLS, capped by the iteration limit): it is solved twice,
+    // the second time from the first pass's posture, so that the frames after it do not inherit a
+    // chain the first pass left short of its markers (measured on a real propulsion trial: a head
+    // marker 230 mm off in the first frame with one pass, as close as the next frame's with two).
     auto solve_at = [&](std::size_t i) {
       if (options.start == StartPose::rest) std::fill(q.begin(), q.end(), 0.0);
-      solve_one(i, ws, q);
+      solve_one(i, ws, q, options.solver == SolverKind::lm && options.start == StartPose::previous && i == first ? 2 : 1);
       std::copy(q.begin(), q.end(), sol.q.begin() + static_cast<std::ptrdiff_t>(i * dm.size()));
     };
     for (std::size_t i = first; i < n; ++i) solve_at(i);

@@ -196,7 +196,7 @@ ik::TrialSolveOptions protocol_solve_options(Protocol p) {
   o.solver = ik::SolverKind::lm;
   o.start = ik::StartPose::previous;
   o.lm.rhythm_weight = 1.0 * ik::kRhythmMetresPerRadian;  // --rhythm 1
-  o.lm.loss = ik::RobustLoss::cauchy;
+  o.lm.loss = ik::RobustLoss::huber;
   o.lm.loss_scale_m = 0.01;
   return o;
 }
