@@ -24,7 +24,8 @@ void run(const SolveArgs& a) {
 }
 
 const bool solve_registered = register_command(Command{
-    "solve", "Solve joint angles from a marker trial by inverse kinematics (CCD, thesis ch. 7; damped least squares; or whole-body least squares, --solver lm)",
+    "solve", "Solve joint angles from a marker trial by inverse kinematics: by default the whole body as one least-squares problem "
+    "per frame, to the optimum, with the markers cleaned first; --protocol thesis for the thesis's CCD (ch. 7, §9)",
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<SolveArgs>();
       add_solve_options(sub, *a);

@@ -61,7 +61,8 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("-o,--output", a.outdir, "Output folder (angles.csv, residuals.csv, summary.json)")->required();
   add_export_options(sub, a.exports);
   add_cleaning_options(sub, a.clean, false);
-  sub.add_flag("--clean,!--no-clean", a.clean.outliers, std::string(kCleanFlagHelp) + " (on by default; --no-clean: off)");
+  sub.add_flag("--clean", a.clean.outliers, std::string(kCleanFlagHelp) + ". On by default (--protocol thesis: off)");
+  sub.add_flag("--no-clean", a.no_clean, "Use the markers as measured: no outlier detection (gaps are still filled unless --fill none)");
   add_solver_options(sub, a.solver);
   sub.parse_complete_callback([&a, &sub] {
     a.given.clear();
@@ -120,7 +121,9 @@ SolveArgs with_protocol(const SolveArgs& given, pipeline::Protocol p) {
 pipeline::SolveJob solve_job(const SolveArgs& given) {
   const auto protocol = pipeline::parse_protocol(given.protocol);
   if (!protocol) throw UsageError("--protocol must be recommended or thesis, not \"" + given.protocol + "\"");
-  const SolveArgs a = with_protocol(given, *protocol);
+  if (given.was_given("--clean") && given.was_given("--no-clean")) throw UsageError("--clean and --no-clean contradict each other");
+  SolveArgs a = with_protocol(given, *protocol);
+  if (a.no_clean) a.clean.outliers = false;
   pipeline::SolveJob job;
   job.set_protocol(*protocol);
   job.rhythm_if_available = !a.was_given("--rhythm");

@@ -23,6 +23,7 @@ struct SolveArgs {
   int max_iterations = 1000;
   int threads = 1;
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
+  bool no_clean = false;  ///< --no-clean
   ExportArgs exports;  // --format, --reduce-*, --smooth… (export_options.hpp)
   CleaningArgs clean{.outliers = true, .fill = "spline"};  // --clean, --fill, --max-gap, --lowpass (marker_cleaning.hpp)
   SolverArgs solver;   // --solver, --rhythm, … (solver_options.hpp)

@@ -13,10 +13,10 @@ void add_solver_options(CLI::App& sub, SolverArgs& a) {
                  "whole-body Levenberg-Marquardt to the least-squares optimum); docs/SOLVERS.md")
       ->capture_default_str();
   sub.add_option("--rhythm", a.rhythm,
-                 "dls: weight of the shoulder-rhythm secondary task, which moves the clavicle and scapula in the null "
-                 "space towards the published regression (0 = off; e.g. 0.5); lm: weight of the rhythm term, W x 5 cm "
-                 "of marker error per radian away from the regression")
-      ->capture_default_str();
+                 "Weight of the published shoulder rhythm where the markers leave the girdle underdetermined (0 = off). "
+                 "lm: the rhythm term, W x 5 cm of marker error per radian away from the regression (default 1); dls: "
+                 "the null-space task that moves the clavicle and scapula towards it (default 0.2); ccd, jt and "
+                 "--protocol thesis: 0");
   sub.add_option("--rhythm-model", a.rhythm_model, "The regression of --rhythm: combined, de-groot-brand, ludewig")
       ->capture_default_str();
   sub.add_option("--max-step", a.max_step_deg, "dls, jt: largest change of one DOF per iteration, degrees")
