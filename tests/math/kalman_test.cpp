@@ -1,0 +1,290 @@
+// The Kalman filter and RTS smoother of math/kalman.hpp against what theory says they do:
+// polynomials the model contains pass unchanged, noise of known size is estimated and removed,
+// gaps are bridged, the smoother meets the filter at the end, and r concentrates out of the
+// likelihood exactly.
+#include "rameno/math/kalman.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace rameno::math {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr KalmanModel kCv = KalmanModel::constant_velocity;
+constexpr KalmanModel kCa = KalmanModel::constant_acceleration;
+
+// Standard normal deviates by Box–Muller from mt19937_64 (the same numbers on every platform).
+struct Gauss {
+  std::mt19937_64 rng;
+  explicit Gauss(std::uint64_t seed) : rng(seed) {}
+  double operator()() {
+    const double u1 = (static_cast<double>(rng() >> 11) + 0.5) / 9007199254740992.0;
+    const double u2 = static_cast<double>(rng() >> 11) / 9007199254740992.0;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+};
+
+double rms(const std::vector<double>& a, const std::vector<double>& b, std::size_t from = 0, std::size_t to = 0) {
+  if (to == 0) to = a.size();
+  double s = 0.0;
+  for (std::size_t k = from; k < to; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(s / static_cast<double>(to - from));
+}
+
+// A sine of amplitude 1 at `hz`, sampled at `rate`.
+std::vector<double> sine(std::size_t n, double hz, double rate) {
+  std::vector<double> y(n);
+  for (std::size_t k = 0; k < n; ++k) y[k] = std::sin(2.0 * std::numbers::pi * hz * static_cast<double>(k) / rate);
+  return y;
+}
+
+TEST(Kalman, ModelNamesRoundTrip) {
+  for (auto m : {kCv, kCa}) EXPECT_EQ(parse_kalman_model(kalman_model_name(m)), m);
+  EXPECT_FALSE(parse_kalman_model("cj"));
+}
+
+// A line lies in the constant-velocity model's null space (no process noise needed): whatever the
+// noise, the smoother returns it, gap included; a parabola likewise for constant acceleration.
+TEST(Kalman, NoiseFreePolynomialsOfTheModelAreReproduced) {
+  const double dt = 0.01;
+  std::vector<double> line(300), parabola(300);
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    line[k] = 0.3 - 2.0 * t;
+    parabola[k] = -0.1 + 0.5 * t - 1.5 * t * t;
+  }
+  KalmanWorkspace ws;
+  for (auto [model, truth] : {std::pair{kCv, line}, std::pair{kCa, parabola}}) {
+    std::vector<double> y = truth;
+    for (std::size_t k = 120; k < 140; ++k) y[k] = kNaN;
+    std::vector<double> out(y.size());
+    for (const KalmanNoise noise : {KalmanNoise{1.0, 1e-4}, KalmanNoise{1e-3, 1.0}}) {
+      const KalmanRun run = rts_smooth(y, out, model, dt, noise, ws);
+      ASSERT_TRUE(run.changed);
+      EXPECT_EQ(run.measurements, 280u);
+      for (std::size_t k = 0; k < y.size(); ++k) EXPECT_NEAR(out[k], truth[k], 1e-9) << kalman_model_name(model) << " " << k;
+    }
+    // With the noise estimated: the innovations vanish, r̂ ~ 0, and the series still passes.
+    const auto est = estimate_kalman_noise(y, model, dt);
+    ASSERT_TRUE(est);
+    EXPECT_LT(est->noise.r, 1e-20);
+    rts_smooth(y, out, model, dt, est->noise.r > 0 ? est->noise : KalmanNoise{}, ws);
+    for (std::size_t k = 0; k < y.size(); ++k) EXPECT_NEAR(out[k], truth[k], 1e-9);
+  }
+}
+
+// 1400 samples of a 0.5 Hz sine at 200 Hz with white noise of σ = 0.02: the ML estimate of r is
+// σ² (its relative standard error is √(2/n) ≈ 4 %, plus what the motion model mistakes for
+// noise), and the smoothed series is far nearer the sine than the samples are (σ). The smoother's
+// own standard deviation describes its actual error.
+TEST(Kalman, NoiseOfKnownSizeIsEstimatedAndRemoved) {
+  const double rate = 200.0, sigma = 0.02;
+  const std::vector<double> truth = sine(1400, 0.5, rate);
+  std::vector<double> y = truth;
+  Gauss g(11);
+  for (double& v : y) v += sigma * g();
+  KalmanWorkspace ws;
+  for (auto model : {kCv, kCa}) {
+    const auto est = estimate_kalman_noise(y, model, 1.0 / rate);
+    ASSERT_TRUE(est);
+    EXPECT_FALSE(est->at_bound);
+    EXPECT_NEAR(std::sqrt(est->noise.r), sigma, 0.1 * sigma) << kalman_model_name(model);
+    EXPECT_GT(est->noise.q, 0.0);
+    std::vector<double> out(y.size());
+    const KalmanRun run = rts_smooth(y, out, model, 1.0 / rate, est->noise, ws);
+    const double err = rms(out, truth);
+    EXPECT_LT(err, 0.3 * sigma) << kalman_model_name(model);
+    EXPECT_GT(run.sd, 0.6 * err);
+    EXPECT_LT(run.sd, 1.6 * err);
+    // The causal filter has only the past: better than the samples, worse than the smoother.
+    std::vector<double> filtered(y.size());
+    kalman_filter(y, filtered, model, 1.0 / rate, est->noise, ws);
+    EXPECT_LT(rms(filtered, truth), sigma);
+    EXPECT_GT(rms(filtered, truth), err);
+  }
+}
+
+// Data generated by the models themselves, at dt = 5 ms: maximum likelihood recovers q and r, so
+// the discrete Q (its T³/3 … T constants and powers of T) matches the continuous spectral density.
+TEST(Kalman, MaximumLikelihoodRecoversTheNoiseOfDataFromTheModel) {
+  const double dt = 0.005;
+  const std::size_t n = 6000;
+  struct Case {
+    KalmanModel model;
+    double q, r;
+  };
+  for (const Case c : {Case{kCv, 4.0, 1e-4}, Case{kCa, 2000.0, 1e-4}}) {
+    Gauss g(c.model == kCv ? 3 : 4);
+    std::vector<double> y(n);
+    double x = 0.0, v = 0.0, a = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      y[k] = x + std::sqrt(c.r) * g();
+      // One step of the exact discretisation: w ~ N(0, Q) by a Cholesky factor of Q.
+      if (c.model == kCv) {
+        const double s11 = dt * dt * dt / 3, s12 = dt * dt / 2, s22 = dt;
+        const double l11 = std::sqrt(s11), l21 = s12 / l11, l22 = std::sqrt(s22 - l21 * l21);
+        const double z1 = g(), z2 = g();
+        x += v * dt + std::sqrt(c.q) * l11 * z1;
+        v += std::sqrt(c.q) * (l21 * z1 + l22 * z2);
+      } else {
+        const double T = dt;
+        const double s[3][3] = {{std::pow(T, 5) / 20, std::pow(T, 4) / 8, T * T * T / 6},
+                                {std::pow(T, 4) / 8, T * T * T / 3, T * T / 2},
+                                {T * T * T / 6, T * T / 2, T}};
+        double l[3][3] = {};
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j <= i; ++j) {
+            double sum = s[i][j];
+            for (int k2 = 0; k2 < j; ++k2) sum -= l[i][k2] * l[j][k2];
+            l[i][j] = i == j ? std::sqrt(sum) : sum / l[j][j];
+          }
+        const double z[3] = {g(), g(), g()};
+        const double w0 = l[0][0] * z[0], w1 = l[1][0] * z[0] + l[1][1] * z[1],
+                     w2 = l[2][0] * z[0] + l[2][1] * z[1] + l[2][2] * z[2];
+        x += v * T + a * T * T / 2 + std::sqrt(c.q) * w0;
+        v += a * T + std::sqrt(c.q) * w1;
+        a += std::sqrt(c.q) * w2;
+      }
+    }
+    const auto est = estimate_kalman_noise(y, c.model, dt);
+    ASSERT_TRUE(est);
+    EXPECT_NEAR(est->noise.r / c.r, 1.0, 0.1) << kalman_model_name(c.model);
+    EXPECT_NEAR(std::log(est->noise.q / c.q), 0.0, std::log(1.5)) << kalman_model_name(c.model);
+  }
+}
+
+// Twenty missing samples in a noisy sine: every value in the gap is finite and near the sine,
+// and the bridge is smooth (its second differences are those of a curve, not of noise).
+TEST(Kalman, GapsAreBridgedAndEndsLeftAlone) {
+  const double rate = 100.0, sigma = 0.01;
+  const std::vector<double> truth = sine(400, 0.5, rate);
+  std::vector<double> y = truth;
+  Gauss g(5);
+  for (double& v : y) v += sigma * g();
+  for (std::size_t k = 200; k < 220; ++k) y[k] = kNaN;
+  for (std::size_t k = 0; k < 10; ++k) y[k] = y[399 - k] = kNaN;
+  KalmanWorkspace ws;
+  for (auto model : {kCv, kCa}) {
+    const auto est = estimate_kalman_noise(y, model, 1.0 / rate);
+    ASSERT_TRUE(est);
+    std::vector<double> out(y.size());
+    const KalmanRun run = rts_smooth(y, out, model, 1.0 / rate, est->noise, ws);
+    EXPECT_EQ(run.measurements, 400u - 40u);
+    for (std::size_t k = 0; k < 10; ++k) {
+      EXPECT_TRUE(std::isnan(out[k]));
+      EXPECT_TRUE(std::isnan(out[399 - k]));
+    }
+    double max_d2 = 0.0;
+    for (std::size_t k = 199; k < 221; ++k) {
+      ASSERT_TRUE(std::isfinite(out[k])) << k;
+      EXPECT_NEAR(out[k], truth[k], 4 * sigma) << k;
+      max_d2 = std::max(max_d2, std::abs(out[k + 1] - 2 * out[k] + out[k - 1]));
+    }
+    // The sine's own second difference is at most (2π · 0.5 / 100)² ≈ 1e-3; noise's would be ~2σ√1.5.
+    EXPECT_LT(max_d2, 5e-3);
+  }
+}
+
+// At the last measurement every measurement is in the past: x̂_{N|N} is both estimates.
+TEST(Kalman, SmootherEqualsTheFilterAtTheLastSample) {
+  const std::vector<double> truth = sine(300, 1.0, 100.0);
+  std::vector<double> y = truth;
+  Gauss g(9);
+  for (double& v : y) v += 0.01 * g();
+  y[299] = y[298] = kNaN;  // a trailing gap: the last measurement is sample 297
+  KalmanWorkspace ws;
+  for (auto model : {kCv, kCa}) {
+    const KalmanNoise noise{model == kCv ? 50.0 : 5e5, 1e-4};
+    std::vector<double> s(y.size()), f(y.size());
+    rts_smooth(y, s, model, 0.01, noise, ws);
+    kalman_filter(y, f, model, 0.01, noise, ws);
+    EXPECT_NEAR(s[297], f[297], 1e-12);
+    EXPECT_GT(std::abs(s[150] - f[150]), 1e-6);  // elsewhere the future counts
+    EXPECT_TRUE(std::isnan(s[299]) && std::isnan(f[299]));
+  }
+}
+
+// log L_c(λ) = log L(λ r̂, r̂), and r̂ maximises log L(λ r, r) over r.
+TEST(Kalman, ConcentratedLikelihoodMatchesTheDirectEvaluation) {
+  std::vector<double> y = sine(500, 0.7, 100.0);
+  Gauss g(2);
+  for (double& v : y) v += 0.03 * g();
+  y[100] = y[101] = kNaN;
+  for (auto model : {kCv, kCa}) {
+    for (const double ratio : {1e-2, 1.0, 1e3, 1e6}) {
+      const ConcentratedLikelihood c = concentrated_kalman_log_likelihood(y, model, 0.01, ratio);
+      EXPECT_EQ(c.innovations, 498u - kDiffuseMeasurements);
+      ASSERT_GT(c.r, 0.0);
+      const double direct = kalman_log_likelihood(y, model, 0.01, KalmanNoise{ratio * c.r, c.r});
+      EXPECT_NEAR(c.log_likelihood, direct, 1e-9 * std::abs(direct)) << kalman_model_name(model) << " " << ratio;
+      for (const double f : {0.9, 1.1})
+        EXPECT_LT(kalman_log_likelihood(y, model, 0.01, KalmanNoise{ratio * f * c.r, f * c.r}), direct);
+    }
+    // The estimate is at least as likely as every ratio a decade away.
+    const auto est = estimate_kalman_noise(y, model, 0.01);
+    ASSERT_TRUE(est);
+    const double ratio = est->noise.q / est->noise.r;
+    EXPECT_NEAR(est->log_likelihood, kalman_log_likelihood(y, model, 0.01, est->noise), 1e-9 * std::abs(est->log_likelihood));
+    for (const double f : {0.1, 0.5, 2.0, 10.0})
+      EXPECT_GE(est->log_likelihood, concentrated_kalman_log_likelihood(y, model, 0.01, f * ratio).log_likelihood);
+  }
+}
+
+TEST(Kalman, DegenerateSeries) {
+  KalmanWorkspace ws;
+  const KalmanNoise noise{1.0, 1e-4};
+  // No measurement at all: unchanged, and no estimate.
+  std::vector<double> none(50, kNaN), out(50, 7.0);
+  EXPECT_FALSE(rts_smooth(none, out, kCv, 0.01, noise, ws).changed);
+  for (double v : out) EXPECT_TRUE(std::isnan(v));
+  EXPECT_FALSE(estimate_kalman_noise(none, kCa, 0.01));
+  // Fewer than four measurements: unchanged.
+  std::vector<double> three = {kNaN, 1.0, 5.0, kNaN, -2.0};
+  std::vector<double> o3(three.size());
+  EXPECT_FALSE(rts_smooth(three, o3, kCa, 0.01, noise, ws).changed);
+  EXPECT_EQ(o3[1], 1.0);
+  EXPECT_EQ(o3[2], 5.0);
+  EXPECT_EQ(o3[4], -2.0);
+  EXPECT_TRUE(std::isnan(o3[3]));  // not bridged either
+  // A constant, with a gap: reproduced exactly; its estimated noise is zero.
+  std::vector<double> c(40, 0.25);
+  c[20] = kNaN;
+  const auto est = estimate_kalman_noise(c, kCv, 0.01);
+  ASSERT_TRUE(est);
+  EXPECT_EQ(est->noise.r, 0.0);
+  EXPECT_EQ(est->noise.q, 0.0);
+  std::vector<double> oc(c.size());
+  EXPECT_TRUE(rts_smooth(c, oc, kCv, 0.01, est->noise, ws).changed);
+  for (double v : oc) EXPECT_DOUBLE_EQ(v, 0.25);
+  // In place.
+  rts_smooth(c, c, kCa, 0.01, noise, ws);
+  for (double v : c) EXPECT_NEAR(v, 0.25, 1e-12);
+  // Bad arguments are a caller's error.
+  EXPECT_THROW(rts_smooth(c, o3, kCv, 0.01, noise, ws), std::invalid_argument);
+  EXPECT_THROW(rts_smooth(c, oc, kCv, 0.0, noise, ws), std::invalid_argument);
+  EXPECT_THROW(rts_smooth(c, oc, kCv, 0.01, KalmanNoise{1.0, 0.0}, ws), std::invalid_argument);
+  EXPECT_THROW(kalman_filter(c, oc, kCv, 0.01, KalmanNoise{-1.0, 1.0}, ws), std::invalid_argument);
+  EXPECT_THROW((void)concentrated_kalman_log_likelihood(c, kCv, 0.01, -1.0), std::invalid_argument);
+}
+
+// The workspace is sized once: a shorter series reuses it.
+TEST(Kalman, WorkspaceIsReused) {
+  KalmanWorkspace ws;
+  std::vector<double> y = sine(1000, 1.0, 100.0), out(1000);
+  rts_smooth(y, out, kCa, 0.01, KalmanNoise{1.0, 1e-4}, ws);
+  const double* data = ws.buffer.data();
+  const std::size_t size = ws.buffer.size();
+  std::vector<double> shorter(600, 1.0), o2(600);
+  rts_smooth(shorter, o2, kCv, 0.01, KalmanNoise{1.0, 1e-4}, ws);
+  EXPECT_EQ(ws.buffer.data(), data);
+  EXPECT_EQ(ws.buffer.size(), size);
+}
+
+}  // namespace
+}  // namespace rameno::math
