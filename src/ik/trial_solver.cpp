@@ -262,14 +262,20 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
   }
 
   // 3. Per-marker error (OpenSim-style report): every bound marker against its Site.
-  if (!out.marker_errors_m.empty()) {
-    for (std::size_t b = 0; b < plan.markers.size(); ++b) {
-      const Eigen::Vector3d& m = trial.at(f, plan.markers[b].marker);
-      const Eigen::Vector3d& site = ws.fk.site_position[static_cast<std::size_t>(plan.markers[b].site.value)];
-      out.marker_errors_m[b] = m.allFinite() ? (site - m).norm() : std::numeric_limits<double>::quiet_NaN();
-    }
-  }
+  if (!out.marker_errors_m.empty()) marker_errors(plan, trial, f, ws.fk, out.marker_errors_m);
   return r;
+}
+
+void marker_errors(const Plan& plan, const mocap::MarkerTrial& trial, std::size_t f, const model::KinematicsWorkspace& fk,
+                   std::span<double> errors_m) {
+  if (errors_m.size() != plan.markers.size())
+    throw std::invalid_argument("marker_errors: room for " + std::to_string(errors_m.size()) + " errors where the plan has " +
+                                std::to_string(plan.markers.size()) + " markers");
+  for (std::size_t b = 0; b < plan.markers.size(); ++b) {
+    const Eigen::Vector3d& m = trial.at(f, plan.markers[b].marker);
+    const Eigen::Vector3d& site = fk.site_position[static_cast<std::size_t>(plan.markers[b].site.value)];
+    errors_m[b] = m.allFinite() ? (site - m).norm() : std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,

@@ -109,6 +109,9 @@ struct TrialSolution {
   /// frames × marker_count: distance of each bound marker from its Site after the solve (m), NaN
   /// when the marker is missing in that frame.
   std::vector<double> marker_error_m;
+  /// The marker errors at the solver's optimum when marker_error_m was recomputed for a changed
+  /// motion (ik::smooth_trial, ik/smoothing.hpp); empty otherwise (they are marker_error_m).
+  std::vector<double> solver_marker_error_m;
   double solve_seconds = 0.0;                   ///< solving only, not file I/O
 
   [[nodiscard]] std::span<const double> q_of(std::size_t f) const { return {q.data() + f * dof_count, dof_count}; }
@@ -134,6 +137,12 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
                         const mocap::MarkerTrial& trial, std::size_t frame_index, std::span<double> q,
                         const TrialSolveOptions& options, FrameWorkspace& ws, const FrameOutput& out = {},
                         const RhythmTask* rhythm = nullptr, const WholeBody* whole_body = nullptr);
+
+/// Distance of each bound marker of `plan` from its Site (m) in row `frame_index` of `trial`, for
+/// the posture `fk` holds; NaN for a marker missing in that row. What solve_frame reports in
+/// FrameOutput::marker_errors_m. Throws std::invalid_argument unless errors_m has plan.markers.size().
+void marker_errors(const Plan& plan, const mocap::MarkerTrial& trial, std::size_t frame_index,
+                   const model::KinematicsWorkspace& fk, std::span<double> errors_m);
 
 /// The options the Jacobian solvers run with for a trial: options.dls with the method its solver
 /// kind names (the transpose method for SolverKind::jt, DLS otherwise).
