@@ -52,6 +52,18 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   add_cleaning_options(sub, a.clean, false);
   sub.add_flag("--clean", a.clean.outliers, kCleanFlagHelp);
   add_solver_options(sub, a.solver);
+  sub.add_flag("--rts", a.rts,
+               "Smooth the solved motion over time: a Kalman filter and Rauch-Tung-Striebel smoother of every "
+               "joint's rotation (one- and two-DOF joints: each angle) and of the root placement, the noise of each "
+               "estimated from the trial by maximum likelihood; frames without data between measured ones bridged, "
+               "the angles kept within the limits. angles.csv, residuals.csv (the smoothed motion's marker errors), "
+               "the truth errors and every export then describe the smoothed motion; summary.json's convergence stays "
+               "the solver's (docs/SOLVERS.md). Unlike --smooth, a Butterworth of fixed cut-off applied to the exported "
+               "animation files only, it adapts to each joint's noise and motion and changes the solution itself");
+  sub.add_option("--rts-model", a.rts_model,
+                 "--rts state model: cv (constant velocity, white acceleration), ca (constant acceleration, white "
+                 "jerk), or auto (for each series, the more likely of the two)")
+      ->capture_default_str();
 }
 
 namespace {
@@ -125,6 +137,13 @@ pipeline::SolveJob solve_job(const SolveArgs& a) {
     o.threads = 1;
   }
   apply_solver_options(a.solver, o);
+  if (a.rts) {
+    ik::TrialSmoothingOptions& sm = job.smoothing.emplace();
+    if (a.rts_model != "auto")
+      sm.model = parse_choice(math::parse_kalman_model(a.rts_model), "--rts-model", a.rts_model, "auto, cv or ca");
+  } else if (a.rts_model != "auto") {
+    throw UsageError("--rts-model chooses the model of --rts; add --rts");
+  }
   job.cleaning = cleaning_options(a.clean);
   job.exports = export_options(a.exports, std::filesystem::path(a.trial).stem().string());
   return job;

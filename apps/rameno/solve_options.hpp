@@ -19,6 +19,8 @@ struct SolveArgs {
   int max_iterations = 1000;
   int threads = 1;
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
+  bool rts = false;                  // --rts: temporal smoothing of the solved angles (ik/smoothing.hpp)
+  std::string rts_model = "auto";    // --rts-model auto|cv|ca
   ExportArgs exports;  // --format, --reduce-*, --smooth… (export_options.hpp)
   CleaningArgs clean;  // --fill, --max-gap, --lowpass (marker_cleaning.hpp)
   SolverArgs solver;   // --solver, --rhythm, … (solver_options.hpp)

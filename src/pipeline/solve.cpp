@@ -140,6 +140,15 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
                       "markers measured that the model has Sites for); check --markers, --placement, or place the "
                       "subject's markers with rameno calibrate"};
 
+  // Temporal smoothing of the solved angles (RTS, noise by maximum likelihood), within the ranges
+  // the solve kept; the marker errors are then the smoothed motion's, convergence the solver's.
+  std::optional<ik::TrialSmoothingReport> smoothing;
+  if (job.smoothing) {
+    ik::TrialSmoothingOptions so = *job.smoothing;
+    so.limits = o.problem.joints.limits && job.solve.common.limits;
+    smoothing = ik::smooth_trial(o.problem, o.solution, so);
+  }
+
   std::vector<std::string> inputs{job.trial_path, job.model_path, job.set_path};
   if (!job.joints_path.empty()) inputs.push_back(job.joints_path);
   const auto truth = truth_of(job.trial_path, warnings);
@@ -147,6 +156,7 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
   o.report = report::make_solve_report(o.record(), truth ? &*truth : nullptr,
                                        truth ? io::truth_path_for(job.trial_path) : std::string());
   o.settings = settings_of(job, o);
+  o.settings.smoothing = std::move(smoothing);
   if (auto e = write_outputs(job, o, inputs); !e) return e.error();
   return o;
 }
@@ -160,7 +170,9 @@ std::string format_outcome(const SolveOutcome& o, bool every_frame) {
   else
     s += "the 5 frames with the largest marker error (--verbose prints every frame):\n" +
          report::format_frame_lines(rec, o.report, 5);
-  s += mocap::format_cleaning_summary(o.cleaning) + report::format_solve_summary(o.report) +
+  s += mocap::format_cleaning_summary(o.cleaning);
+  if (o.settings.smoothing) s += report::format_smoothing_line(*o.settings.smoothing);
+  s += report::format_solve_summary(o.report) +
        report::format_chains_line(o.problem.plan);
   if (st.median_marker_error_m > 0.03)
     s += fmt::format("warning: the median marker error is {:.0f} mm: the model does not seem to match this subject "

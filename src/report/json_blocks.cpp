@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -211,6 +212,76 @@ nlohmann::json outliers_json(const mocap::OutlierReport& r, const mocap::MarkerT
             {"swaps", mocap::to_string(o.swaps)}}}};
 }
 
+namespace {
+nlohmann::json median_max(std::vector<double> v) {
+  if (v.empty()) return {{"median", nullptr}, {"max", nullptr}};
+  const double mx = *std::max_element(v.begin(), v.end());
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return {{"median", v[v.size() / 2]}, {"max", mx}};
+}
+}  // namespace
+
+nlohmann::json smoothing_json(const ik::TrialSmoothingReport& r) {
+  using Kind = ik::SeriesSmoothing::Kind;
+  nlohmann::json series = nlohmann::json::object();
+  std::vector<double> noise_sd, smoothed_sd;
+  std::size_t smoothed = 0, left = 0, still = 0, bridged = 0, clamped = 0;
+  for (const auto& s : r.series) {
+    // Angles in degrees, positions in millimetres; a quaternion component has no unit.
+    const double unit = s.kind == Kind::position ? 1000.0 : s.kind == Kind::angle ? math::kDegPerRad : 1.0;
+    const char* suffix = s.kind == Kind::position ? "_mm" : "_deg";
+    const double scale = s.kind == Kind::position ? 1000.0 : math::kDegPerRad;
+    nlohmann::json comps = nlohmann::json::array();
+    for (std::size_t k = 0; k < s.models.size(); ++k) {
+      const bool cv = s.models[k] == math::KalmanModel::constant_velocity;
+      comps.push_back({{"model", std::string(math::kalman_model_name(s.models[k]))},
+                       {"sd", unit * std::sqrt(s.noise[k].r)},
+                       {cv ? "q_per_s3" : "q_per_s5", unit * unit * s.noise[k].q}});
+    }
+    nlohmann::json j = {{"kind", s.kind == Kind::angle ? "angle" : s.kind == Kind::rotation ? "rotation" : "position"},
+                        {"smoothed", s.smoothed},
+                        {"measured_frames", s.measured_frames},
+                        {"bridged_frames", s.bridged_frames},
+                        {"at_bound", s.at_bound},
+                        {std::string("noise_sd") + suffix, scale * s.noise_sd},
+                        {std::string("smoothed_sd") + suffix, scale * s.smoothed_sd},
+                        {std::string("change_rms") + suffix, scale * s.change_rms},
+                        {"components", comps}};
+    series[s.label] = std::move(j);
+    s.smoothed ? ++smoothed : ++left;
+    if (s.smoothed) bridged = std::max(bridged, s.bridged_frames);
+    if (s.smoothed && s.noise_sd == 0.0) ++still;
+    if (s.smoothed && s.noise_sd > 0.0 && s.kind != Kind::position && s.label != "root.rotation") {
+      noise_sd.push_back(math::rad_to_deg(s.noise_sd));
+      smoothed_sd.push_back(math::rad_to_deg(s.smoothed_sd));
+    }
+  }
+  nlohmann::json dofs = nlohmann::json::object();
+  for (const auto& d : r.dofs) {
+    clamped += d.clamped_frames;
+    dofs[d.label] = {{"smoothed", d.smoothed},
+                     {"series", d.series < r.series.size() ? r.series[d.series].label : std::string()},
+                     {"change_rms_deg", math::rad_to_deg(d.change_rms_rad)},
+                     {"clamped_frames", d.clamped_frames}};
+  }
+  return {{"method", "rts"},
+          {"model", r.model ? std::string(math::kalman_model_name(*r.model)) : std::string("auto")},
+          {"noise", "maximum-likelihood"},
+          {"limits", r.limits},
+          {"root", r.root},
+          {"sample_interval_s", r.sample_interval_s},
+          {"series_smoothed", smoothed},
+          {"series_left", left},
+          {"series_constant", still},
+          {"joint_noise_sd_deg", median_max(noise_sd)},
+          {"joint_smoothed_sd_deg", median_max(smoothed_sd)},
+          {"bridged_frames", bridged},
+          {"clamped_frames", clamped},
+          {"seconds", r.seconds},
+          {"series", series},
+          {"dofs", dofs}};
+}
+
 nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial) {
   const ik::TrialSolveOptions& opt = s.options;
   nlohmann::json j = {{"model", s.model}, {"markers", s.markers}, {"chains", s.chains}, {"effectors", s.effectors},
@@ -223,6 +294,7 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
   j["fill"] = fill_json(s.cleaning, trial);
   j["lowpass"] = lowpass_json(s.cleaning);
   if (s.cleaning.outliers) j["outliers"] = outliers_json(*s.cleaning.outliers, trial);
+  if (s.smoothing) j["smoothing"] = smoothing_json(*s.smoothing);
   j["solver"] = std::string(ik::solver_kind_name(opt.solver));
   j["rhythm_weight"] = opt.dls.rhythm_weight;
   j["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));

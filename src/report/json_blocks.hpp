@@ -56,6 +56,19 @@ namespace rameno::report {
 /// groups_checked, runs [{marker, partner (swaps), first_frame, last_frame, frames, reason,
 /// repaired, detail}] with the file's frame numbers, and the options (metres, seconds, m/s, m/s²).
 [[nodiscard]] nlohmann::json outliers_json(const mocap::OutlierReport& r, const mocap::MarkerTrial& trial);
+/// settings.smoothing (ik/smoothing.hpp): {"method": "rts", "model" (auto, cv or ca, as asked),
+///  "noise": "maximum-likelihood", "limits", "root" (the root placement smoothed too),
+///  "sample_interval_s", "series_smoothed", "series_left" (too few measured frames),
+///  "series_constant" (did not move in the solve: no noise to estimate), "joint_noise_sd_deg" and
+///  "joint_smoothed_sd_deg" {median, max} over the joints' other series (a DOF's angle, a
+///  three-DOF joint's rotation per axis), "bridged_frames" (the most of any series),
+///  "clamped_frames" (summed over the DOFs), "seconds", "series": {label: {"kind" (angle,
+///  rotation, position), "smoothed", "measured_frames", "bridged_frames", "at_bound",
+///  "noise_sd_deg" (_mm for a position), "smoothed_sd_deg", "change_rms_deg", "components": [{"model",
+///  "sd" (√r: degrees, millimetres, or none for a quaternion component), "q_per_s3" (cv) or
+///  "q_per_s5" (ca), in sd's unit squared}]}}, "dofs": {label: {"smoothed", "series" (the label of
+///  what smoothed it), "change_rms_deg", "clamped_frames"}}}.
+[[nodiscard]] nlohmann::json smoothing_json(const ik::TrialSmoothingReport& r);
 /// summary.json's "settings" block.
 [[nodiscard]] nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial);
 

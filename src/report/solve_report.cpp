@@ -130,6 +130,19 @@ SolveStats solve_stats(const SolveRecord& r) {
   if (st.frames == 0) st.iterations_min = 0;
   if (st.frames) st.iterations_mean /= static_cast<double>(st.frames);
   st.marker_rms_m = n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+  st.solver_marker_rms_m = st.marker_rms_m;
+  if (!sol.solver_marker_error_m.empty() && sol.solver_marker_error_m.size() == sol.marker_error_m.size()) {
+    double ssq = 0.0;
+    std::size_t sn = 0;
+    for (std::size_t f = 0; f < st.frames; ++f)
+      for (std::size_t b = 0; b < sol.marker_count; ++b) {
+        const double e = sol.solver_marker_error_m[f * sol.marker_count + b];
+        if (is_excluded(r, b) || !std::isfinite(e)) continue;
+        ssq += e * e;
+        ++sn;
+      }
+    st.solver_marker_rms_m = sn ? std::sqrt(ssq / static_cast<double>(sn)) : 0.0;
+  }
   if (!all.empty()) {
     std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(all.size() / 2), all.end());
     st.median_marker_error_m = all[all.size() / 2];
@@ -197,7 +210,7 @@ std::string format_residuals_csv(const SolveRecord& r, const SolveReport& report
 
 namespace {
 // What ended each frame's solve (ik::StopCriterion), counted over the frames; with the verdict,
-// the iterations and the marker RMS the solve reached.
+// the iterations and the marker RMS the solve reached (before any smoothing of the motion).
 nlohmann::json convergence_json(const ik::TrialSolution& sol, const SolveStats& st) {
   constexpr ik::StopCriterion kAll[] = {ik::StopCriterion::gradient,   ik::StopCriterion::step,
                                         ik::StopCriterion::cost,       ik::StopCriterion::tolerance,
@@ -210,7 +223,7 @@ nlohmann::json convergence_json(const ik::TrialSolution& sol, const SolveStats& 
   }
   return {{"criterion", by}, {"converged", st.converged}, {"failed", st.failed},
           {"iterations", {{"mean", st.iterations_mean}, {"min", st.iterations_min}, {"max", st.iterations_max}}},
-          {"marker_rms_m", st.marker_rms_m}};
+          {"marker_rms_m", st.solver_marker_rms_m}};
 }
 }  // namespace
 
@@ -395,6 +408,51 @@ std::string format_realism_line(const SolveReport& report) {
       s.frames, anatomy::rhythm_model_name(s.rhythm), deg(s.scapula_upward_rotation.rms), deg(s.scapula_posterior_tilt.rms),
       deg(s.scapula_protraction.rms), 1000 * s.ts_from_rhythm.rms, 1000 * s.ai_from_rhythm.rms, 1000 * s.ai_spine_min,
       1000 * s.ai_spine.max, s.ai_spine_out_of_range);
+}
+
+std::string format_smoothing_line(const ik::TrialSmoothingReport& r) {
+  using Kind = ik::SeriesSmoothing::Kind;
+  std::vector<double> sd, after;
+  std::size_t rotations = 0, angles = 0, still = 0, left = 0, bridged = 0, clamped = 0;
+  const ik::SeriesSmoothing* root_pos = nullptr;
+  const ik::SeriesSmoothing* root_rot = nullptr;
+  for (const auto& s : r.series) {
+    if (!s.smoothed) {
+      ++left;
+      continue;
+    }
+    bridged = std::max(bridged, s.bridged_frames);
+    if (s.label == "root.position") root_pos = &s;
+    else if (s.label == "root.rotation") root_rot = &s;
+    else {
+      (s.kind == Kind::rotation ? rotations : angles) += 1;
+      if (s.noise_sd == 0.0) {  // did not move in the solve (e.g. a held spine at rest): nothing to estimate
+        ++still;
+        continue;
+      }
+      sd.push_back(math::rad_to_deg(s.noise_sd));
+      after.push_back(math::rad_to_deg(s.smoothed_sd));
+    }
+  }
+  for (const auto& d : r.dofs) clamped += d.clamped_frames;
+  if (sd.empty() && !root_pos) return "smoothing: RTS left the motion as solved (too few measured frames)\n";
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::string s = fmt::format("smoothing: RTS of {} joint rotations and {} DOF angles ({} constant), noise by maximum "
+                              "likelihood: median {:.2f} deg (max {:.2f}), after smoothing {:.2f} deg",
+                              rotations, angles, still, median(sd),
+                              sd.empty() ? 0.0 : *std::max_element(sd.begin(), sd.end()), median(after));
+  if (root_pos && root_rot)
+    s += fmt::format("; root placement {:.2f} mm, {:.2f} deg -> {:.2f} mm, {:.2f} deg", root_pos->noise_sd * 1000,
+                     math::rad_to_deg(root_rot->noise_sd), root_pos->smoothed_sd * 1000,
+                     math::rad_to_deg(root_rot->smoothed_sd));
+  if (bridged) s += fmt::format("; up to {} frames bridged", bridged);
+  if (clamped) s += fmt::format("; {} DOF-frames clamped to the limits", clamped);
+  if (left) s += fmt::format("; {} left as solved (too few measured frames)", left);
+  return s + fmt::format("; {:.1f} ms\n", r.seconds * 1000);
 }
 
 std::string format_chains_line(const ik::Plan& plan) {

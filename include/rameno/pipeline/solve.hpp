@@ -3,16 +3,19 @@
 /// One solve from files to files — what `rameno solve` runs, and what every other front end (the
 /// Python binding, batch processing) runs the same way: read the model, the marker set and the
 /// trial; assemble the problem once (ik/problem.hpp); clean the markers (mocap/cleaning.hpp);
-/// solve every frame (ik/trial_solver.hpp); compute the report once (report/solve_report.hpp),
+/// solve every frame (ik/trial_solver.hpp); smooth the angles over time when asked
+/// (ik/smoothing.hpp); compute the report once (report/solve_report.hpp),
 /// with the simulator's truth when TRIAL.truth.csv sits next to the trial; write angles.csv,
 /// residuals.csv, summary.json and the chosen animation files, each once and atomically.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/core/result.hpp"
 #include "rameno/ik/problem.hpp"
+#include "rameno/ik/smoothing.hpp"
 #include "rameno/ik/trial_solver.hpp"
 #include "rameno/io/marker_file.hpp"
 #include "rameno/mocap/cleaning.hpp"
@@ -32,6 +35,9 @@ struct SolveJob {
   ik::ProblemOptions problem;           ///< chains and primary bases come from chains_path
   ik::TrialSolveOptions solve;
   mocap::CleaningOptions cleaning;
+  /// Temporal smoothing of the solved angles (ik/smoothing.hpp; `rameno solve --rts`), after the
+  /// solve and before the report; none: off. Its `limits` is set from the solve's.
+  std::optional<ik::TrialSmoothingOptions> smoothing;
   report::ExportOptions exports;        ///< csv among the formats: angles.csv, residuals.csv, summary.json
   std::string frames_text = ":";        ///< the frame selection as given, for the settings
   std::string outdir;
@@ -40,8 +46,8 @@ struct SolveJob {
 struct SolveOutcome {
   ik::SolveProblem problem;
   mocap::CleaningReport cleaning;
-  ik::TrialSolution solution;
-  report::SolveSettings settings;
+  ik::TrialSolution solution;           ///< smoothed when the job asked for it
+  report::SolveSettings settings;       ///< settings.smoothing: what the smoother did
   report::SolveReport report;
   report::ExportReport exports;
   std::vector<std::string> written;     ///< angles.csv, residuals.csv, summary.json when written

@@ -18,6 +18,7 @@
 #include "rameno/eval/realism.hpp"
 #include "rameno/eval/truth_errors.hpp"
 #include "rameno/ik/problem.hpp"
+#include "rameno/ik/smoothing.hpp"
 #include "rameno/ik/trial_solver.hpp"
 #include "rameno/mocap/cleaning.hpp"
 #include "rameno/sim/ground_truth.hpp"
@@ -54,6 +55,9 @@ struct SolveStats {
   double iterations_mean = 0.0;
   int iterations_min = 0, iterations_max = 0;
   double marker_rms_m = 0.0, marker_max_m = 0.0;
+  /// The same RMS at the solver's optimum (TrialSolution::solver_marker_error_m when the motion was
+  /// smoothed afterwards, else marker_rms_m): summary.json's convergence.marker_rms_m.
+  double solver_marker_rms_m = 0.0;
   std::string worst_marker;           ///< the marker with the largest RMS error
   double worst_marker_rms_m = 0.0;
   std::int64_t worst_frame = 0;       ///< the frame with the largest single marker error
@@ -74,6 +78,7 @@ struct SolveSettings {
   ik::TrialSolveOptions options;      ///< tolerance, iteration cap, threads, solver and its settings
   bool limits = false;                ///< box limits in force
   mocap::CleaningReport cleaning;     ///< what gap filling and low-pass did
+  std::optional<ik::TrialSmoothingReport> smoothing;  ///< what the temporal smoother did (ik/smoothing.hpp)
 };
 
 /// The report: computed once from the record, then written and printed.
@@ -118,6 +123,8 @@ Result<void> write_solve_outputs(const std::string& outdir, const SolveRecord& r
 [[nodiscard]] std::string format_truth_line(const SolveReport& report);
 /// "realism (N frames, against the … rhythm): …" — empty without realism.
 [[nodiscard]] std::string format_realism_line(const SolveReport& report);
+/// "smoothing: RTS over N DOFs (cv …, ca …), measurement noise median … deg (max …), … " (ik/smoothing.hpp).
+[[nodiscard]] std::string format_smoothing_line(const ik::TrialSmoothingReport& smoothing);
 /// "chains: shoulder [EL,EM,D] -> …".
 [[nodiscard]] std::string format_chains_line(const ik::Plan& plan);
 
