@@ -24,6 +24,8 @@ struct SolveArgs {
   int threads = 1;
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
   bool no_clean = false;  ///< --no-clean
+  bool rts = false;                  // --rts: temporal smoothing of the solved angles (ik/smoothing.hpp)
+  std::string rts_model = "auto";    // --rts-model auto|cv|ca
   ExportArgs exports;  // --format, --reduce-*, --smooth… (export_options.hpp)
   CleaningArgs clean{.outliers = true, .fill = "spline"};  // --clean, --fill, --max-gap, --lowpass (marker_cleaning.hpp)
   SolverArgs solver;   // --solver, --rhythm, … (solver_options.hpp)
