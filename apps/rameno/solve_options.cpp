@@ -30,7 +30,7 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
       ->capture_default_str();
   sub.add_option("--limit-stage", a.limit_stage, "averaging: apply limits before or after averaging")
       ->capture_default_str();
-  sub.add_option("--tolerance", a.tolerance, "Every end effector within this distance, metres")->capture_default_str();
+  sub.add_option("--tolerance", a.tolerance, "With --convergence tolerance: every end effector within this distance, metres")->capture_default_str();
   sub.add_option("--max-iterations", a.max_iterations, "Iteration cap per chain and frame")->capture_default_str();
   sub.add_option("--frames", a.frames, "Frame numbers start:stop[:step], inclusive, e.g. 80:1200:10");
   sub.add_option("--start", a.start, "Each frame from the previous solution (previous: continuous curves) or from the rest pose (rest: the thesis, §9.1; frames independent, parallel with --threads)")

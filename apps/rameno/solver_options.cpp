@@ -12,6 +12,12 @@ void add_solver_options(CLI::App& sub, SolverArgs& a) {
                  "stiffness-weighted columns, limits as an active set), jt (Jacobian transpose), lm (every chain at once: "
                  "whole-body Levenberg-Marquardt to the least-squares optimum); docs/SOLVERS.md")
       ->capture_default_str();
+  sub.add_option("--convergence", a.convergence,
+                 "When a frame's solve stops, converged: optimality (at the least-squares optimum of the marker "
+                 "errors: the gradient, the step or the relative decrease of the error vanished) or tolerance (the "
+                 "thesis's test: every end effector within --tolerance, else on to --max-iterations). lm's joint "
+                 "solve always stops on optimality; docs/SOLVERS.md")
+      ->capture_default_str();
   sub.add_option("--rhythm", a.rhythm,
                  "dls: weight of the shoulder-rhythm secondary task, which moves the clavicle and scapula in the null "
                  "space towards the published regression (0 = off; e.g. 0.5); lm: weight of the rhythm term, W x 5 cm "
@@ -36,6 +42,8 @@ void add_solver_options(CLI::App& sub, SolverArgs& a) {
 void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt) {
   const auto kind = ik::parse_solver_kind(a.solver);
   if (!kind) throw UsageError("--solver must be ccd, dls, jt or lm, not \"" + a.solver + "\"");
+  const auto convergence = ik::parse_convergence(a.convergence);
+  if (!convergence) throw UsageError("--convergence must be optimality or tolerance, not \"" + a.convergence + "\"");
   if (!(a.rhythm >= 0.0)) throw UsageError("--rhythm must be a weight >= 0");
   if (a.rhythm > 0.0 && *kind != ik::SolverKind::dls && *kind != ik::SolverKind::lm)
     throw UsageError("--rhythm needs --solver dls or lm (the CCD and transpose steps have no place for it)");
@@ -48,6 +56,7 @@ void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt) {
   if (!(a.max_step_deg > 0.0)) throw UsageError("--max-step must be a positive angle in degrees");
   if (!(a.damping >= 0.0)) throw UsageError("--damping must be >= 0 (metres)");
   opt.solver = *kind;
+  opt.common.convergence = *convergence;
   opt.dls.rhythm_weight = a.rhythm;
   opt.dls.max_step_rad = math::deg_to_rad(a.max_step_deg);
   opt.dls.damping_max = a.damping;

@@ -1,7 +1,7 @@
 #pragma once
 // The solver choice of `rameno solve` (and of any subcommand that solves trials): --solver
-// ccd|dls|jt|lm, --rhythm W, --rhythm-model, the DLS step settings and the whole-body solver's
-// loss and temporal weight (docs/SOLVERS.md). Kept apart
+// ccd|dls|jt|lm, --convergence, --rhythm W, --rhythm-model, the DLS step settings and the
+// whole-body solver's loss and temporal weight (docs/SOLVERS.md). Kept apart
 // from solve.cpp so that every solving subcommand parses and records them the same way.
 #include <CLI/CLI.hpp>
 #include <string>
@@ -12,6 +12,7 @@ namespace rameno::cli {
 
 struct SolverArgs {
   std::string solver = "ccd";
+  std::string convergence = "optimality";  ///< or "tolerance", the thesis's test (--tolerance)
   double rhythm = 0.0;                 ///< weight of the rhythm secondary task (dls only); 0 = off
   std::string rhythm_model = "combined";
   double max_step_deg = 5.7295779513;  ///< DLS/JT: largest change of one DOF per iteration (0.1 rad)
@@ -27,7 +28,7 @@ inline constexpr double kRhythmMetresPerRadian = 0.05;
 
 void add_solver_options(CLI::App& sub, SolverArgs& a);
 
-/// Sets opt.solver, opt.dls and opt.rhythm_model. Throws UsageError for a bad value. (Whether the
+/// Sets opt.solver, opt.common.convergence, opt.dls, opt.lm and opt.rhythm_model. Throws UsageError for a bad value. (Whether the
 /// model has the ISB landmarks --rhythm needs is the solve pipeline's check.)
 void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt);
 

@@ -18,6 +18,7 @@ void CcdWorkspace::resize(const model::Skeleton& s, const anatomy::DofModel& dm)
   frames.resize(s, dm);
   q_start.assign(dm.size(), 0.0);
   q_sum.assign(dm.size(), 0.0);
+  q_sweep.assign(dm.size(), 0.0);
 }
 
 namespace {
@@ -34,6 +35,7 @@ struct Solver {
   CcdWorkspace& ws;
   std::size_t n_ee;
   double tol2;
+  bool check_tolerance;  // Convergence::tolerance: test after every DOF's step
 
   // World frames of the chain's joints, DOF axes and pivots, effector positions from q: the
   // Jacobian solvers' routine, so every solver starts a pass from the same kinematics.
@@ -45,6 +47,32 @@ struct Solver {
       if ((ws.frames.ee_position[e] - targets[e].position).squaredNorm() > tol2) return false;
     }
     return true;
+  }
+
+  // F = Σ_e w_e (w_p |x_e − p_e|² + w_o Σ_j |u_jd − u_jc|²) over the active effectors: what the
+  // least-squares step minimises per DOF (k1, k2, k3 are its terms, |a − b|² = |a|² + |b|² − 2 a·b).
+  [[nodiscard]] double cost() const {
+    double f = 0.0;
+    for (std::size_t e = 0; e < n_ee; ++e) {
+      if (!targets[e].active()) continue;
+      double fe = common.position_weight * (ws.frames.ee_position[e] - targets[e].position).squaredNorm();
+      if (common.orientation_weight > 0.0 && targets[e].orientation)
+        fe += common.orientation_weight * (*targets[e].orientation - ws.frames.ee_rotation[e]).squaredNorm();
+      f += chain.effectors[e].weight * fe;
+    }
+    return f;
+  }
+
+  void save_sweep_start() {
+    for (auto dof : chain.dofs) ws.q_sweep[static_cast<std::size_t>(dof.value)] = q[static_cast<std::size_t>(dof.value)];
+  }
+  [[nodiscard]] double sweep_step() const {
+    double m = 0.0;
+    for (auto dof : chain.dofs) {
+      const auto d = static_cast<std::size_t>(dof.value);
+      m = std::max(m, std::abs(q[d] - ws.q_sweep[d]));
+    }
+    return m;
   }
 
   struct Terms {
@@ -131,7 +159,7 @@ struct Solver {
       const double applied = target - q[d];
       q[d] = target;
       rotate_effectors(k, applied);
-      return within_tolerance();
+      return check_tolerance && within_tolerance();
     }
     const bool before = common.limits && opt.limit_stage == LimitStage::before_averaging;
     for (std::size_t e = 0; e < n_ee; ++e) {
@@ -149,14 +177,14 @@ struct Solver {
     const double applied = target - q[d];
     q[d] = target;
     rotate_effectors(k, applied);
-    return within_tolerance();
+    return check_tolerance && within_tolerance();
   }
 
   // One pass over the chain driven by the effectors in `drive`; returns true once converged.
   bool pass(std::uint32_t drive, bool stop_early) {
     for (std::size_t k = 0; k < chain.dofs.size(); ++k)
       if (step(k, drive) && stop_early) return true;
-    return within_tolerance();
+    return check_tolerance && within_tolerance();
   }
 
   void fill_report(ChainReport& r) const {
@@ -172,8 +200,15 @@ struct Solver {
     for (std::size_t e = 0; e < n_ee; ++e)
       if (targets[e].active()) active |= (1u << e);
     update_frames();
-    if (active == 0 || within_tolerance()) {
+    if (active == 0) {  // nothing to solve: converged, as the thesis counted it
       r.converged = true;
+      r.criterion = StopCriterion::no_data;
+      fill_report(r);
+      return r;
+    }
+    if (check_tolerance && within_tolerance()) {
+      r.converged = true;
+      r.criterion = StopCriterion::tolerance;
       fill_report(r);
       return r;
     }
@@ -188,11 +223,19 @@ struct Solver {
         for (int e : opt.order)
           if (e >= 0 && static_cast<std::size_t>(e) < n_ee && (active & (1u << e)) && n_order < kMaxEffectors) order[n_order++] = e;
       }
-      if (n_order == 0) {
+      if (n_order == 0) {  // the order names none of the active effectors
+        r.criterion = StopCriterion::no_data;
         fill_report(r);
         return r;
       }
     }
+    // Optimality: the tests compare the posture and F before and after a sweep; with sequential a
+    // round of sweeps, one for each active effector, since one effector's sweep leaves the others'.
+    const bool optimality = !check_tolerance;
+    const int round = opt.mode == MultiEffector::sequential ? static_cast<int>(n_order) : 1;
+    double f_before = optimality ? cost() : 0.0;
+    if (optimality) save_sweep_start();
+    r.criterion = StopCriterion::iterations;
     for (int it = 0; it < common.max_iterations; ++it) {
       r.iterations = it + 1;
       bool done = false;
@@ -226,15 +269,27 @@ struct Solver {
             if (common.limits) dm.clamp(dof, q);
           }
           update_frames();
-          done = within_tolerance();
+          done = check_tolerance && within_tolerance();
           break;
         }
       }
       if (done) {
         r.converged = true;
+        r.criterion = StopCriterion::tolerance;
         break;
       }
       if (opt.mode != MultiEffector::state_averaging) update_frames();
+      if (optimality && (it + 1) % round == 0) {
+        const double f = cost();
+        if (sweep_step() <= common.step_tolerance_rad) r.criterion = StopCriterion::step;
+        else if (std::abs(f_before - f) <= common.linear_cost_tolerance * f_before) r.criterion = StopCriterion::cost;
+        if (converged(r.criterion)) {
+          r.converged = true;
+          break;
+        }
+        f_before = f;
+        save_sweep_start();
+      }
     }
     fill_report(r);
     return r;
@@ -252,8 +307,9 @@ ChainReport solve_ccd(const model::Skeleton& s, const anatomy::DofModel& dm, con
   if (q.size() != dm.size()) throw std::invalid_argument("solve_ccd: q has the wrong size");
   if (ws.frames.joint_rotation.size() != s.joint_count() || ws.frames.axis.size() != dm.size())
     throw std::invalid_argument("solve_ccd: workspace was sized for another model");
+  if (ws.q_sweep.size() != dm.size()) throw std::invalid_argument("solve_ccd: workspace was sized for another model");
   Solver solver{s, dm, chain, targets, parent, q, common, options, ws, chain.effectors.size(),
-                common.tolerance_m * common.tolerance_m};
+                common.tolerance_m * common.tolerance_m, common.convergence == Convergence::tolerance};
   return solver.run();
 }
 

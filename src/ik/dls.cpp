@@ -83,6 +83,7 @@ void DlsWorkspace::resize(const model::Skeleton& s, const anatomy::DofModel& dm)
   state.assign(n, 0);
   e.setZero(kMaxGram);
   e_left.setZero(kMaxGram);
+  e_full.setZero(kMaxGram);
   tmp_m.setZero(kMaxGram);
   coef.setZero(kMaxGram);
   gram.setZero(kMaxGram, kMaxGram);
@@ -91,7 +92,8 @@ void DlsWorkspace::resize(const model::Skeleton& s, const anatomy::DofModel& dm)
 
 DlsWorkspace::DlsWorkspace(const DlsWorkspace& o)
     : frames(o.frames), jacobian(o.jacobian), weighted(o.weighted), w(o.w), dq(o.dq), dy(o.dy), z(o.z), tmp_n(o.tmp_n),
-      q_old(o.q_old), state(o.state), e(o.e), e_left(o.e_left), tmp_m(o.tmp_m), coef(o.coef), gram(o.gram),
+      q_old(o.q_old), state(o.state), e(o.e), e_left(o.e_left), tmp_m(o.tmp_m), coef(o.coef),
+      e_full(o.e_full), gram(o.gram),
       eigen(o.eigen ? std::make_unique<Eigen::SelfAdjointEigenSolver<Gram>>(*o.eigen) : nullptr) {}
 
 DlsWorkspace& DlsWorkspace::operator=(const DlsWorkspace& o) {
@@ -150,26 +152,49 @@ struct Dls {
     return true;
   }
 
-  // J and e with their rows weighted by √(effector weight · task weight); position errors clamped.
+  // J and e with their rows weighted by √(effector weight · task weight); position errors clamped
+  // to max_error_m: each on its own with Convergence::tolerance (Buss's clamping), all by the same
+  // factor with optimality, so that the step keeps the direction of the Gauss–Newton step and its
+  // fixed point is the least-squares optimum. e_full: the errors as they are (the gradient of F).
   void build_task(MapM& J) {
     geometric_jacobian(chain, ws.frames, rows, J);
+    const bool together = common.convergence == Convergence::optimality;
+    double longest = 0.0;
     for (std::size_t e = 0; e < n_ee; ++e) {
       if (rows.position[e] < 0) continue;
       const double we = chain.effectors[e].weight;
       const Eigen::Index r = rows.position[e];
       Eigen::Vector3d d = targets[e].position - ws.frames.ee_position[e];
       const double len = d.norm();
-      if (len > opt.max_error_m) d *= opt.max_error_m / len;
+      longest = std::max(longest, len);
       const double sp = std::sqrt(we * common.position_weight);
+      ws.e_full.segment<3>(r) = sp * d;
+      if (!together && len > opt.max_error_m) d *= opt.max_error_m / len;
       ws.e.segment<3>(r) = sp * d;
       J.middleRows<3>(r) *= sp;
       if (use_orientation(e)) {
         const Eigen::Index ro = rows.orientation[e];
         const double so = std::sqrt(we * common.orientation_weight);
         ws.e.segment<3>(ro) = so * orientation_error(*targets[e].orientation, ws.frames.ee_rotation[e]);
+        ws.e_full.segment<3>(ro) = ws.e.segment<3>(ro);
         J.middleRows<3>(ro) *= so;
       }
     }
+    if (together && longest > opt.max_error_m) ws.e.head(m) *= opt.max_error_m / longest;
+  }
+
+  // The largest |w_k ∂(½F)/∂q_k| = |w_k (Jᵀ Ω e)_k| over the DOFs the last compute_step left free
+  // to move: not fixed (stiffness 0), and not clamped where they are (on a limit the step pushes
+  // against). m²/rad for position rows, as the whole-body solve's γ.
+  [[nodiscard]] double gradient_norm() const {
+    const auto nn = static_cast<Eigen::Index>(n);
+    const Eigen::Map<const Eigen::MatrixXd> J(ws.jacobian.data(), m, nn);
+    double g = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (ws.state[k] == kFixed || (ws.state[k] == kClamped && ws.dq[k] == 0.0)) continue;
+      g = std::max(g, std::abs(ws.w[k] * J.col(static_cast<Eigen::Index>(k)).dot(ws.e_full.head(m))));
+    }
+    return g;
   }
 
   // z: the gradient of the rhythm task in y = W⁻¹ q coordinates (W z_q), radians per step.
@@ -361,45 +386,67 @@ struct Dls {
     for (std::size_t e = 0; e < n_ee; ++e)
       if (targets[e].active()) weight_sum += chain.effectors[e].weight;
     update();
-    if (m == 0) {
+    if (m == 0) {  // nothing to solve: converged, as the thesis counted it
       r.converged = true;
+      r.criterion = StopCriterion::no_data;
       fill_report(r);
       return r;
     }
     setup_secondary();
+    if (common.convergence == Convergence::tolerance) run_to_tolerance(r);
+    else run_to_optimum(r);
+    fill_report(r);
+    return r;
+  }
+
+  // The step's halvings (backtracking) from ws.q_old along ws.dq: the first that `accept`s the new
+  // error (F, within tolerance) is kept. Returns the scale taken, or 0 with q restored.
+  template <class Accept>
+  double line_search(double& next, bool& next_within, Accept&& accept) {
+    for (auto d : chain.dofs) ws.q_old[static_cast<std::size_t>(d.value)] = q[static_cast<std::size_t>(d.value)];
+    double scale = 1.0;
+    for (int h = 0; h <= opt.max_halvings; ++h, scale *= 0.5) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto d = static_cast<std::size_t>(chain.dofs[k].value);
+        q[d] = ws.q_old[d] + scale * ws.dq[k];
+      }
+      update();
+      next = error_sq();
+      next_within = within_tolerance();
+      if (accept(next, next_within)) return scale;
+    }
+    for (auto d : chain.dofs) q[static_cast<std::size_t>(d.value)] = ws.q_old[static_cast<std::size_t>(d.value)];
+    update();
+    return 0.0;
+  }
+
+  [[nodiscard]] static bool no_increase(double next, double err) { return next <= err * (1.0 + 1e-12) + 1e-24; }
+
+  // The thesis's test: stop once every active effector is within tolerance (with the secondary
+  // task, after up to secondary_iterations further steps that keep them so); unconverged when the
+  // RMS error changes by less than min_error_change_m or no halving lowers it (stalled).
+  void run_to_tolerance(ChainReport& r) {
     const bool secondary = thorax_rot != nullptr;
     double err = error_sq();
     bool within = within_tolerance();
     if (within && !secondary) {
       r.converged = true;
-      fill_report(r);
-      return r;
+      r.criterion = StopCriterion::tolerance;
+      return;
     }
+    StopCriterion why = StopCriterion::iterations;
     int extra = 0;
     for (int it = 0; it < common.max_iterations; ++it) {
       r.iterations = it + 1;
       const double sec = compute_step(secondary);
-      for (auto d : chain.dofs) ws.q_old[static_cast<std::size_t>(d.value)] = q[static_cast<std::size_t>(d.value)];
-      // Backtracking: halve a step that would increase the error (with the secondary task, a step
-      // that keeps every effector within tolerance is taken as it is).
-      double scale = 1.0, next = err;
-      bool accepted = false, next_within = within;
-      for (int h = 0; h <= opt.max_halvings; ++h, scale *= 0.5) {
-        for (std::size_t k = 0; k < n; ++k) {
-          const auto d = static_cast<std::size_t>(chain.dofs[k].value);
-          q[d] = ws.q_old[d] + scale * ws.dq[k];
-        }
-        update();
-        next = error_sq();
-        next_within = within_tolerance();
-        if (next <= err * (1.0 + 1e-12) + 1e-24 || (secondary && within && next_within)) {
-          accepted = true;
-          break;
-        }
-      }
-      if (!accepted) {  // no descent along this step: a local minimum of the error
-        for (auto d : chain.dofs) q[static_cast<std::size_t>(d.value)] = ws.q_old[static_cast<std::size_t>(d.value)];
-        update();
+      // With the secondary task, a step that keeps every effector within tolerance is taken as it is.
+      double next = err;
+      bool next_within = within;
+      const double scale = line_search(next, next_within, [&](double f, bool fw) {
+        return no_increase(f, err) || (secondary && within && fw);
+      });
+      if (scale == 0.0) {  // no descent along this step: a local minimum of the error
+        why = StopCriterion::stalled;
         break;
       }
       const double change = std::abs(std::sqrt(err / weight_sum) - std::sqrt(next / weight_sum));
@@ -408,12 +455,71 @@ struct Dls {
       if (within) {
         if (!secondary || scale * sec < opt.secondary_tolerance_rad || ++extra > opt.secondary_iterations) break;
       } else if (change < opt.min_error_change_m) {
+        why = StopCriterion::stalled;
         break;
       }
     }
     r.converged = within;
-    fill_report(r);
-    return r;
+    r.criterion = within ? StopCriterion::tolerance : why;
+  }
+
+  // Optimality: steps on F alone until its gradient (≤ γ), the step (≤ δ) or the relative decrease
+  // of F (≤ ε) vanishes; a step that no halving makes lower F has stalled. Then, with the secondary
+  // task, up to secondary_iterations steps that pursue it (its null-space part plus the effectors'
+  // correction), each kept while the RMS effector error stays within secondary_slack_m of the
+  // optimum's, stopping once the task's part of a step falls below secondary_tolerance_rad. The
+  // criterion is the optimum's.
+  void run_to_optimum(ChainReport& r) {
+    double err = error_sq();
+    r.criterion = StopCriterion::iterations;
+    int it = 0;
+    while (it < common.max_iterations) {
+      (void)compute_step(false);
+      if (gradient_norm() <= common.gradient_tolerance) {
+        r.criterion = StopCriterion::gradient;
+        break;
+      }
+      r.iterations = ++it;
+      double next = err;
+      bool next_within = false;
+      const double scale = line_search(next, next_within, [&](double f, bool) { return no_increase(f, err); });
+      double step = 0.0;
+      for (std::size_t k = 0; k < n; ++k) step = std::max(step, std::abs(ws.dq[k]));
+      if (scale == 0.0) {
+        // No halving lowered F: at the optimum when even the shortest step tried was below δ (F
+        // is flat there to rounding, as the whole-body solve counts a rejected step), else stalled.
+        r.criterion = std::ldexp(step, -opt.max_halvings) <= common.step_tolerance_rad ? StopCriterion::step
+                                                                                        : StopCriterion::stalled;
+        break;
+      }
+      step *= scale;
+      const double before = err;
+      err = next;
+      if (step <= common.step_tolerance_rad) {
+        r.criterion = StopCriterion::step;
+        break;
+      }
+      if (before - err <= (opt.transpose ? common.linear_cost_tolerance : common.cost_tolerance) * before) {
+        r.criterion = StopCriterion::cost;
+        break;
+      }
+    }
+    r.converged = converged(r.criterion);
+    if (!thorax_rot || !r.converged) return;
+    // F = W rms² with W the effectors' weights times w_p: the RMS may grow by secondary_slack_m.
+    const double w_total = weight_sum * common.position_weight;
+    const double slack_rms = std::sqrt(err / w_total) + opt.secondary_slack_m;
+    const double ceiling = w_total * slack_rms * slack_rms;
+    for (int extra = 0; extra < opt.secondary_iterations && it < common.max_iterations; ++extra) {
+      const double sec = compute_step(true);
+      r.iterations = ++it;
+      double next = err;
+      bool next_within = false;
+      const double scale = line_search(next, next_within, [&](double f, bool) { return f <= ceiling; });
+      if (scale == 0.0) break;
+      err = next;
+      if (scale * sec < opt.secondary_tolerance_rad) break;
+    }
   }
 };
 

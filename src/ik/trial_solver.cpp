@@ -102,16 +102,34 @@ void check_room(std::size_t room, std::size_t wanted, const char* what) {
 
 namespace {
 
+// The frame's verdict from its chains' (FrameResult::criterion): the first chain that did not
+// converge names it; when every chain converged, the one that converged least strictly (the
+// largest criterion, tolerance > cost > step > gradient) among those that had markers to solve.
+struct ChainsVerdict {
+  bool converged = true;
+  StopCriterion criterion = StopCriterion::no_data;  ///< no_data while no chain had markers
+  void add(const ChainReport& rep) {
+    if (!converged) return;
+    if (!rep.converged) {
+      converged = false;
+      criterion = rep.criterion;
+    } else if (rep.criterion != StopCriterion::no_data &&
+               (criterion == StopCriterion::no_data || rep.criterion > criterion)) {
+      criterion = rep.criterion;
+    }
+  }
+};
+
 // The plan's chains in order, each from the posture its ancestors reached (ws.fk current for q on
-// entry, and on return). Adds the iterations; returns whether every chain converged.
+// entry, and on return). Adds the iterations; returns the chains' verdict.
 // `only`, when given, picks the chains to solve (the others are left as they are).
-bool solve_chains(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan, const mocap::MarkerTrial& trial,
+ChainsVerdict solve_chains(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan, const mocap::MarkerTrial& trial,
                   std::size_t f, std::span<double> q, const TrialSolveOptions& options, FrameWorkspace& ws,
                   const FrameOutput& out, const RhythmTask* rhythm, int& iterations,
                   const std::vector<bool>* only = nullptr) {
   const bool jacobian = options.solver != SolverKind::ccd;
   const DlsOptions dls_options = jacobian ? effective_dls_options(options) : DlsOptions{};
-  bool converged = true;
+  ChainsVerdict verdict;
   for (std::size_t c = 0; c < plan.chains.size(); ++c) {
     if (only && !(*only)[c]) continue;
     const Chain& chain = plan.chains[c];
@@ -130,11 +148,11 @@ bool solve_chains(const model::Skeleton& s, const anatomy::DofModel& dm, const P
                  : solve_ccd(s, dm, chain, targets, parent, q, options.common, options.ccd, ws.ccd);
     if (!out.chain_reports.empty()) out.chain_reports[c] = rep;
     iterations += rep.iterations;
-    converged = converged && rep.converged;
+    verdict.add(rep);
     for (auto j : chain.joints) ws.pose.joint_rotations[static_cast<std::size_t>(j.value)] = dm.joint_rotation(j, q);
     model::forward_kinematics_subtree(s, ws.pose, chain.top, ws.fk);
   }
-  return converged;
+  return verdict;
 }
 
 // Chain reports after a whole-body solve: each chain's effector residuals; the joint solve's
@@ -146,6 +164,7 @@ void report_chains(const Plan& plan, const mocap::MarkerTrial& trial, std::size_
     ChainReport cr;
     cr.iterations = c == 0 ? rep.iterations : 0;
     cr.converged = rep.converged();
+    cr.criterion = rep.criterion;
     const auto& bind = plan.effector_markers[c];
     cr.effector_count = bind.size();
     for (std::size_t e = 0; e < bind.size(); ++e) {
@@ -237,8 +256,9 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
   dm.to_pose(q, ws.pose);
   model::forward_kinematics(s, ws.pose, ws.fk);
   if (options.solver != SolverKind::lm || plan.chains.empty()) {
-    r.converged = solve_chains(s, dm, plan, trial, f, q, options, ws, out, rhythm, r.iterations);
-    r.criterion = r.converged ? StopCriterion::tolerance : StopCriterion::iterations;
+    const ChainsVerdict v = solve_chains(s, dm, plan, trial, f, q, options, ws, out, rhythm, r.iterations);
+    r.converged = v.converged;
+    r.criterion = v.criterion;
   } else {
     if (!whole_body || !ws.whole_body) throw std::invalid_argument("solve_frame: the whole-body solver needs its problem");
     // The held chains on their own first (WholeBody); every chain when the frame starts from rest.
@@ -313,11 +333,14 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
 
   if (options.start == StartPose::previous || options.threads <= 1) {
     FrameWorkspace ws(s, dm, plan, wb);
-    std::vector<double> q(dm.size(), 0.0);
+    // The warm start: the solution of the last frame that converged (the rest pose until one has),
+    // so that a frame that failed does not hand its posture on.
+    std::vector<double> q(dm.size(), 0.0), start(dm.size(), 0.0);
     for (std::size_t i = 0; i < n; ++i) {
-      if (options.start == StartPose::rest) std::fill(q.begin(), q.end(), 0.0);
+      std::copy(start.begin(), start.end(), q.begin());
       solve_one(i, ws, q);
       std::copy(q.begin(), q.end(), sol.q.begin() + static_cast<std::ptrdiff_t>(i * dm.size()));
+      if (options.start == StartPose::previous && sol.frames[i].converged) start = q;
     }
   } else {
     tbb::task_arena arena(options.threads);

@@ -33,21 +33,11 @@ double wb_irls_weight(RobustLoss l, double r, double k) {
   return 1.0;
 }
 
-constexpr std::pair<StopCriterion, std::string_view> kStopNames[] = {
-    {StopCriterion::gradient, "gradient"},     {StopCriterion::step, "step"},
-    {StopCriterion::cost, "cost"},             {StopCriterion::tolerance, "tolerance"},
-    {StopCriterion::iterations, "iterations"}, {StopCriterion::stalled, "stalled"},
-    {StopCriterion::no_data, "no-data"}};
 constexpr std::pair<RobustLoss, std::string_view> kLossNames[] = {
     {RobustLoss::none, "none"}, {RobustLoss::huber, "huber"}, {RobustLoss::cauchy, "cauchy"}};
 
 }  // namespace
 
-std::string_view stop_criterion_name(StopCriterion c) {
-  for (const auto& [v, n] : kStopNames)
-    if (v == c) return n;
-  return "?";
-}
 std::string_view robust_loss_name(RobustLoss l) {
   for (const auto& [v, n] : kLossNames)
     if (v == l) return n;
@@ -312,7 +302,7 @@ struct WbSolve {
       if (fresh) {
         build_normal_equations();
         rep.gradient = choose_free_columns();
-        if (rep.gradient <= o.gradient_tolerance || ws.free_columns.empty()) {
+        if (rep.gradient <= common.gradient_tolerance || ws.free_columns.empty()) {
           rep.criterion = StopCriterion::gradient;
           break;
         }
@@ -348,17 +338,17 @@ struct WbSolve {
         fresh = true;
         mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3));
         nu = 2.0;
-        if (step <= o.step_tolerance_rad) {
+        if (step <= common.step_tolerance_rad) {
           rep.criterion = StopCriterion::step;
           break;
         }
-        if (decrease <= o.cost_tolerance * f) {
+        if (decrease <= common.cost_tolerance * f) {
           rep.criterion = StopCriterion::cost;
           break;
         }
       } else {
         std::swap_ranges(q.begin(), q.end(), ws.q_trial.begin());  // back to the old q
-        if (step <= o.step_tolerance_rad) {
+        if (step <= common.step_tolerance_rad) {
           rep.criterion = StopCriterion::step;
           f = evaluate();
           break;

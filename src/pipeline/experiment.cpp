@@ -99,6 +99,7 @@ Result<report::ExperimentRun> run_configuration(const ExperimentJob& job, TrialD
     return e;
   }
   ik::TrialSolveOptions opt;
+  opt.common.convergence = ik::Convergence::tolerance;  // the thesis's test, as its tables count frames
   opt.common.tolerance_m = eval::kThesisTolerance_m;
   opt.common.max_iterations = eval::kThesisMaxIterations;
   opt.ccd.mode = s.mode;

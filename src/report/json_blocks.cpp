@@ -214,7 +214,8 @@ nlohmann::json outliers_json(const mocap::OutlierReport& r, const mocap::MarkerT
 nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& trial) {
   const ik::TrialSolveOptions& opt = s.options;
   nlohmann::json j = {{"model", s.model}, {"markers", s.markers}, {"chains", s.chains}, {"effectors", s.effectors},
-                      {"order", s.order}, {"tolerance_m", opt.common.tolerance_m},
+                      {"order", s.order}, {"convergence", std::string(ik::convergence_name(opt.common.convergence))},
+                      {"tolerance_m", opt.common.tolerance_m},
                       {"max_iterations", opt.common.max_iterations}, {"frames", s.frames}, {"start", s.start},
                       {"threads", opt.threads}, {"placement", s.placement}, {"exclude_markers", s.exclude_markers},
                       {"lab_axes", s.lab_axes}, {"stiffness", s.stiffness},
@@ -223,16 +224,19 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
   j["fill"] = fill_json(s.cleaning, trial);
   j["lowpass"] = lowpass_json(s.cleaning);
   if (s.cleaning.outliers) j["outliers"] = outliers_json(*s.cleaning.outliers, trial);
+  // The optimality tests' tolerances, with the ε the solver reads (CCD and JT converge linearly
+  // and read the looser one); lm always tests optimality.
+  j["optimality"] = {{"gradient_tolerance", opt.common.gradient_tolerance},
+                     {"step_tolerance_deg", math::rad_to_deg(opt.common.step_tolerance_rad)},
+                     {"cost_tolerance", opt.solver == ik::SolverKind::ccd || opt.solver == ik::SolverKind::jt ? opt.common.linear_cost_tolerance
+                                                                                         : opt.common.cost_tolerance}};
   j["solver"] = std::string(ik::solver_kind_name(opt.solver));
   j["rhythm_weight"] = opt.dls.rhythm_weight;
   j["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));
   if (opt.solver == ik::SolverKind::lm) {
     const ik::WholeBodyOptions& w = opt.lm;
     j["rhythm_weight_m_per_rad"] = w.rhythm_weight;
-    j["lm"] = {{"cost_tolerance", w.cost_tolerance},
-               {"step_tolerance_deg", math::rad_to_deg(w.step_tolerance_rad)},
-               {"gradient_tolerance", w.gradient_tolerance},
-               {"initial_damping", w.initial_damping},
+    j["lm"] = {{"initial_damping", w.initial_damping},
                {"max_step_deg", math::rad_to_deg(w.max_step_rad)},
                {"temporal_weight_m_per_rad", w.temporal_weight},
                {"loss", std::string(ik::robust_loss_name(w.loss))},
@@ -246,7 +250,8 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
                 {"damping_max_m", d.damping_max},
                 {"damping_threshold_m", d.damping_threshold},
                 {"min_error_change_m", d.min_error_change_m},
-                {"secondary_iterations", d.secondary_iterations}};
+                {"secondary_iterations", d.secondary_iterations},
+                {"secondary_slack_m", d.secondary_slack_m}};
   }
   return j;
 }

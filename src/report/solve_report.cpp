@@ -167,8 +167,9 @@ std::string format_residuals_csv(const SolveRecord& r, const SolveReport& report
   std::string out = "frame,time,rms_mm,max_mm,worst_marker";
   for (std::size_t b = 0; b < sol.marker_count; ++b)
     out += "," + csv(marker_name(r, b) + (is_excluded(r, b) ? "_excluded_mm" : "_mm"));
-  for (const auto& c : r.plan.chains) out += "," + csv(c.name + ".iterations") + "," + csv(c.name + ".converged");
-  out += ",iterations,converged";
+  for (const auto& c : r.plan.chains)
+    out += "," + csv(c.name + ".iterations") + "," + csv(c.name + ".converged") + "," + csv(c.name + ".criterion");
+  out += ",iterations,converged,criterion";
   if (r.report_filled) {
     out += ",filled";
     for (std::size_t b = 0; b < sol.marker_count; ++b) out += "," + csv(marker_name(r, b) + "_filled");
@@ -183,9 +184,9 @@ std::string format_residuals_csv(const SolveRecord& r, const SolveReport& report
     for (std::size_t b = 0; b < sol.marker_count; ++b) out += "," + num(sol.marker_error_m[f * sol.marker_count + b] * 1000, 3);
     for (std::size_t c = 0; c < sol.chain_count; ++c) {
       const auto& rep = sol.chain_reports[f * sol.chain_count + c];
-      out += fmt::format(",{},{}", rep.iterations, rep.converged ? 1 : 0);
+      out += fmt::format(",{},{},{}", rep.iterations, rep.converged ? 1 : 0, ik::stop_criterion_name(rep.criterion));
     }
-    out += fmt::format(",{},{}", fr.iterations, fr.converged ? 1 : 0);
+    out += fmt::format(",{},{},{}", fr.iterations, fr.converged ? 1 : 0, ik::stop_criterion_name(fr.criterion));
     if (r.report_filled) {
       out += fmt::format(",{}", filled_in_frame(r, rows[f]));
       for (std::size_t b = 0; b < sol.marker_count; ++b) out += is_filled(r, rows[f], b) ? ",1" : ",0";

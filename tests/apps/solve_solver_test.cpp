@@ -52,7 +52,7 @@ TEST(SolveSolver, DlsAndJtAreRecordedInTheSettings) {
   EXPECT_NEAR(d["settings"]["dls"]["max_step_deg"].get<double>(), 5.7295779513, 1e-9);
   EXPECT_EQ(d["settings"]["rhythm_weight"], 0.0);
   EXPECT_EQ(d["frames"], 14);
-  ASSERT_EQ(cli(t.dir, "solve " + abd("--solver jt --frames 1:1400:100", t.dir / "jt")), 0);
+  ASSERT_EQ(cli(t.dir, "solve " + abd("--solver jt --convergence tolerance --frames 1:1400:100", t.dir / "jt")), 0);
   const auto j = summary(t.dir / "jt");
   EXPECT_EQ(j["settings"]["solver"], "jt");
   EXPECT_EQ(j["settings"]["dls"]["method"], "transpose");
@@ -72,11 +72,47 @@ TEST(SolveSolver, BadSolverOptionsAreUsageErrors) {
   EXPECT_EQ(cli(t.dir, "solve " + abd("--solver dls --max-step 0", t.dir / "e")), 2);
 }
 
+// --convergence: optimality by default, recorded in the settings; the thesis's tolerance test with
+// a tolerance below the trial's noise (1 mm markers, skin artefact) fails nearly every frame, where
+// optimality stops each at its optimum; residuals.csv names each chain's and each frame's criterion.
+TEST(SolveSolver, ConvergenceIsOptimalityUnlessTheThesisToleranceTestIsAsked) {
+  Tmp t;
+  const std::string common = "--solver dls --tolerance 0.0001 --frames 1:1400:50 ";
+  ASSERT_EQ(cli(t.dir, "solve " + abd(common, t.dir / "opt")), 0);
+  ASSERT_EQ(cli(t.dir, "solve " + abd(common + "--convergence tolerance", t.dir / "tol")), 0);
+  const auto o = summary(t.dir / "opt"), l = summary(t.dir / "tol");
+  EXPECT_EQ(o["settings"]["convergence"], "optimality");
+  EXPECT_EQ(l["settings"]["convergence"], "tolerance");
+  EXPECT_EQ(o["settings"]["optimality"]["cost_tolerance"], 1e-10);
+  EXPECT_EQ(o["frames"], 28);
+  EXPECT_GE(o["converged"].get<int>(), 27);
+  EXPECT_LE(l["converged"].get<int>(), 1);
+  EXPECT_EQ(l["convergence"]["criterion"]["gradient"].get<int>() + l["convergence"]["criterion"]["step"].get<int>() +
+                l["convergence"]["criterion"]["cost"].get<int>(),
+            0);
+  EXPECT_EQ(o["convergence"]["criterion"]["tolerance"], 0);
+  // DLS under the tolerance test stops where its error stops changing (stalled): the same optimum,
+  // only judged a failure.
+  EXPECT_NEAR(o["marker_error_m"]["rms"].get<double>(), l["marker_error_m"]["rms"].get<double>(),
+              0.01 * l["marker_error_m"]["rms"].get<double>());
+  EXPECT_GT(l["convergence"]["criterion"]["stalled"].get<int>(), 20);
+  std::ifstream in(t.dir / "opt" / "residuals.csv");
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_NE(header.find(",r_shoulder.iterations,r_shoulder.converged,r_shoulder.criterion,"), std::string::npos) << header;
+  EXPECT_EQ(header.substr(header.size() - std::string(",iterations,converged,criterion").size()), ",iterations,converged,criterion");
+  const std::string last = row.substr(row.rfind(',') + 1);
+  EXPECT_TRUE(last == "gradient" || last == "step" || last == "cost") << row;
+  EXPECT_EQ(cli(t.dir, "solve " + abd("--convergence thesis", t.dir / "bad")), 2);
+  EXPECT_FALSE(fs::exists(t.dir / "bad"));
+}
+
 // The trial was simulated with the combined rhythm (its truth file says where the scapula was):
 // the task that follows the same regression must bring the solved scapula nearer to it.
 TEST(SolveSolver, RhythmTaskBringsTheScapulaNearerTheTruth) {
   Tmp t;
-  const std::string common = "--solver dls --start previous --frames 500:900";
+  const std::string common = "--solver dls --convergence tolerance --start previous --frames 500:900";
   ASSERT_EQ(cli(t.dir, "solve " + abd(common, t.dir / "plain")), 0);
   ASSERT_EQ(cli(t.dir, "solve " + abd(common + " --rhythm 0.5", t.dir / "rhythm")), 0);
   const auto p = summary(t.dir / "plain"), r = summary(t.dir / "rhythm");

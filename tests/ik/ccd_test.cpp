@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -85,9 +86,11 @@ TEST(Ccd, SingleEffectorAlwaysConvergesOnReachableTargets) {
       std::vector<double> q(f.dm.size(), 0.0);
       const ParentFrame pf = f.parent(c, q);
       SolverOptions common;
+      common.convergence = Convergence::tolerance;
       CcdOptions opt;
       const ChainReport r = solve_ccd(f.s, f.dm, c, targets, pf, q, common, opt, f.ws);
       ASSERT_TRUE(r.converged) << ee << " trial " << trial;
+      EXPECT_EQ(r.criterion, StopCriterion::tolerance);
       EXPECT_LE(r.iterations, common.max_iterations);
       EXPECT_LE(r.residual_m[0], common.tolerance_m);
       // The report agrees with an independent forward-kinematics pass.
@@ -106,6 +109,7 @@ TEST(Ccd, TightToleranceReachesTheTargetClosely) {
     std::vector<double> q(f.dm.size(), 0.0);
     SolverOptions common;
     CcdOptions opt;
+    common.convergence = Convergence::tolerance;
     common.tolerance_m = 1e-6;
     const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
     EXPECT_TRUE(r.converged);
@@ -134,6 +138,7 @@ TEST_P(MultiEffectorTest, ConvergesOnConsistentTargets) {
     const auto targets = f.targets_for(truth, ees);
     std::vector<double> q(f.dm.size(), 0.0);
     SolverOptions common;
+    common.convergence = Convergence::tolerance;
     CcdOptions opt;
     opt.mode = mc.mode;
     const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
@@ -168,6 +173,7 @@ TEST(Ccd, AngleAveragingCanFailWhereLeastSquaresConverges) {
     for (auto mode : {MultiEffector::averaging, MultiEffector::least_squares}) {
       std::vector<double> q(f.dm.size(), 0.0);
       SolverOptions common;
+      common.convergence = Convergence::tolerance;
       CcdOptions opt;
       opt.mode = mode;
       const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, common, opt, f.ws);
@@ -207,14 +213,146 @@ TEST(Ccd, UnreachableTargetStopsAtTheCapWithAFinitePosture) {
   std::vector<double> q(f.dm.size(), 0.0);
   SolverOptions common;
   CcdOptions opt;
+  common.convergence = Convergence::tolerance;
   common.max_iterations = 50;
   const ChainReport r = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, common, opt, f.ws);
   EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.criterion, StopCriterion::iterations);
   EXPECT_EQ(r.iterations, 50);
   for (double v : q) EXPECT_TRUE(std::isfinite(v));
   // The best posture stretches the arm towards the target: closer than the rest pose was.
   const double rest = (Eigen::Vector3d(-0.225, 1.11, 0.0) - t[0].position).norm();
   EXPECT_LT(r.residual_m[0], rest - 0.2);
+}
+
+// Noisy markers of a rigid humerus turned about the GH centre: the least-squares optimum is
+// Kabsch's rotation (test_arm.hpp), from theory, whatever solver finds it.
+struct NoisyHumerus {
+  std::vector<std::string> sites = {"r_deltoid", "r_elbow_lat", "r_elbow_med"};
+  std::vector<Target> targets;
+  double optimum = 0.0;             // Σ |e|² at Kabsch's rotation
+  Eigen::Matrix3d best;             // Kabsch's rotation
+  NoisyHumerus(Fixture& f, unsigned seed, double noise_m) {
+    std::mt19937 rng(seed);
+    const auto truth = testing::random_q(f.s, f.dm, {"r_shoulder"}, 0.8, rng);
+    targets = f.targets_for(truth, sites);
+    std::normal_distribution<double> n(0.0, noise_m);
+    std::vector<Eigen::Vector3d> p, x;
+    for (std::size_t i = 0; i < sites.size(); ++i) {
+      targets[i].position += Eigen::Vector3d(n(rng), n(rng), n(rng));
+      p.push_back(f.s.site(f.s.site_id(sites[i])).position);
+      x.push_back(targets[i].position);
+    }
+    best = testing::best_rotation_about(f.s.joint(f.s.joint_id("r_shoulder")).center, p, x, &optimum);
+  }
+};
+
+double sum_sq(Fixture& f, const std::vector<double>& q, const std::vector<std::string>& sites, const std::vector<Target>& t) {
+  Pose pose(f.s);
+  f.dm.to_pose(q, pose);
+  model::forward_kinematics(f.s, pose, f.fk);
+  double sum = 0;
+  for (std::size_t i = 0; i < sites.size(); ++i)
+    sum += (f.fk.site_position[static_cast<std::size_t>(f.s.site_id(sites[i]).value)] - t[i].position).squaredNorm();
+  return sum;
+}
+
+// A tolerance below the noise: the thesis's test never holds and every solve runs to the cap;
+// the optimality test stops at the least-squares optimum.
+TEST(Ccd, NoisyTargetsConvergeAtTheOptimumUnlessTheToleranceTestIsAsked) {
+  Fixture f;
+  const Chain c = f.chain({"r_shoulder"}, {"r_deltoid", "r_elbow_lat", "r_elbow_med"});
+  const auto gh = static_cast<std::size_t>(f.s.joint_id("r_shoulder").value);
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const NoisyHumerus h(f, seed, 0.003);
+    ASSERT_GT(h.optimum, 3 * 1e-4 * 1e-4);  // no posture brings every marker within 0.1 mm
+    CcdOptions opt;
+    opt.mode = MultiEffector::least_squares;
+    SolverOptions common;
+    common.tolerance_m = 1e-4;
+    common.max_iterations = 200;
+    std::vector<double> q(f.dm.size(), 0.0);
+    const ChainReport r = solve_ccd(f.s, f.dm, c, h.targets, f.parent(c, q), q, common, opt, f.ws);
+    ASSERT_TRUE(r.converged) << "seed " << seed << ": " << stop_criterion_name(r.criterion);
+    EXPECT_TRUE(r.criterion == StopCriterion::step || r.criterion == StopCriterion::cost) << stop_criterion_name(r.criterion);
+    EXPECT_LT(r.iterations, common.max_iterations);
+    const double got = sum_sq(f, q, h.sites, h.targets);
+    EXPECT_GE(got, h.optimum * (1 - 1e-9)) << "below the theoretical optimum";
+    // Linear convergence by a factor r per sweep leaves F − F* ≈ ΔF r / (1 − r) when the sweep
+    // lowers F by ΔF ≤ ε F: within 3.3 % of the optimum for ε = 10⁻³ and r ≤ 0.97 (measured here:
+    // 0.1–2.0 %, and 0.2–0.9° from Kabsch's rotation).
+    EXPECT_LE(got, h.optimum * (1 + common.linear_cost_tolerance * 0.97 / (1 - 0.97))) << "seed " << seed;
+    const Eigen::Matrix3d turned = f.fk.joint_rotation[gh];  // sum_sq ran the forward kinematics of q
+    EXPECT_LT(Eigen::AngleAxisd(turned * h.best.transpose()).angle(), 0.03) << "seed " << seed;
+
+    common.convergence = Convergence::tolerance;
+    std::vector<double> qt(f.dm.size(), 0.0);
+    const ChainReport t = solve_ccd(f.s, f.dm, c, h.targets, f.parent(c, qt), qt, common, opt, f.ws);
+    EXPECT_FALSE(t.converged);
+    EXPECT_EQ(t.criterion, StopCriterion::iterations);
+    EXPECT_EQ(t.iterations, common.max_iterations);
+  }
+}
+
+// A target beyond reach: the optimum points the effector at it, |x − c| − |p − c| away (the
+// nearest point of the effector's sphere about the GH centre). Optimality stops there; the
+// tolerance test never holds.
+TEST(Ccd, AnUnreachableTargetConvergesOnOptimalityWithTheArmPointingAtIt) {
+  Fixture f;
+  const Chain c = f.chain({"r_shoulder"}, {"r_elbow_lat"});
+  const Eigen::Vector3d gh = f.s.joint(f.s.joint_id("r_shoulder")).center;
+  const double radius = (f.s.site(f.s.site_id("r_elbow_lat")).position - gh).norm();
+  const Eigen::Vector3d u = Eigen::Vector3d(-1.0, -0.3, 0.5).normalized();
+  const std::vector<Target> t{Target{gh + 1.0 * u, {}}};
+  for (const auto mode : {MultiEffector::least_squares, MultiEffector::averaging}) {
+    std::vector<double> q(f.dm.size(), 0.0);
+    SolverOptions common;
+    CcdOptions opt;
+    opt.mode = mode;
+    const ChainReport r = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, common, opt, f.ws);
+    ASSERT_TRUE(r.converged) << stop_criterion_name(r.criterion);
+    EXPECT_LT(r.iterations, 100);
+    EXPECT_NEAR(r.residual_m[0], 1.0 - radius, 1e-4);
+    common.convergence = Convergence::tolerance;
+    common.max_iterations = 50;
+    std::fill(q.begin(), q.end(), 0.0);
+    const ChainReport rt = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, common, opt, f.ws);
+    EXPECT_FALSE(rt.converged);
+    EXPECT_EQ(rt.criterion, StopCriterion::iterations);
+  }
+}
+
+// Exact targets from the rest pose: the optimum is F = 0, which the step test recognises.
+TEST(Ccd, ExactTargetsConvergeOnTheStepTest) {
+  Fixture f;
+  std::mt19937 rng(23);
+  const Chain c = f.chain({"r_shoulder"}, {"r_elbow_lat", "r_elbow_med", "r_deltoid"});
+  const auto truth = testing::random_q(f.s, f.dm, {"r_shoulder"}, 0.6, rng);
+  const auto targets = f.targets_for(truth, {"r_elbow_lat", "r_elbow_med", "r_deltoid"});
+  std::vector<double> q(f.dm.size(), 0.0);
+  CcdOptions opt;
+  opt.mode = MultiEffector::least_squares;
+  const ChainReport r = solve_ccd(f.s, f.dm, c, targets, f.parent(c, q), q, SolverOptions{}, opt, f.ws);
+  ASSERT_TRUE(r.converged) << stop_criterion_name(r.criterion);
+  EXPECT_EQ(r.criterion, StopCriterion::step);
+  EXPECT_LT(f.max_error(q, {"r_elbow_lat", "r_elbow_med", "r_deltoid"}, targets), 1e-6);
+}
+
+// A chain whose markers are all missing has nothing to solve: converged, no_data, untouched.
+TEST(Ccd, AChainWithoutMarkersIsConvergedWithNoData) {
+  Fixture f;
+  const Chain c = f.chain(kShoulder, {"r_elbow_lat"});
+  std::vector<Target> t{Target{Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()), {}}};
+  for (const auto mode : {Convergence::optimality, Convergence::tolerance}) {
+    std::vector<double> q(f.dm.size(), 0.25);
+    SolverOptions common;
+    common.convergence = mode;
+    const ChainReport r = solve_ccd(f.s, f.dm, c, t, f.parent(c, q), q, common, CcdOptions{}, f.ws);
+    EXPECT_TRUE(r.converged);
+    EXPECT_EQ(r.criterion, StopCriterion::no_data);
+    EXPECT_EQ(r.iterations, 0);
+    for (double v : q) EXPECT_EQ(v, 0.25);
+  }
 }
 
 TEST(Ccd, DegenerateInputsGiveNoNaN) {

@@ -59,8 +59,10 @@ struct Fixture {
   }
 };
 
+// The thesis's test with a tight tolerance: exact targets, "converged" = within tol.
 SolverOptions tight(double tol = 1e-3) {
   SolverOptions o;
+  o.convergence = Convergence::tolerance;
   o.tolerance_m = tol;
   o.max_iterations = 500;
   return o;
@@ -325,6 +327,133 @@ TEST(Dls, RhythmTaskMovesTheGirdleTowardsTheRegressionWithinTolerance) {
   (void)solve_dls(f.s, f.dm, c, t, p, without, common, plain, f.ws, &task);
   EXPECT_NEAR(girdle_error(without), before, 1e-12);  // without the task nothing moves
   EXPECT_LT(girdle_error(with), 0.7 * before);
+}
+
+// Noisy markers of a rigid humerus turned about the GH centre, a tolerance below the noise: the
+// optimality test stops at Kabsch's rotation (the least-squares optimum from theory, test_arm.hpp)
+// where the gradient vanishes by finite differences; the thesis's tolerance test never holds.
+TEST(Dls, NoisyTargetsConvergeAtTheOptimumUnlessTheToleranceTestIsAsked) {
+  Fixture f;
+  const Chain c = f.chain({"r_shoulder"}, kHumerus);
+  const ParentFrame p = f.parent(c);
+  const Eigen::Vector3d gh = f.s.joint(f.s.joint_id("r_shoulder")).center;
+  std::mt19937 rng(31);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  auto sum_sq = [&](const std::vector<double>& q, const std::vector<Target>& t) {
+    model::Pose pose(f.s);
+    f.dm.to_pose(q, pose);
+    model::forward_kinematics(f.s, pose, f.fk);
+    double sum = 0;
+    for (std::size_t i = 0; i < kHumerus.size(); ++i)
+      sum += (f.fk.site_position[static_cast<std::size_t>(f.s.site_id(kHumerus[i]).value)] - t[i].position).squaredNorm();
+    return sum;
+  };
+  for (const bool transpose : {false, true}) {
+    for (int i = 0; i < 10; ++i) {
+      auto t = f.targets_for(testing::random_q(f.s, f.dm, {"r_shoulder"}, 0.8, rng), kHumerus);
+      std::vector<Eigen::Vector3d> rest, x;
+      for (std::size_t e = 0; e < t.size(); ++e) {
+        t[e].position += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        rest.push_back(f.s.site(f.s.site_id(kHumerus[e])).position);
+        x.push_back(t[e].position);
+      }
+      double optimum = 0.0;
+      const Eigen::Matrix3d best = testing::best_rotation_about(gh, rest, x, &optimum);
+      ASSERT_GT(optimum, 3e-8);  // no posture brings every marker within 0.1 mm
+      SolverOptions common;
+      common.tolerance_m = 1e-4;
+      common.max_iterations = 2000;
+      DlsOptions o;
+      o.transpose = transpose;
+      std::vector<double> q(f.dm.size(), 0.0);
+      const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, common, o, f.ws);
+      ASSERT_TRUE(r.converged) << (transpose ? "jt " : "dls ") << i << ": " << stop_criterion_name(r.criterion);
+      EXPECT_LT(r.iterations, common.max_iterations);
+      const double got = sum_sq(q, t);
+      EXPECT_GE(got, optimum * (1 - 1e-9)) << "below the theoretical optimum";
+      // DLS converges fast near the optimum. The transpose method converges linearly, by a factor
+      // r per step, which leaves F − F* ≈ ΔF r / (1 − r) when a step lowers F by ΔF ≤ ε F: within
+      // 3.3 % of the optimum for its ε of 10⁻³ and r ≤ 0.97 (measured here: up to 1.4 %).
+      const double linear = 1 + common.linear_cost_tolerance * 0.97 / (1 - 0.97);
+      EXPECT_LE(got, optimum * (transpose ? linear : 1 + 1e-9)) << (transpose ? "jt " : "dls ") << i;
+      const auto j = static_cast<std::size_t>(f.s.joint_id("r_shoulder").value);
+      EXPECT_LT(Eigen::AngleAxisd(f.fk.joint_rotation[j] * best.transpose()).angle(), transpose ? 0.05 : 1e-5);
+      if (!transpose) {
+        for (const auto d : c.dofs) {  // ∂F/∂q_k by central differences: zero at the optimum
+          std::vector<double> up = q, down = q;
+          up[static_cast<std::size_t>(d.value)] += 1e-6;
+          down[static_cast<std::size_t>(d.value)] -= 1e-6;
+          EXPECT_NEAR((sum_sq(up, t) - sum_sq(down, t)) / 2e-6, 0.0, 1e-8) << f.dm.label(f.s, d);
+        }
+      }
+      common.convergence = Convergence::tolerance;
+      std::vector<double> qt(f.dm.size(), 0.0);
+      const ChainReport rt = solve_dls(f.s, f.dm, c, t, p, qt, common, o, f.ws);
+      EXPECT_FALSE(rt.converged);
+      EXPECT_TRUE(rt.criterion == StopCriterion::stalled || rt.criterion == StopCriterion::iterations)
+          << stop_criterion_name(rt.criterion);
+    }
+  }
+}
+
+// A target 1 m from the GH centre, beyond the epicondyle's reach: the optimum points the arm at
+// it, |x − c| − |p − c| away. Optimality stops there, converged; the tolerance test never holds.
+TEST(Dls, AnUnreachableTargetConvergesOnOptimalityWithTheArmPointingAtIt) {
+  Fixture f;
+  const Chain c = f.chain({"r_shoulder"}, {"r_elbow_lat"});
+  const ParentFrame p = f.parent(c);
+  const Eigen::Vector3d gh = f.s.joint(f.s.joint_id("r_shoulder")).center;
+  const double radius = (f.s.site(f.s.site_id("r_elbow_lat")).position - gh).norm();
+  const std::vector<Target> t{Target{gh + Eigen::Vector3d(-1.0, -0.3, 0.5).normalized(), {}}};
+  for (const bool transpose : {false, true}) {
+    DlsOptions o;
+    o.transpose = transpose;
+    std::vector<double> q(f.dm.size(), 0.0);
+    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, SolverOptions{}, o, f.ws);
+    ASSERT_TRUE(r.converged) << stop_criterion_name(r.criterion);
+    const double nearest = 1.0 - radius;
+    EXPECT_GE(r.residual_m[0], nearest - 1e-12);
+    // F = residual²; the transpose method's linear convergence: as in the test above.
+    const double linear = 1 + SolverOptions{}.linear_cost_tolerance * 0.97 / (1 - 0.97);
+    if (transpose) EXPECT_LE(r.residual_m[0] * r.residual_m[0], nearest * nearest * linear);
+    else EXPECT_NEAR(r.residual_m[0], nearest, 1e-9);
+    std::fill(q.begin(), q.end(), 0.0);
+    SolverOptions thesis;
+    thesis.convergence = Convergence::tolerance;
+    EXPECT_FALSE(solve_dls(f.s, f.dm, c, t, p, q, thesis, o, f.ws).converged);
+  }
+}
+
+// Optimality with the rhythm task: the girdle follows the task along the null space (as with the
+// tolerance test, above), while the effectors stay within secondary_slack_m of their optimum.
+TEST(Dls, RhythmTaskWithOptimalityMovesTheGirdleAndKeepsTheOptimum) {
+  Fixture f;
+  const RhythmTask task(test_arm_frames(f.s), anatomy::RhythmModel::combined);
+  const Chain c = f.chain(kShoulder, kHumerus);
+  const ParentFrame p = f.parent(c);
+  std::vector<double> truth(f.dm.size(), 0.0);
+  truth[static_cast<std::size_t>(f.dm.find(f.s, "r_shoulder", "z")->value)] = -1.4;
+  const auto t = f.targets_for(truth, kHumerus);
+  const auto girdle_error = [&](const std::vector<double>& q) {
+    ChainFrames fr;
+    fr.resize(f.s, f.dm);
+    update_chain_frames(f.s, f.dm, c, p, q, fr);
+    Eigen::Vector3d ec, es;
+    auto rot = [&](model::JointId j) { return fr.joint_rotation[static_cast<std::size_t>(j.value)]; };
+    task.errors(p.rotation, rot(task.frames().clavicle), rot(task.frames().scapula), rot(task.frames().humerus), ec, es);
+    return ec.norm() + es.norm();
+  };
+  DlsOptions o;
+  o.rhythm_weight = 0.5;
+  std::vector<double> q = truth;
+  const double before = girdle_error(truth);
+  for (int frame = 0; frame < 30; ++frame) {
+    const ChainReport r = solve_dls(f.s, f.dm, c, t, p, q, SolverOptions{}, o, f.ws, &task);
+    EXPECT_TRUE(r.converged) << stop_criterion_name(r.criterion);
+    // The optimum is exact (F = 0): the RMS of the three effectors may grow by at most the slack.
+    EXPECT_LE(f.max_error(q, kHumerus, t), std::sqrt(3.0) * o.secondary_slack_m + 1e-12);
+  }
+  EXPECT_LT(girdle_error(q), 0.7 * before);
 }
 
 // A copied workspace is independent and solves the same way as the original.

@@ -1,7 +1,9 @@
 #pragma once
 // A small upper-limb skeleton for solver tests, independent of the shipped humanoid: thorax root,
 // vt1, sternoclavicular, acromioclavicular, glenohumeral, elbow; the thesis's arm markers as Sites.
+#include <Eigen/SVD>
 #include <random>
+#include <vector>
 
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/model/skeleton.hpp"
@@ -43,6 +45,24 @@ inline std::vector<double> random_q(const model::Skeleton& s, const anatomy::Dof
     for (int k = 0; k < jd.count; ++k) q[static_cast<std::size_t>(jd.first + k)] = u(rng);
   }
   return q;
+}
+
+/// The least-squares optimum of turning rigid points about a fixed centre c onto targets, from
+/// theory (Kabsch; Arun et al. 1987): R maximises tr(Rᵀ H), H = Σ (x_i − c)(p_i − c)ᵀ, so
+/// R = U diag(1, 1, det(U Vᵀ)) Vᵀ for H = U Σ Vᵀ. `cost` receives min Σ |c + R (p_i − c) − x_i|².
+inline Eigen::Matrix3d best_rotation_about(const Eigen::Vector3d& c, const std::vector<Eigen::Vector3d>& p,
+                                           const std::vector<Eigen::Vector3d>& x, double* cost = nullptr) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) h += (x[i] - c) * (p[i] - c).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
+  if (cost) {
+    *cost = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) *cost += (c + r * (p[i] - c) - x[i]).squaredNorm();
+  }
+  return r;
 }
 
 }  // namespace rameno::testing

@@ -81,6 +81,7 @@ TEST(SolveTrial, EveryFrameReachesItsMarkers) {
   Synthetic syn;
   const Plan plan = syn.plan();
   TrialSolveOptions opt;
+  opt.common.convergence = Convergence::tolerance;  // exact markers: every one within 2 cm
   opt.ccd.mode = MultiEffector::least_squares;
   const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
   ASSERT_EQ(sol.frames.size(), syn.trial.frame_count());
@@ -102,6 +103,7 @@ TEST(SolveTrial, JacobianSolversReachEveryFrameAndFillTheChainReports) {
       TrialSolveOptions opt;
       opt.solver = kind;
       opt.start = start;
+      opt.common.convergence = Convergence::tolerance;
       opt.common.max_iterations = 3000;
       const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
       ASSERT_EQ(sol.frames.size(), syn.trial.frame_count());
@@ -147,6 +149,70 @@ TEST(SolveTrial, WarmStartNeedsFewerIterations) {
     ib += b.frames[f].iterations;
   }
   EXPECT_LT(ib, ia);
+}
+
+// One middle frame whose hand marker moved 1 m (out of reach): under the tolerance test it fails,
+// and the warm start hands the next frame the last converged frame's solution, not its own.
+TEST(SolveTrial, AFrameThatFailedDoesNotHandItsPostureOn) {
+  Synthetic syn(30);
+  const std::size_t bad = 14;
+  syn.trial.at(bad, 10) += Eigen::Vector3d(1.0, 0.0, 0.0);  // r_hand
+  const Plan plan = syn.plan();
+  TrialSolveOptions opt;
+  opt.common.convergence = Convergence::tolerance;
+  opt.common.max_iterations = 200;
+  opt.ccd.mode = MultiEffector::least_squares;
+  opt.start = StartPose::previous;
+  const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
+  ASSERT_TRUE(sol.frames[bad - 1].converged);
+  ASSERT_FALSE(sol.frames[bad].converged);
+  EXPECT_EQ(sol.frames[bad].criterion, StopCriterion::iterations);
+  ASSERT_TRUE(sol.frames[bad + 1].converged);
+  // The frame after the failed one, solved on its own from the frame before the failed one.
+  FrameWorkspace ws(syn.s, syn.dm, plan);
+  std::vector<double> from_before(sol.q_of(bad - 1).begin(), sol.q_of(bad - 1).end());
+  (void)solve_frame(syn.s, syn.dm, plan, syn.trial, bad + 1, from_before, opt, ws);
+  EXPECT_EQ(std::vector<double>(sol.q_of(bad + 1).begin(), sol.q_of(bad + 1).end()), from_before);
+  // From the failed frame's posture it would have ended elsewhere: the rule makes a difference.
+  std::vector<double> from_failed(sol.q_of(bad).begin(), sol.q_of(bad).end());
+  (void)solve_frame(syn.s, syn.dm, plan, syn.trial, bad + 1, from_failed, opt, ws);
+  EXPECT_NE(from_failed, from_before);
+}
+
+// The same trial with noise and a tolerance below it: under the tolerance test no frame converges;
+// under optimality every frame does, each at an optimum, and the frame's criterion is the
+// loosest of its chains'. (CCD, which converges linearly, may need more than the 300 sweeps
+// allowed here along the shoulder chain's valley: ik/ccd_test.cpp tests its optimality.)
+TEST(SolveTrial, NoisyMarkersConvergeOnOptimalityAndFailTheTightToleranceTest) {
+  Synthetic syn(20);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  for (std::size_t f = 0; f < syn.trial.frame_count(); ++f)
+    for (std::size_t m = 3; m < kMarkers.size(); ++m) syn.trial.at(f, m) += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  const Plan plan = syn.plan();
+  for (const SolverKind kind : {SolverKind::dls}) {
+    TrialSolveOptions opt;
+    opt.solver = kind;
+    opt.start = StartPose::previous;
+    opt.common.tolerance_m = 1e-4;
+    opt.common.max_iterations = 300;
+    const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
+    opt.common.convergence = Convergence::tolerance;
+    const TrialSolution thesis = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
+    for (std::size_t f = 0; f < sol.frames.size(); ++f) {
+      const FrameResult& fr = sol.frames[f];
+      EXPECT_TRUE(fr.converged) << solver_kind_name(kind) << " frame " << f << ": " << stop_criterion_name(fr.criterion);
+      StopCriterion loosest = StopCriterion::gradient;
+      for (std::size_t c = 0; c < sol.chain_count; ++c) {
+        const ChainReport& r = sol.chain_reports[f * sol.chain_count + c];
+        EXPECT_TRUE(r.criterion <= StopCriterion::cost) << stop_criterion_name(r.criterion);
+        loosest = std::max(loosest, r.criterion);
+      }
+      EXPECT_EQ(fr.criterion, loosest);
+      EXPECT_FALSE(thesis.frames[f].converged) << solver_kind_name(kind) << " frame " << f;
+      EXPECT_TRUE(thesis.frames[f].criterion == StopCriterion::iterations || thesis.frames[f].criterion == StopCriterion::stalled);
+    }
+  }
 }
 
 TEST(SolveTrial, MissingMarkersAreLeftOutAndMissingRootFailsTheFrame) {
@@ -207,6 +273,7 @@ TEST(SolveTrial, ThesisPelvisPlacementWorksForAnUprightSubject) {
   for (std::size_t m = 0; m < kMarkers.size(); ++m) b.push_back(BoundMarker{m, syn.s.site_id(kMarkers[m]), 1.0, kMarkers[m], m < 3});
   const Plan plan = make_plan(syn.s, syn.dm, b, plan_chains(syn.s, syn.dm, b), PlacementMethod::thesis_pelvis, syn.trial.marker_names);
   TrialSolveOptions opt;
+  opt.common.convergence = Convergence::tolerance;
   opt.ccd.mode = MultiEffector::least_squares;
   const TrialSolution sol = solve_trial(syn.s, syn.dm, plan, syn.trial, opt);
   for (const auto& fr : sol.frames) {

@@ -79,8 +79,9 @@ struct CalibrationOptions {
   bool scale = true;
   bool place_markers = true;
   /// The solve of every static and functional frame, CCD from the previous frame's solution: held
-  /// to 0.1 mm within 300 iterations, by the least-squares effectors (they never diverge).
-  SolverOptions common{.tolerance_m = 1e-4, .max_iterations = 300};
+  /// to 0.1 mm within 300 iterations (the tolerance test), by the least-squares effectors (they
+  /// never diverge).
+  SolverOptions common{.convergence = Convergence::tolerance, .tolerance_m = 1e-4, .max_iterations = 300};
   CcdOptions ccd{.mode = MultiEffector::least_squares};
   /// Builds the DOF model for a (scaled) skeleton; empty = default_calibration_dofs.
   std::function<anatomy::DofModel(const model::Skeleton&)> dof_model;

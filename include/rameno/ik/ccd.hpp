@@ -8,9 +8,17 @@
 ///   k3 = a · [w_p (P_c × P_d) + w_o Σ (u_jc × u_jd)]
 ///   φ  = atan2(k3, k2 − k1)
 /// φ is scaled by the DOF's stiffness, added to its angle, clamped to its limits, the transforms
-/// are updated, and the next DOF follows. One iteration is one pass over the chain; the solve stops
-/// as soon as every active effector is within tolerance, or at the iteration cap, returning the
-/// posture reached either way.
+/// are updated, and the next DOF follows. One iteration is one sweep over the chain's DOFs (with
+/// MultiEffector::sequential, a round: one sweep for each active effector). The solve returns the
+/// posture reached, and stops
+///   - with Convergence::optimality (SolverOptions), when the sweep changed no DOF by more than δ
+///     (`step`), or changed F = Σ_e w_e (w_p |Δp_e|² + w_o Σ_j |u_jd − u_jc|²) by at most ε F
+///     (`cost`, ε = SolverOptions::linear_cost_tolerance). With least_squares every step lowers F, so F only
+///     decreases; the thesis's angle averaging may raise it, and a sweep that raises F by more than
+///     ε F is no convergence;
+///   - with Convergence::tolerance (the thesis's test), as soon as every active effector is within
+///     tolerance, checked after every DOF's step;
+///   - else at the iteration cap (`iterations`).
 
 #include <Eigen/Core>
 #include <array>
@@ -52,7 +60,10 @@ struct CcdOptions {
 /// Outcome of one chain solve. Fixed size: filling it allocates nothing.
 struct ChainReport {
   int iterations = 0;
+  /// converged(criterion), except for a chain without any active effector in the frame: it has
+  /// nothing to solve, keeps its angles, and reports converged with criterion no_data.
   bool converged = false;
+  StopCriterion criterion = StopCriterion::iterations;  ///< what ended the solve
   std::size_t effector_count = 0;
   /// Distance of each effector from its target after the solve (m); NaN for an inactive one.
   std::array<double, kMaxEffectors> residual_m{};
@@ -67,6 +78,7 @@ struct CcdWorkspace {
   /// inside one already turned (distal first, §7.3.3), so their axes and pivots have not moved.
   ChainFrames frames;
   std::vector<double> q_start, q_sum;            ///< state averaging
+  std::vector<double> q_sweep;                   ///< the angles before a sweep (optimality's step test)
   void resize(const model::Skeleton& s, const anatomy::DofModel& dm);
 };
 

@@ -17,7 +17,8 @@
 /// A DOF whose step would cross a limit is set on it and its column removed; the rest is solved
 /// again for what remains of the error (Baerlocher & Boulic 2004). Every iteration starts with all
 /// DOFs active again, so a clamped DOF is released as soon as the solution moves it back inside.
-/// A step that would increase the effectors' error is halved (the error never increases).
+/// A step that would increase the effectors' error is halved (the error never increases). When
+/// the solve stops: DlsOptions, below.
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -50,8 +51,18 @@ enum class SolverKind {
 [[nodiscard]] std::optional<SolverKind> parse_solver_kind(std::string_view name);
 [[nodiscard]] std::string_view solver_kind_name(SolverKind kind);
 
-/// What is the Jacobian solvers' own; the tolerance, iteration cap, limits (clamped as an active
-/// set), stiffness (column weights) and weights they share with CCD are in SolverOptions.
+/// What is the Jacobian solvers' own; the convergence test and its tolerances, the iteration cap,
+/// limits (clamped as an active set), stiffness (column weights) and weights they share with CCD
+/// are in SolverOptions.
+///
+/// With Convergence::optimality a solve stops, converged, on the first of (SolverOptions' γ δ ε):
+///   gradient: |W Jᵀ Ω e|∞ ≤ γ over the DOFs free to move (e not clamped: the gradient of ½F,
+///             F = Σ_e w_e (w_p |e_p|² + w_o |e_o|²), the sum the steps lower);
+///   step:     the accepted step's |Δq|∞ ≤ δ;
+///   cost:     the accepted step lowered F by at most ε F;
+/// unconverged when no halving of a step lowers F (`stalled`) or at the cap. The position errors
+/// are then clamped to max_error_m all by one factor (the step keeps the Gauss–Newton direction, so
+/// its fixed point is the optimum), not each on its own as with the tolerance test.
 struct DlsOptions {
   bool transpose = false;               ///< the transpose method (eq. 4.20) instead of DLS
   /// Largest damping λ_max (metres: singular values of position rows are lever arms, m/rad).
@@ -60,15 +71,22 @@ struct DlsOptions {
   double damping_threshold = 0.04;
   double max_step_rad = 0.1;            ///< largest change of one DOF per iteration (the "gradual" step)
   double max_error_m = 0.05;            ///< each effector's position error is clamped to this per step
-  /// Stop (not converged unless within tolerance) when the RMS effector error changes by less.
+  /// Convergence::tolerance: stop (stalled, unless within tolerance) when the RMS effector error
+  /// changes by less in a step. Optimality has its own tests instead.
   double min_error_change_m = 1e-7;
   int max_halvings = 8;                 ///< step halvings when a step would increase the error
   /// Gain of the rhythm secondary task (0 = off). Needs a RhythmTask; ignored by the transpose method.
   double rhythm_weight = 0.0;
-  /// With the secondary task: once within tolerance, at most this many further iterations pursue
-  /// it, stopping earlier when its projected step is below secondary_tolerance_rad.
+  /// With the secondary task: once converged (tolerance: every effector within it; optimality: at
+  /// the optimum of F), at most this many further iterations pursue it, stopping earlier when its
+  /// projected step is below secondary_tolerance_rad. With the tolerance test the task's steps
+  /// are first taken in every iteration too, whenever they lower the effectors' error.
   int secondary_iterations = 10;
   double secondary_tolerance_rad = 1e-3;
+  /// Convergence::optimality: the task's further steps are kept while the RMS effector error stays
+  /// within this distance of the optimum's (metres); the tolerance test keeps them while every
+  /// effector stays within tolerance. docs/SOLVERS.md gives the measurement behind the value.
+  double secondary_slack_m = 0.0005;
 };
 
 /// The shoulder rhythm as a secondary task: the clavicle and scapula orientations (ISB frames,
@@ -108,6 +126,7 @@ struct DlsWorkspace {
   std::vector<double> w, dq, dy, z, tmp_n, q_old;  ///< DOF-sized
   std::vector<std::uint8_t> state;               ///< per chain DOF: 0 free, 1 fixed (stiffness 0), 2 clamped
   TaskVector e, e_left, tmp_m, coef;
+  TaskVector e_full;                             ///< the weighted errors, not clamped (the gradient of F)
   Gram gram;
   std::unique_ptr<Eigen::SelfAdjointEigenSolver<Gram>> eigen;
   void resize(const model::Skeleton& s, const anatomy::DofModel& dm);

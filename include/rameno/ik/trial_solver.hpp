@@ -40,13 +40,18 @@ struct FrameSelection {
 
 enum class StartPose {
   rest,      ///< each frame from the rest pose (thesis)
-  previous,  ///< each frame from the previous frame's solution (warm start)
+  /// Each frame from the solution of the last frame that converged (FrameResult::converged), the
+  /// rest pose until one has: a frame that failed — a marker out of reach, a tolerance below the
+  /// noise — does not hand its posture on, so one bad frame cannot lead the next ones astray
+  /// (docs/SOLVERS.md, "Convergence").
+  previous,
 };
 
 struct TrialSolveOptions {
   /// Which solver moves the chains (ik/ccd.hpp, ik/dls.hpp).
   SolverKind solver = SolverKind::ccd;
-  SolverOptions common;                   ///< tolerance, iteration cap, limits, stiffness, weights: every solver
+  /// Convergence test and its tolerances, iteration cap, limits, stiffness, weights: every solver.
+  SolverOptions common;
   CcdOptions ccd;                         ///< read with SolverKind::ccd
   /// Read with SolverKind::dls and jt; the kind, not dls.transpose, chooses the method (effective_dls_options).
   /// Also the chain-by-chain warm start of SolverKind::lm.
@@ -90,8 +95,12 @@ struct FrameResult {
   std::int64_t frame = 0;     ///< frame number as the file numbers it
   double time = 0.0;          ///< seconds
   bool converged = false;     ///< every chain converged (lm: the whole-body solve converged)
-  /// What ended the solve: lm, the whole-body criterion; the chain solvers, tolerance when every
-  /// chain converged, else iterations.
+  /// What ended the solve. lm: the whole-body criterion. The chain solvers: when a chain did not
+  /// converge, the first such chain's (iterations, stalled); when every chain converged, the
+  /// criterion of the chain that converged least strictly (the largest: tolerance, then cost, step,
+  /// gradient) among the chains that had active markers. A chain without any is converged with
+  /// nothing to solve (ChainReport) and does not count; when no chain had one, no_data (with
+  /// converged true). A frame whose root could not be placed: no_data, not converged.
   StopCriterion criterion = StopCriterion::iterations;
   int iterations = 0;         ///< sum over the chains (lm: the joint solve's, plus its warm start's)
   bool placed = false;        ///< the root placement had enough markers

@@ -25,8 +25,10 @@
 /// A frame has converged when one of the optimality criteria holds, checked in this order:
 ///   gradient: max_k |w_k g_k| over the free DOFs ≤ γ, g = ∇F;
 ///   step:     |Δq|_∞ ≤ δ;
-///   cost:     an accepted step decreased F by less than ε F (relative).
-/// It stops without converging when the iteration cap is reached or the damping grows past any
+///   cost:     an accepted step decreased F by less than ε F (relative),
+/// with γ, δ and ε those of SolverOptions, the same for every solver. It always tests optimality:
+/// SolverOptions::convergence (the thesis's tolerance test) applies to the chain solvers, among
+/// them the ones that solve the held chains and the warm start below. It stops without converging when the iteration cap is reached or the damping grows past any
 /// use (no step decreases F). F never increases.
 
 #include <Eigen/Cholesky>
@@ -46,21 +48,6 @@
 
 namespace rameno::ik {
 
-/// What ended a solve. The first four mean converged (`tolerance` is the thesis's criterion, every
-/// effector within SolverOptions::tolerance_m, used by the chain solvers).
-enum class StopCriterion : std::uint8_t {
-  gradient,    ///< the projected gradient vanished (≤ γ)
-  step,        ///< the step vanished (≤ δ)
-  cost,        ///< the relative decrease of the cost fell below ε
-  tolerance,   ///< every effector within the tolerance (thesis)
-  iterations,  ///< the iteration cap was reached first (not converged)
-  stalled,     ///< no step decreased the cost (not converged)
-  no_data,     ///< no active marker (not converged)
-};
-/// "gradient", "step", "cost", "tolerance", "iterations", "stalled", "no-data".
-[[nodiscard]] std::string_view stop_criterion_name(StopCriterion c);
-[[nodiscard]] constexpr bool converged(StopCriterion c) noexcept { return c <= StopCriterion::tolerance; }
-
 /// The loss ρ applied to each marker's distance r (metres).
 enum class RobustLoss : std::uint8_t {
   none,    ///< ρ = r²/2: plain least squares
@@ -71,12 +58,9 @@ enum class RobustLoss : std::uint8_t {
 [[nodiscard]] std::string_view robust_loss_name(RobustLoss l);
 [[nodiscard]] std::optional<RobustLoss> parse_robust_loss(std::string_view name);
 
-/// The whole-body solver's own settings; the iteration cap, limits, stiffness and position weight
-/// are SolverOptions' (ik/solver_options.hpp). Defaults: docs/SOLVERS.md gives the reasons.
+/// The whole-body solver's own settings; the optimality tolerances γ δ ε, the iteration cap, limits,
+/// stiffness and position weight are SolverOptions' (ik/solver_options.hpp). Defaults: docs/SOLVERS.md gives the reasons.
 struct WholeBodyOptions {
-  double cost_tolerance = 1e-10;      ///< ε: relative decrease of F
-  double step_tolerance_rad = 1e-8;   ///< δ: largest change of one DOF in a step
-  double gradient_tolerance = 1e-12;  ///< γ: |w_k ∂F/∂q_k| (m²/rad)
   double initial_damping = 1e-3;      ///< μ₀, relative to the largest diagonal entry of JᵀΩJ
   double max_step_rad = 0.5;          ///< a longer step is scaled down (trust region)
   /// λ_t (metres per radian): pull toward the starting posture; 0 = none.
