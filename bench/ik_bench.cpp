@@ -94,7 +94,7 @@ void run_chain(benchmark::State& state, ik::MultiEffector mode, bool warm) {
   ik::CcdWorkspace ws;
   ws.resize(s.skel, s.dofs);
   std::vector<double> q(s.dofs.size(), 0.0);
-  const ik::SolverOptions common;
+  const ik::SolverOptions common{.convergence = ik::Convergence::tolerance};  // the thesis's 2 cm test
   ik::CcdOptions opt;
   opt.mode = mode;
   std::size_t f = 0;
@@ -140,6 +140,7 @@ void run_dls(benchmark::State& state, bool warm, bool transpose, double rhythm_w
   if (rhythm_weight > 0.0) rhythm.emplace(ik::RhythmTask::for_skeleton(s.skel, anatomy::RhythmModel::combined));
   std::vector<double> q(s.dofs.size(), 0.0);
   ik::SolverOptions common;
+  common.convergence = ik::Convergence::tolerance;
   common.tolerance_m = tolerance_m;
   ik::DlsOptions opt;
   opt.transpose = transpose;
@@ -198,6 +199,7 @@ void BM_TrialThroughput(benchmark::State& state) {
                                                      {"r_deltoid", "r_elbow_lat", "r_elbow_med"}}},
                                       ik::PlacementMethod::none, trial.marker_names);
   ik::TrialSolveOptions opt;
+  opt.common.convergence = ik::Convergence::tolerance;
   opt.ccd.mode = ik::MultiEffector::least_squares;
   opt.threads = static_cast<int>(state.range(0));
   std::size_t frames = 0;

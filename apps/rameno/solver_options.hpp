@@ -28,8 +28,9 @@ inline constexpr double kRhythmMetresPerRadian = 0.05;
 
 void add_solver_options(CLI::App& sub, SolverArgs& a);
 
-/// Sets opt.solver, opt.common.convergence, opt.dls, opt.lm and opt.rhythm_model. Throws UsageError for a bad value. (Whether the
-/// model has the ISB landmarks --rhythm needs is the solve pipeline's check.)
+/// Sets opt.solver, opt.common.convergence, opt.dls, opt.lm and opt.rhythm_model. Throws
+/// UsageError for a bad value. (Whether the model has the ISB landmarks --rhythm needs is the solve
+/// pipeline's check.)
 void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt);
 
 }  // namespace rameno::cli

@@ -123,10 +123,10 @@ struct ChainsVerdict {
 // The plan's chains in order, each from the posture its ancestors reached (ws.fk current for q on
 // entry, and on return). Adds the iterations; returns the chains' verdict.
 // `only`, when given, picks the chains to solve (the others are left as they are).
-ChainsVerdict solve_chains(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan, const mocap::MarkerTrial& trial,
-                  std::size_t f, std::span<double> q, const TrialSolveOptions& options, FrameWorkspace& ws,
-                  const FrameOutput& out, const RhythmTask* rhythm, int& iterations,
-                  const std::vector<bool>* only = nullptr) {
+ChainsVerdict solve_chains(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan,
+                           const mocap::MarkerTrial& trial, std::size_t f, std::span<double> q,
+                           const TrialSolveOptions& options, FrameWorkspace& ws, const FrameOutput& out,
+                           const RhythmTask* rhythm, int& iterations, const std::vector<bool>* only = nullptr) {
   const bool jacobian = options.solver != SolverKind::ccd;
   const DlsOptions dls_options = jacobian ? effective_dls_options(options) : DlsOptions{};
   ChainsVerdict verdict;

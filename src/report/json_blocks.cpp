@@ -226,10 +226,10 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
   if (s.cleaning.outliers) j["outliers"] = outliers_json(*s.cleaning.outliers, trial);
   // The optimality tests' tolerances, with the ε the solver reads (CCD and JT converge linearly
   // and read the looser one); lm always tests optimality.
+  const bool linear = opt.solver == ik::SolverKind::ccd || opt.solver == ik::SolverKind::jt;
   j["optimality"] = {{"gradient_tolerance", opt.common.gradient_tolerance},
                      {"step_tolerance_deg", math::rad_to_deg(opt.common.step_tolerance_rad)},
-                     {"cost_tolerance", opt.solver == ik::SolverKind::ccd || opt.solver == ik::SolverKind::jt ? opt.common.linear_cost_tolerance
-                                                                                         : opt.common.cost_tolerance}};
+                     {"cost_tolerance", linear ? opt.common.linear_cost_tolerance : opt.common.cost_tolerance}};
   j["solver"] = std::string(ik::solver_kind_name(opt.solver));
   j["rhythm_weight"] = opt.dls.rhythm_weight;
   j["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));

@@ -13,9 +13,9 @@
 /// posture reached, and stops
 ///   - with Convergence::optimality (SolverOptions), when the sweep changed no DOF by more than δ
 ///     (`step`), or changed F = Σ_e w_e (w_p |Δp_e|² + w_o Σ_j |u_jd − u_jc|²) by at most ε F
-///     (`cost`, ε = SolverOptions::linear_cost_tolerance). With least_squares every step lowers F, so F only
-///     decreases; the thesis's angle averaging may raise it, and a sweep that raises F by more than
-///     ε F is no convergence;
+///     (`cost`, ε = SolverOptions::linear_cost_tolerance: CCD converges linearly). With
+///     least_squares every step lowers F; the thesis's angle averaging may raise it, and a sweep
+///     that raises F by more than ε F is no convergence;
 ///   - with Convergence::tolerance (the thesis's test), as soon as every active effector is within
 ///     tolerance, checked after every DOF's step;
 ///   - else at the iteration cap (`iterations`).

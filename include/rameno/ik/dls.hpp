@@ -58,8 +58,10 @@ enum class SolverKind {
 /// With Convergence::optimality a solve stops, converged, on the first of (SolverOptions' γ δ ε):
 ///   gradient: |W Jᵀ Ω e|∞ ≤ γ over the DOFs free to move (e not clamped: the gradient of ½F,
 ///             F = Σ_e w_e (w_p |e_p|² + w_o |e_o|²), the sum the steps lower);
-///   step:     the accepted step's |Δq|∞ ≤ δ;
-///   cost:     the accepted step lowered F by at most ε F;
+///   step:     the accepted step's |Δq|∞ ≤ δ, or no halving of the step lowered F and the shortest
+///             tried was below δ (F flat to rounding);
+///   cost:     the accepted step lowered F by at most ε F (the transpose method, which converges
+///             linearly: SolverOptions::linear_cost_tolerance);
 /// unconverged when no halving of a step lowers F (`stalled`) or at the cap. The position errors
 /// are then clamped to max_error_m all by one factor (the step keeps the Gauss–Newton direction, so
 /// its fixed point is the optimum), not each on its own as with the tolerance test.

@@ -26,10 +26,11 @@
 ///   gradient: max_k |w_k g_k| over the free DOFs ≤ γ, g = ∇F;
 ///   step:     |Δq|_∞ ≤ δ;
 ///   cost:     an accepted step decreased F by less than ε F (relative),
-/// with γ, δ and ε those of SolverOptions, the same for every solver. It always tests optimality:
+/// with γ, δ and ε those of SolverOptions (DLS reads the same). It always tests optimality:
 /// SolverOptions::convergence (the thesis's tolerance test) applies to the chain solvers, among
-/// them the ones that solve the held chains and the warm start below. It stops without converging when the iteration cap is reached or the damping grows past any
-/// use (no step decreases F). F never increases.
+/// them the ones that solve the held chains and the warm start below. It stops without converging
+/// when the iteration cap is reached or the damping grows past any use (no step decreases F). F
+/// never increases.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -58,8 +59,9 @@ enum class RobustLoss : std::uint8_t {
 [[nodiscard]] std::string_view robust_loss_name(RobustLoss l);
 [[nodiscard]] std::optional<RobustLoss> parse_robust_loss(std::string_view name);
 
-/// The whole-body solver's own settings; the optimality tolerances γ δ ε, the iteration cap, limits,
-/// stiffness and position weight are SolverOptions' (ik/solver_options.hpp). Defaults: docs/SOLVERS.md gives the reasons.
+/// The whole-body solver's own settings; the optimality tolerances γ δ ε, the iteration cap,
+/// limits, stiffness and position weight are SolverOptions' (ik/solver_options.hpp). Defaults:
+/// docs/SOLVERS.md gives the reasons.
 struct WholeBodyOptions {
   double initial_damping = 1e-3;      ///< μ₀, relative to the largest diagonal entry of JᵀΩJ
   double max_step_rad = 0.5;          ///< a longer step is scaled down (trust region)
