@@ -198,6 +198,7 @@ ik::TrialSolveOptions protocol_solve_options(Protocol p) {
   o.ccd.mode = ik::MultiEffector::least_squares;  // several effectors on a CCD chain (§7.3.4): as `rameno solve`
   if (p == Protocol::thesis) {
     o.solver = ik::SolverKind::ccd;
+    o.common.convergence = ik::Convergence::tolerance;
     o.common.tolerance_m = 0.02;
     o.common.max_iterations = 1000;
     o.start = ik::StartPose::rest;
