@@ -43,6 +43,31 @@ const Simulated& simulated() {
   return s;
 }
 
+// The defaults, as a user runs them (`rameno solve TRIAL --model SUBJECT -o OUT`), on the held-out
+// subject: every frame converged, humerothoracic within 1.5° RMS of the truth; with --rts within
+// 0.5°. Three markers ~6 cm apart with 1 mm of noise give about a degree a frame: the frame's
+// optimum reaches that limit, time goes below it.
+TEST(SolveRts, TheDefaultsConvergeEveryFrameNearTheTruthAndTheSmootherGoesBelowTheNoise) {
+  const Simulated& s = simulated();
+  const fs::path plain = s.tmp.path / "defaults", rts = s.tmp.path / "defaults-rts";
+  const std::string base = "solve " + s.trial.string() + " --model " + (s.tmp.path / "ABD.subject.x3d").string() + " --quiet ";
+  auto r = cli(s.tmp.path, base + "-o " + plain.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = cli(s.tmp.path, base + "--rts -o " + rts.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto p = summary_of(plain), q = summary_of(rts);
+  EXPECT_EQ(p["settings"]["solver"], "lm");
+  EXPECT_EQ(p["frames"], 1400);
+  EXPECT_EQ(p["convergence"]["converged"], 1400);
+  EXPECT_EQ(p["failed"], 0);
+  const double ht = p["truth"]["humerothoracic_rms_deg"], ht_rts = q["truth"]["humerothoracic_rms_deg"];
+  std::cout << "defaults: humerothoracic " << ht << " deg RMS, with --rts " << ht_rts << " deg\n";
+  EXPECT_LE(ht, 1.5);
+  EXPECT_GT(ht, 0.8);  // the per-frame limit of the noise: not reached by chance
+  EXPECT_LE(ht_rts, 0.5);
+  EXPECT_EQ(q["convergence"]["converged"], 1400);
+}
+
 TEST(SolveRts, TheHumerothoracicOrientationComesWithinHalfADegree) {
   const Simulated& s = simulated();
   const fs::path plain = s.tmp.path / "plain", rts = s.tmp.path / "rts";
