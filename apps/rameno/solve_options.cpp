@@ -41,7 +41,8 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
       ->capture_default_str();
   sub.add_option("--limit-stage", a.limit_stage, "averaging: apply limits before or after averaging")
       ->capture_default_str();
-  sub.add_option("--tolerance", a.tolerance, "With --convergence tolerance: every end effector within this distance, metres")->capture_default_str();
+  sub.add_option("--tolerance", a.tolerance, "The tolerance test's distance, metres: every end effector within it (--convergence tolerance, --protocol "
+                 "thesis; also where --solver lm's held chains, such as the spine, stop)")->capture_default_str();
   sub.add_option("--max-iterations", a.max_iterations, "Iteration cap per chain and frame")->capture_default_str();
   sub.add_option("--frames", a.frames, "Frame numbers start:stop[:step], inclusive, e.g. 80:1200:10");
   sub.add_option("--start", a.start, "Each frame from the previous solution (previous: continuous curves) or from the rest pose (rest: the thesis, §9.1; frames independent, parallel with --threads)")
@@ -136,6 +137,17 @@ pipeline::SolveJob solve_job(const SolveArgs& given) {
   if (!protocol) throw UsageError("--protocol must be recommended or thesis, not \"" + given.protocol + "\"");
   if (given.was_given("--clean") && given.was_given("--no-clean")) throw UsageError("--clean and --no-clean contradict each other");
   SolveArgs a = with_protocol(given, *protocol);
+  if (a.solver.solver == "lm") {
+    if (given.was_given("--convergence") && a.solver.convergence == "tolerance")
+      throw UsageError("--convergence tolerance is a test of the chain solvers (--solver ccd, dls or jt); --solver lm "
+                       "always stops at the least-squares optimum");
+    if (a.solver.convergence == "tolerance") a.solver.convergence = "optimality";  // the thesis protocol's, for lm
+  } else {
+    for (const char* o : {"--loss", "--loss-scale", "--temporal-weight"})
+      if (given.was_given(o))
+        throw UsageError(std::string(o) + " is an option of --solver lm (the whole-body solve), not of --solver " +
+                         a.solver.solver);
+  }
   if (a.no_clean) a.clean.outliers = false;
   pipeline::SolveJob job;
   job.set_protocol(*protocol);

@@ -233,19 +233,39 @@ void SolveJob::set_protocol(Protocol p) {
   rhythm_if_available = true;
 }
 
+namespace {
+// "protocol recommended: solver lm (the whole body at once), …": what ran, first of the summary.
+std::string settings_line(const report::SolveSettings& st) {
+  const ik::TrialSolveOptions& o = st.options;
+  std::string s = fmt::format("protocol {}: solver {}", st.protocol, ik::solver_kind_name(o.solver));
+  if (o.solver == ik::SolverKind::lm) {
+    s += fmt::format(" (the whole body at once, to the optimum), loss {}", ik::robust_loss_name(o.lm.loss));
+    if (o.lm.loss != ik::RobustLoss::none) s += fmt::format(" {:g} cm", o.lm.loss_scale_m * 100.0);
+    s += fmt::format(", rhythm {:g}", o.lm.rhythm_weight / ik::kRhythmMetresPerRadian);
+  } else {
+    s += fmt::format(" (chain by chain), convergence {}", ik::convergence_name(o.common.convergence));
+    if (o.common.convergence == ik::Convergence::tolerance) s += fmt::format(" {:g} m", o.common.tolerance_m);
+    if (o.solver == ik::SolverKind::dls) s += fmt::format(", rhythm {:g}", o.dls.rhythm_weight);
+  }
+  s += fmt::format(", start {}, placement {}\n", st.start, st.placement);
+  return s;
+}
+}  // namespace
+
 std::string format_outcome(const SolveOutcome& o, bool every_frame) {
   const report::SolveRecord rec = o.record();
   const report::SolveStats& st = o.report.stats;
-  std::string s = report::format_truth_line(o.report) + report::format_realism_line(o.report) + o.exports.summary();
+  // In the order things happened: what ran, the cleaning, the frames, the summary, then how it
+  // compares (truth, realism) and what was written.
+  std::string s = settings_line(o.settings) + mocap::format_cleaning_summary(o.cleaning);
   if (every_frame || o.solution.frames.size() <= 50)
     s += report::format_frame_lines(rec, o.report);
   else
     s += "the 5 frames with the largest marker error (--verbose prints every frame):\n" +
          report::format_frame_lines(rec, o.report, 5);
-  s += mocap::format_cleaning_summary(o.cleaning);
   if (o.settings.smoothing) s += report::format_smoothing_line(*o.settings.smoothing);
-  s += report::format_solve_summary(o.report) +
-       report::format_chains_line(o.problem.plan);
+  s += report::format_solve_summary(o.report) + report::format_chains_line(o.problem.plan) +
+       report::format_truth_line(o.report) + report::format_realism_line(o.report) + o.exports.summary();
   if (st.median_marker_error_m > 0.03)
     s += fmt::format("warning: the median marker error is {:.0f} mm: the model does not seem to match this subject "
                      "(scale it to the subject: rameno calibrate STATIC_TRIAL --model MODEL --markers SET -o "

@@ -304,7 +304,9 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
                      {"step_tolerance_deg", math::rad_to_deg(opt.common.step_tolerance_rad)},
                      {"cost_tolerance", linear ? opt.common.linear_cost_tolerance : opt.common.cost_tolerance}};
   j["solver"] = std::string(ik::solver_kind_name(opt.solver));
-  j["rhythm_weight"] = opt.dls.rhythm_weight;
+  // W as `--rhythm W` says it: lm keeps σ = W × 5 cm/rad (rhythm_weight_m_per_rad below).
+  j["rhythm_weight"] = opt.solver == ik::SolverKind::lm ? opt.lm.rhythm_weight / ik::kRhythmMetresPerRadian
+                                                        : opt.dls.rhythm_weight;
   j["rhythm_model"] = std::string(anatomy::rhythm_model_name(opt.rhythm_model));
   if (opt.solver == ik::SolverKind::lm) {
     const ik::WholeBodyOptions& w = opt.lm;

@@ -181,7 +181,7 @@ TEST(CleanCli, SolveWithCleanFindsThemBeforeFilling) {
   const fs::path in = write_corrupted(corrupted(), dir.path);
   const std::string o = (dir.path / "out").string();
   const CliResult r = cli(dir.path, "solve " + in.string() + " --model " + kAbdModel +
-                                        " --markers thesis --clean --fill spline --frames 290:310 --convergence tolerance -o " + o);
+                                        " --markers thesis --clean --fill spline --frames 290:310 -o " + o);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("outliers: 5 of 15400 samples made gaps"), std::string::npos) << r.out;
   const auto s = nlohmann::json::parse(slurp(fs::path(o) / "summary.json"));
