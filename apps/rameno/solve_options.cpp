@@ -119,7 +119,6 @@ SolveArgs with_protocol(const SolveArgs& given, pipeline::Protocol p) {
     unless("--convergence", a.solver.convergence, std::string("tolerance"));
     unless("--loss", a.solver.loss, std::string("none"));
     unless("--start", a.start, std::string("rest"));
-    unless("--placement", a.placement, std::string("rigid"));
     unless("--clean", a.clean.outliers, false);
     unless("--fill", a.clean.fill, std::string("none"));
   }

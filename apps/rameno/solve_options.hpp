@@ -17,7 +17,7 @@ namespace rameno::cli {
 struct SolveArgs {
   std::string trial, model = "default", markers = "thesis", chains = "auto", effectors = "least-squares";
   std::string protocol = "recommended";
-  std::string order, frames, start = "previous", exclude, placement = "robust", axes, outdir, limit_stage = "after";
+  std::string order, frames, start = "previous", exclude, placement = "rigid", axes, outdir, limit_stage = "after";
   std::string stiffness = "none", limits = "auto";
   double tolerance = 0.02;
   int max_iterations = 1000;

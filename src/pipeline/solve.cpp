@@ -213,7 +213,10 @@ ik::TrialSolveOptions protocol_solve_options(Protocol p) {
 }
 
 ik::PlacementMethod protocol_placement(Protocol p) {
-  return p == Protocol::thesis ? ik::PlacementMethod::rigid : ik::PlacementMethod::robust;
+  // Both rigid: with the markers cleaned first, robust placement adds little, and against a model not
+  // scaled to the subject it drops good root markers (docs/CLEANING.md, "Robust root placement").
+  (void)p;
+  return ik::PlacementMethod::rigid;
 }
 
 mocap::CleaningOptions protocol_cleaning(Protocol p) {

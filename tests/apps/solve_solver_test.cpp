@@ -110,7 +110,7 @@ TEST(SolveSolver, TheCliDefaultsAreTheLibrarysDefaultJob) {
   }
   EXPECT_EQ(a, b) << a.dump(1) << "\n" << b.dump(1);
   EXPECT_EQ(a["solver"], "lm");
-  EXPECT_EQ(a["placement"], "robust");
+  EXPECT_EQ(a["placement"], "rigid");
 }
 
 TEST(SolveSolver, BadSolverOptionsAreUsageErrors) {

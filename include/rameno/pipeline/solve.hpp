@@ -30,7 +30,7 @@ namespace rameno::pipeline {
 /// the thesis's protocol"):
 /// - `recommended` (rameno's default): the whole-body least-squares solve (ik::SolverKind::lm) to
 ///   the optimum, each frame warm-started from the previous one, the shoulder rhythm as a cost term
-///   (σ = 5 cm of marker error per radian), a Huber loss of scale 1 cm, the root placed by robust
+///   (σ = 5 cm of marker error per radian), a Huber loss of scale 1 cm, the root placed by rigid
 ///   least squares, and the markers cleaned first (outliers made gaps, gaps up to 10 frames filled
 ///   by spline);
 /// - `thesis` (§9, what `rameno experiment` runs): CCD over the thesis's chain hierarchy until every
