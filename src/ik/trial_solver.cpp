@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rameno/core/names.hpp"
+
 namespace rameno::ik {
 
 namespace {
@@ -431,36 +433,24 @@ TrialSolution solve_trial(const SolveProblem& p, const TrialSolveOptions& option
 }
 
 namespace {
-constexpr std::pair<MultiEffector, std::string_view> kEffectorNames[] = {{MultiEffector::averaging, "averaging"},
+constexpr NameTable<MultiEffector> kEffectorNames[] = {{MultiEffector::averaging, "averaging"},
                                                                          {MultiEffector::sequential, "sequential"},
                                                                          {MultiEffector::state_averaging, "state"},
                                                                          {MultiEffector::least_squares, "least-squares"}};
-constexpr std::pair<StartPose, std::string_view> kStartNames[] = {{StartPose::rest, "rest"}, {StartPose::previous, "previous"}};
-constexpr std::pair<PlacementMethod, std::string_view> kPlacementNames[] = {
+constexpr NameTable<StartPose> kStartNames[] = {{StartPose::rest, "rest"}, {StartPose::previous, "previous"}};
+constexpr NameTable<PlacementMethod> kPlacementNames[] = {
     {PlacementMethod::rigid, "rigid"},
     {PlacementMethod::robust, "robust"},
     {PlacementMethod::thesis_pelvis, "thesis"},
     {PlacementMethod::none, "none"}};
 
-template <class E, std::size_t N>
-std::string_view name_of(const std::pair<E, std::string_view> (&table)[N], E e) {
-  for (const auto& [v, n] : table)
-    if (v == e) return n;
-  return "?";
-}
-template <class E, std::size_t N>
-std::optional<E> parse_name(const std::pair<E, std::string_view> (&table)[N], std::string_view name) {
-  for (const auto& [v, n] : table)
-    if (n == name) return v;
-  return std::nullopt;
-}
 }  // namespace
 
-std::string_view multi_effector_name(MultiEffector m) { return name_of(kEffectorNames, m); }
-std::optional<MultiEffector> parse_multi_effector(std::string_view name) { return parse_name(kEffectorNames, name); }
-std::string_view start_pose_name(StartPose s) { return name_of(kStartNames, s); }
-std::optional<StartPose> parse_start_pose(std::string_view name) { return parse_name(kStartNames, name); }
-std::string_view placement_method_name(PlacementMethod p) { return name_of(kPlacementNames, p); }
-std::optional<PlacementMethod> parse_placement_method(std::string_view name) { return parse_name(kPlacementNames, name); }
+std::string_view multi_effector_name(MultiEffector m) { return name_in(kEffectorNames, m); }
+std::optional<MultiEffector> parse_multi_effector(std::string_view name) { return value_named(kEffectorNames, name); }
+std::string_view start_pose_name(StartPose s) { return name_in(kStartNames, s); }
+std::optional<StartPose> parse_start_pose(std::string_view name) { return value_named(kStartNames, name); }
+std::string_view placement_method_name(PlacementMethod p) { return name_in(kPlacementNames, p); }
+std::optional<PlacementMethod> parse_placement_method(std::string_view name) { return value_named(kPlacementNames, name); }
 
 }  // namespace rameno::ik

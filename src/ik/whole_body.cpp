@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "rameno/core/names.hpp"
 #include "rameno/anatomy/isb_frames.hpp"
 
 namespace rameno::ik {
@@ -33,21 +34,13 @@ double wb_irls_weight(RobustLoss l, double r, double k) {
   return 1.0;
 }
 
-constexpr std::pair<RobustLoss, std::string_view> kLossNames[] = {
+constexpr NameTable<RobustLoss> kLossNames[] = {
     {RobustLoss::none, "none"}, {RobustLoss::huber, "huber"}, {RobustLoss::cauchy, "cauchy"}};
 
 }  // namespace
 
-std::string_view robust_loss_name(RobustLoss l) {
-  for (const auto& [v, n] : kLossNames)
-    if (v == l) return n;
-  return "?";
-}
-std::optional<RobustLoss> parse_robust_loss(std::string_view name) {
-  for (const auto& [v, n] : kLossNames)
-    if (n == name) return v;
-  return std::nullopt;
-}
+std::string_view robust_loss_name(RobustLoss l) { return name_in(kLossNames, l); }
+std::optional<RobustLoss> parse_robust_loss(std::string_view name) { return value_named(kLossNames, name); }
 
 WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, const Plan& plan) {
   if (plan.chains.empty()) throw std::invalid_argument("whole-body solve: the plan has no chain");

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "rameno/anatomy/isb_frames.hpp"
+#include "rameno/core/names.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/io/chain_file.hpp"
 #include "rameno/io/hanim.hpp"
@@ -177,21 +178,13 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
 }
 
 namespace {
-constexpr std::pair<Protocol, std::string_view> kProtocolNames[] = {{Protocol::recommended, "recommended"},
+constexpr NameTable<Protocol> kProtocolNames[] = {{Protocol::recommended, "recommended"},
                                                                     {Protocol::thesis, "thesis"}};
 }  // namespace
 
-std::string_view protocol_name(Protocol p) {
-  for (const auto& [v, n] : kProtocolNames)
-    if (v == p) return n;
-  return "?";
-}
+std::string_view protocol_name(Protocol p) { return name_in(kProtocolNames, p); }
 
-std::optional<Protocol> parse_protocol(std::string_view name) {
-  for (const auto& [v, n] : kProtocolNames)
-    if (n == name) return v;
-  return std::nullopt;
-}
+std::optional<Protocol> parse_protocol(std::string_view name) { return value_named(kProtocolNames, name); }
 
 ik::TrialSolveOptions protocol_solve_options(Protocol p) {
   ik::TrialSolveOptions o;
