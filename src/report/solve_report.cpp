@@ -411,10 +411,11 @@ std::string format_realism_line(const SolveReport& report) {
   const auto deg = [](double v) { return math::rad_to_deg(v); };
   return fmt::format(
       "realism ({} frames, against the {} rhythm): scapula upward rotation {:.1f}, tilt {:.1f}, protraction {:.1f} deg "
-      "RMS; TS {:.0f} mm, AI {:.0f} mm from the rhythm's; AI {:.0f}-{:.0f} mm from the spine ({} frames out of range)\n",
+      "RMS; TS {:.0f} mm, AI {:.0f} mm from the rhythm's; AI {:.0f}-{:.0f} mm from the spine, in {} frames more than "
+      "{:.0f} mm from where the rhythm puts it\n",
       s.frames, anatomy::rhythm_model_name(s.rhythm), deg(s.scapula_upward_rotation.rms), deg(s.scapula_posterior_tilt.rms),
       deg(s.scapula_protraction.rms), 1000 * s.ts_from_rhythm.rms, 1000 * s.ai_from_rhythm.rms, 1000 * s.ai_spine_min,
-      1000 * s.ai_spine.max, s.ai_spine_out_of_range);
+      1000 * s.ai_spine.max, s.ai_spine_out_of_range, 1000 * report.slide_tolerance_m);
 }
 
 std::string format_smoothing_line(const ik::TrialSmoothingReport& r) {
