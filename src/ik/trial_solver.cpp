@@ -157,16 +157,24 @@ ChainsVerdict solve_chains(const model::Skeleton& s, const anatomy::DofModel& dm
   return verdict;
 }
 
-// Chain reports after a whole-body solve: each chain's effector residuals; the joint solve's
-// iterations and verdict are the first chain's (the frame's total is in FrameResult).
+// Chain reports after a whole-body solve: each chain's effector residuals; a held chain's own
+// solve (iterations, verdict), every other chain the joint solve's (the frame's total is in
+// FrameResult).
 void report_chains(const Plan& plan, const mocap::MarkerTrial& trial, std::size_t f,
-                   const model::KinematicsWorkspace& fk, const WholeBodyReport& rep, const FrameOutput& out) {
+                   const model::KinematicsWorkspace& fk, const WholeBodyReport& rep, const std::vector<bool>& held,
+                   bool presolved_all, const FrameOutput& out) {
   if (out.chain_reports.empty()) return;
   for (std::size_t c = 0; c < plan.chains.size(); ++c) {
+    // A held chain keeps its own solve's report; the others report the joint solve (its iterations
+    // on each, after their chain-by-chain warm start's when the frame started from rest).
     ChainReport cr;
-    cr.iterations = c == 0 ? rep.iterations : 0;
-    cr.converged = rep.converged();
-    cr.criterion = rep.criterion;
+    if (held[c]) {
+      cr = out.chain_reports[c];
+    } else {
+      cr.iterations = (presolved_all ? out.chain_reports[c].iterations : 0) + rep.iterations;
+      cr.converged = rep.converged();
+      cr.criterion = rep.criterion;
+    }
     const auto& bind = plan.effector_markers[c];
     cr.effector_count = bind.size();
     for (std::size_t e = 0; e < bind.size(); ++e) {
@@ -309,7 +317,9 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
     // abduction (1 mm noise): humerothoracic 1.24° RMS this way, 1.83° with the spine at its optimum.
     first.common.convergence = Convergence::tolerance;
     const bool all = from_rest && options.lm.chain_warm_start;
-    solve_chains(s, dm, plan, trial, f, q, first, ws, {}, rhythm, r.iterations, all ? nullptr : &whole_body->held_chains());
+    const FrameOutput reports{out.chain_reports, {}, nullptr};  // the chains solved first report themselves
+    solve_chains(s, dm, plan, trial, f, q, first, ws, reports, rhythm, r.iterations,
+                 all ? nullptr : &whole_body->held_chains());
     for (std::size_t m = 0; m < whole_body->markers().size(); ++m)
       ws.whole_body_targets[m] = trial.at(f, plan.markers[whole_body->markers()[m]].marker);
     const WholeBodyReport rep =
@@ -320,7 +330,7 @@ FrameResult solve_frame(const model::Skeleton& s, const anatomy::DofModel& dm, c
     r.criterion = rep.criterion;
     dm.to_pose(q, ws.pose);
     model::forward_kinematics(s, ws.pose, ws.fk);
-    report_chains(plan, trial, f, ws.fk, rep, out);
+    report_chains(plan, trial, f, ws.fk, rep, whole_body->held_chains(), all, out);
   }
 
   // 3. Per-marker error (OpenSim-style report): every bound marker against its Site.
