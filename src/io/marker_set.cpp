@@ -278,11 +278,12 @@ std::optional<ParseError> SetReader::marker(const json& obj, const std::string& 
     return error(path, std::string("each entry of \"markers\" must be an object, found ") + type_name(obj));
   for (const auto& [key, value] : obj.items()) {
     static constexpr std::string_view known[] = {"name",        "site",    "weight", "short", "role",   "landmark",
-                                                 "aliases",     "description", "segment", "place", "cluster"};
+                                                 "aliases",     "description", "segment", "place", "cluster",
+                                                 "group"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       warn(path + "/" + pointer_escape(key),
            "unknown key \"" + key + "\" in a marker entry is ignored (known: name, site, weight, short, role, "
-           "landmark, aliases, description, segment, place, cluster)");
+           "landmark, aliases, description, segment, place, cluster, group)");
     (void)value;
   }
   if (auto e = string_member(obj, path, "name", m.name, true)) return e;
@@ -327,6 +328,10 @@ std::optional<ParseError> SetReader::marker(const json& obj, const std::string& 
     }
   }
   if (auto e = string_member(obj, path, "description", m.description, false)) return e;
+  if (obj.contains("group")) {
+    if (auto e = string_member(obj, path, "group", m.group, false)) return e;
+    if (m.group.empty()) return error(path + "/group", "\"group\" must not be empty (leave it out for the segment's group)");
+  }
   if (obj.contains("segment")) {
     std::string seg;
     if (auto e = string_member(obj, path, "segment", seg, false)) return e;
@@ -606,6 +611,7 @@ std::string format_marker_set(const MarkerSet& set) {
     if (m.segment) e["segment"] = *m.segment;
     if (m.place) e["place"] = *m.place;
     if (!m.cluster.empty()) e["cluster"] = m.cluster;
+    if (!m.group.empty()) e["group"] = m.group;
     root["markers"].push_back(std::move(e));
   }
   if (!set.scaling.empty()) {

@@ -83,6 +83,7 @@ BoundMarker bind_marker(const MarkerSet& set, std::size_t entry, const MarkerTri
   m.aliases = spec.aliases;
   m.short_name = spec.short_name;
   m.role = spec.role;
+  m.group = spec.group;
   return m;
 }
 
@@ -197,16 +198,17 @@ Result<MarkerBinding> for_solve(const MarkerBinding& binding, const std::vector<
 
 std::vector<RigidGroup> rigid_groups_of(const MarkerBinding& binding, const model::Skeleton& skeleton,
                                         std::size_t min_markers) {
-  std::map<std::int32_t, RigidGroup> by_joint;
-  std::vector<std::int32_t> order;
+  // Keyed by the set's group name, or by the Site's joint ("\x01" + index: no name can clash).
+  std::map<std::string, RigidGroup> by_key;
+  std::vector<std::string> order;
   for (const auto& bm : binding.markers) {
-    const std::int32_t j = skeleton.site(bm.site).joint.value;
-    if (!by_joint.count(j)) order.push_back(j);
-    by_joint[j].markers.push_back(bm.name);
+    const std::string key = !bm.group.empty() ? bm.group : "\x01" + std::to_string(skeleton.site(bm.site).joint.value);
+    if (!by_key.count(key)) order.push_back(key);
+    by_key[key].markers.push_back(bm.name);
   }
   std::vector<RigidGroup> out;
-  for (auto j : order)
-    if (by_joint[j].markers.size() >= min_markers) out.push_back(by_joint[j]);
+  for (const auto& k : order)
+    if (by_key[k].markers.size() >= min_markers) out.push_back(by_key[k]);
   return out;
 }
 

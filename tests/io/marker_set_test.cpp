@@ -365,6 +365,39 @@ TEST(ResolveMarkerSet, BindsTrialMarkersToSitesAndWarnsAboutTheRest) {
   EXPECT_EQ(b.with_role(MarkerRole::root), std::vector<std::size_t>{3});
 }
 
+// Rigid groups (the rigidity and swap checks, rigid gap filling) are the markers of one segment,
+// unless the set names a group: the two elbow markers and the deltoid are on two segments; named
+// into one group, the three are checked together, and a fourth on the root stays alone. The key
+// reads back from the file format.
+TEST(ResolveMarkerSet, RigidGroupsAreSegmentsUnlessTheSetNamesAGroup) {
+  model::SkeletonBuilder b;
+  b.add_joint(model::Joint{.name = "HumanoidRoot", .center = {0, 1, 0}});
+  b.add_joint(model::Joint{.name = "r_elbow", .center = {-0.2, 1.1, 0}}, std::string_view("HumanoidRoot"));
+  for (const char* n : {"a", "b", "c"}) b.add_site(model::Site{.name = n, .position = {-0.2, 1.0, 0}}, "r_elbow");
+  b.add_site(model::Site{.name = "d", .position = {-0.1, 0.9, 0}}, "HumanoidRoot");
+  const model::Skeleton sk = std::move(b).build();
+  MarkerSet set;
+  set.name = "groups";
+  for (const char* n : {"a", "b", "c", "d"}) set.markers.push_back({.name = n, .site = n});
+  const MarkerTrial trial = trial_with({"a", "b", "c", "d"});
+  auto groups = mocap::rigid_groups_of(resolve_marker_set(set, sk, trial), sk, 3);
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].markers, (std::vector<std::string>{"a", "b", "c"}));
+  set.markers[0].group = set.markers[1].group = "cluster";  // a and b: a cluster that c's segment carries
+  groups = mocap::rigid_groups_of(resolve_marker_set(set, sk, trial), sk, 2);
+  ASSERT_EQ(groups.size(), 1u);  // {a, b}; c and d alone (fewer than two)
+  EXPECT_EQ(groups[0].markers, (std::vector<std::string>{"a", "b"}));
+  EXPECT_TRUE(mocap::rigid_groups_of(resolve_marker_set(set, sk, trial), sk, 3).empty());
+  const auto back = parse_marker_set(format_marker_set(set), "groups.json");
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  EXPECT_EQ(back->markers[0].group, "cluster");
+  EXPECT_EQ(back->markers[2].group, "");
+  const auto bad = parse_marker_set(R"({"format": "rameno-markerset", "version": 1, "name": "x",
+    "markers": [{"name": "a", "group": ""}]})", "bad.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.error().to_string(), HasSubstr("\"group\" must not be empty"));
+}
+
 // A pointer's markers and probed landmarks (which exist in static trials only) are the set's own:
 // a task trial with the pointer in view and without the landmarks is not warned about them.
 TEST(ResolveMarkerSet, ProbesAndProbedLandmarksAreNotWarnedAbout) {

@@ -33,6 +33,7 @@ struct BoundMarker {
   std::optional<std::string> short_name;
   MarkerRole role = MarkerRole::none;
   bool excluded = false;        ///< left out of the solve, reported to validate the model (--exclude-markers)
+  std::string group;            ///< the set entry's rigid group (MarkerSpec::group); empty: its Site's segment
   bool operator==(const BoundMarker&) const = default;
 };
 
@@ -85,7 +86,8 @@ Result<MarkerBinding> for_solve(const MarkerBinding& binding, const std::vector<
                                 const std::string& trial_path = {});
 
 /// Markers that share a segment: the bound markers whose Sites hang on the same joint (they move
-/// rigidly with it), in binding order. Only groups of `min_markers` or more are returned: four for
+/// rigidly with it), in binding order; a marker whose set entry names a `group` (MarkerSpec::group)
+/// goes into that group instead. Only groups of `min_markers` or more are returned: four for
 /// rigid gap filling, which needs three donors seen besides the missing marker (mocap/gaps.hpp);
 /// three for the rigidity and swap checks (mocap/outliers.hpp), where one bad marker of three
 /// breaks both its distances.

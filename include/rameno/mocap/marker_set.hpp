@@ -54,6 +54,11 @@ struct MarkerSpec {
   /// markers of the set, on the landmark's segment, whose rigid cluster it is expressed in
   /// (mocap/probe.hpp). Empty: a measured marker.
   std::vector<std::string> cluster;
+  /// The rigid group the marker belongs to for the rigidity and swap checks and rigid gap filling
+  /// (mocap::rigid_groups_of): markers with the same group are taken to keep their distances.
+  /// Empty: the group of the segment its Site is on. A cluster carried by a segment it does not
+  /// follow rigidly (an acromion cluster bound to the thorax) names its own group.
+  std::string group;
   /// Free text: the anatomical landmark.
   std::string description;
 
