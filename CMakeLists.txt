@@ -22,6 +22,14 @@ if(NOT RAMENO_FULL_DEBUG_INFO)
   add_compile_options($<$<AND:$<CONFIG:RelWithDebInfo>,$<COMPILE_LANGUAGE:CXX>>:-g1>)
 endif()
 option(RAMENO_BUILD_BENCH "Build the Google Benchmark target" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer on everything this project compiles and links (the
+# library, the CLI, the tests): `make sanitize` builds build-sanitize/ with it and runs a subset of
+# the suite (docs/RELIABILITY.md). Any finding stops the program (-fno-sanitize-recover=all).
+option(RAMENO_SANITIZE "Build with -fsanitize=address,undefined (make sanitize)" OFF)
+if(RAMENO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 option(RAMENO_BUILD_APPS "Build the rameno command-line tool" ON)
 
 include(GNUInstallDirs)

@@ -2,13 +2,14 @@
 #   make demo    install what is missing (Debian packages), build the CLI, solve the bundled sample trial
 #   make test    the same set-up, then the whole test suite
 #   make bench   the same set-up, then the Google Benchmark suite (Release build)
+#   make sanitize the same set-up, then the io, mocap and ik tests under ASan and UBSan (build-sanitize/)
 #   make trials  regenerate the bundled synthetic trials data/trials/synthetic (docs/SIMULATOR.md)
 BUILD   ?= build
 JOBS    ?= 2
 # Ninja when it is there, looked for when the recipe runs (bootstrap may just have installed it).
 GEN      = $$(command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all bootstrap bootstrap-demo configure build demo test bench trials clean
+.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize bench trials clean
 
 all: build
 
@@ -39,6 +40,23 @@ demo: bootstrap-demo
 test: build
 	ctest --test-dir $(BUILD) -j$(JOBS) --output-on-failure
 
+# AddressSanitizer and UndefinedBehaviorSanitizer (-DRAMENO_SANITIZE=ON) on the library, the CLI and
+# the test executables of SANITIZE_TESTS; any finding fails the run (halt_on_error). LeakSanitizer
+# is on (detect_leaks=1); it needs ptrace, so where it cannot run (some containers) set
+# SANITIZE_LEAKS=0. docs/RELIABILITY.md gives the measured time.
+SANITIZE_TESTS ?= io mocap ik
+SANITIZE_LEAKS ?= 1
+SPACE := $(subst ,, )
+sanitize: bootstrap
+	@if [ ! -f $(BUILD)-sanitize/CMakeCache.txt ]; then cmake -S . -B $(BUILD)-sanitize $(GEN) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRAMENO_SANITIZE=ON -DRAMENO_BUILD_BENCH=OFF > /dev/null; \
+	  else cmake -S . -B $(BUILD)-sanitize > /dev/null; fi
+	cmake --build $(BUILD)-sanitize -j$(JOBS) --target rameno_cli $(foreach t,$(SANITIZE_TESTS),rameno_$(t)_tests)
+	ASAN_OPTIONS=halt_on_error=1:abort_on_error=0:detect_leaks=$(SANITIZE_LEAKS):strict_string_checks=1:detect_stack_use_after_return=1 \
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	ctest --test-dir $(BUILD)-sanitize -j$(JOBS) --output-on-failure \
+	  -L '^($(subst $(SPACE),|,$(strip $(SANITIZE_TESTS))))$$' --no-tests=error
+
 bench: bootstrap
 	cmake -S . -B $(BUILD)-bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DRAMENO_BUILD_TESTS=OFF
 	cmake --build $(BUILD)-bench -j$(JOBS) --target rameno_bench
@@ -54,4 +72,4 @@ trials: bootstrap-demo
 	@for m in $(TRIALS); do $(BUILD)/bin/rameno simulate $$m -o data/trials/synthetic/$$m.tsv || exit 1; done
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-bench
+	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-sanitize

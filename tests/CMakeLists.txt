@@ -43,8 +43,9 @@ foreach(module math model anatomy mocap sim ik eval io report pipeline apps)
     if(TARGET rameno_cli AND module STREQUAL "apps")
       add_dependencies(rameno_${module}_tests rameno_cli)
     endif()
+    # Each test is labelled with its module: `ctest -L '^io$'` runs one module's tests (make sanitize).
     gtest_discover_tests(rameno_${module}_tests DISCOVERY_MODE PRE_TEST
-                         WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+                         WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES LABELS ${module})
   endif()
 endforeach()
 

@@ -1,6 +1,11 @@
 #include "rameno/io/result.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -29,6 +34,35 @@ Result<std::string> read_file_bytes(const std::string& path, std::uint64_t max_b
   return data;
 }
 
+namespace {
+
+// The temporary of write_file_atomic: ".NAME.tmp.PID.RANDOM" beside NAME, hidden, and naming the
+// process that writes it so that a later write can tell a live writer's from a dead one's.
+std::string temporary_prefix(const std::string& filename) { return "." + filename + ".tmp."; }
+
+// Removes the temporaries of `target` left by writers that no longer run (killed between creating
+// their temporary and renaming it). A temporary of a running process is left alone, whoever it is.
+void remove_stale_temporaries(const std::filesystem::path& dir, const std::string& filename) {
+  namespace fs = std::filesystem;
+  const std::string prefix = temporary_prefix(filename);
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const auto dot = rest.find('.');
+    if (dot == 0 || dot == std::string::npos || rest.find_first_not_of("0123456789") != dot) continue;
+    const long pid = std::strtol(rest.substr(0, dot).c_str(), nullptr, 10);
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to know)
+    std::error_code ignored;
+    fs::remove(it->path(), ignored);
+  }
+}
+
+}  // namespace
+
 Result<void> write_file_atomic(const std::string& path, const std::string& contents,
                                              const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
@@ -39,8 +73,10 @@ Result<void> write_file_atomic(const std::string& path, const std::string& conte
   }
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  remove_stale_temporaries(dir, target.filename().string());
   std::random_device rd;
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
+  const fs::path tmp =
+      dir / (temporary_prefix(target.filename().string()) + std::to_string(::getpid()) + "." + std::to_string(rd()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return ParseError{{}, 0, 0, {}, "cannot create " + tmp.string() + " (does the folder exist and is it writable?)"};

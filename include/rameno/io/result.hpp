@@ -16,9 +16,13 @@ namespace rameno::io {
 Result<std::string> read_file_bytes(const std::string& path,
                                     std::uint64_t max_bytes = (std::uint64_t{2} << 30));
 
-/// Writes `contents` to `path` atomically: a temporary file in the same folder, then rename.
-/// Refuses to overwrite any path listed in `inputs` (never write over an input).
-/// Returns the error, if any.
+/// Writes `contents` to `path` atomically: a temporary file in the same folder, then rename, so that
+/// `path` is at every moment either its old contents (or absent) or the new ones, never part of
+/// them, even when the process is killed (docs/RELIABILITY.md). The temporary is hidden and names
+/// the writer, ".NAME.tmp.PID.RANDOM"; a process killed before its rename leaves it behind, and the
+/// next write of the same NAME removes those of processes no longer running. (No fsync: a power
+/// cut right after a write may still lose it.) Refuses to overwrite any path listed in `inputs`
+/// (never write over an input). Returns the error, if any.
 Result<void> write_file_atomic(const std::string& path, const std::string& contents,
                                              const std::vector<std::string>& inputs = {});
 
