@@ -108,7 +108,10 @@ WholeBodyWorkspace::WholeBodyWorkspace(const model::Skeleton& s, const anatomy::
   g_free.setZero(nn);
   y.setZero(nn);
   y_free.setZero(nn);
-  ldlt = Eigen::LDLT<Eigen::MatrixXd>(nn);
+  // Sized by a factorisation of the identity, not by assigning LDLT(nn): Eigen's size constructor
+  // leaves the decomposition's status unset, and moving it reads that indeterminate enum (undefined
+  // behaviour; UBSan reports it under make sanitize).
+  ldlt.compute(Eigen::MatrixXd::Identity(nn, nn));
 }
 
 namespace {
