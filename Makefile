@@ -2,7 +2,7 @@
 #   make demo    install what is missing (Debian packages), build the CLI, solve the bundled sample trial
 #   make test    the same set-up, then the whole test suite
 #   make bench   the same set-up, then the Google Benchmark suite (Release build)
-#   make sanitize the same set-up, then the io, mocap and ik tests under ASan and UBSan (build-sanitize/)
+#   make sanitize the same set-up, then the math, model, anatomy, mocap, sim, ik and io tests under ASan and UBSan (build-sanitize/)
 #   make trials  regenerate the bundled synthetic trials data/trials/synthetic (docs/SIMULATOR.md)
 BUILD   ?= build
 JOBS    ?= 2
@@ -44,7 +44,7 @@ test: build
 # the test executables of SANITIZE_TESTS; any finding fails the run (halt_on_error). LeakSanitizer
 # is on (detect_leaks=1); it needs ptrace, so where it cannot run (some containers) set
 # SANITIZE_LEAKS=0. docs/RELIABILITY.md gives the measured time.
-SANITIZE_TESTS ?= io mocap ik
+SANITIZE_TESTS ?= math model anatomy mocap sim ik io
 SANITIZE_LEAKS ?= 1
 SPACE := $(subst ,, )
 sanitize: bootstrap
