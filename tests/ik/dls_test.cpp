@@ -294,6 +294,18 @@ anatomy::IsbShoulderFrames test_arm_frames(const model::Skeleton& s) {
   return f;
 }
 
+// How far the girdle is from the rhythm at posture q: |e_cl| + |e_sc| of the task (radians).
+double rhythm_distance(const Fixture& f, const RhythmTask& task, const Chain& c, const ParentFrame& p,
+                       const std::vector<double>& q) {
+  ChainFrames fr;
+  fr.resize(f.s, f.dm);
+  update_chain_frames(f.s, f.dm, c, p, q, fr);
+  Eigen::Vector3d ec, es;
+  auto rot = [&](model::JointId j) { return fr.joint_rotation[static_cast<std::size_t>(j.value)]; };
+  task.errors(p.rotation, rot(task.frames().clavicle), rot(task.frames().scapula), rot(task.frames().humerus), ec, es);
+  return ec.norm() + es.norm();
+}
+
 TEST(Dls, RhythmTaskMovesTheGirdleTowardsTheRegressionWithinTolerance) {
   Fixture f;
   const RhythmTask task(test_arm_frames(f.s), anatomy::RhythmModel::combined);
@@ -302,15 +314,7 @@ TEST(Dls, RhythmTaskMovesTheGirdleTowardsTheRegressionWithinTolerance) {
   std::vector<double> truth(f.dm.size(), 0.0);
   truth[static_cast<std::size_t>(f.dm.find(f.s, "r_shoulder", "z")->value)] = -1.4;  // 80° of abduction
   const auto t = f.targets_for(truth, kHumerus);
-  const auto girdle_error = [&](const std::vector<double>& q) {
-    ChainFrames fr;
-    fr.resize(f.s, f.dm);
-    update_chain_frames(f.s, f.dm, c, p, q, fr);
-    Eigen::Vector3d ec, es;
-    auto rot = [&](model::JointId j) { return fr.joint_rotation[static_cast<std::size_t>(j.value)]; };
-    task.errors(p.rotation, rot(task.frames().clavicle), rot(task.frames().scapula), rot(task.frames().humerus), ec, es);
-    return ec.norm() + es.norm();
-  };
+  const auto girdle_error = [&](const std::vector<double>& q) { return rhythm_distance(f, task, c, p, q); };
   const SolverOptions common = tight(5e-3);
   DlsOptions o;
   o.rhythm_weight = 0.5;
@@ -434,15 +438,7 @@ TEST(Dls, RhythmTaskWithOptimalityMovesTheGirdleAndKeepsTheOptimum) {
   std::vector<double> truth(f.dm.size(), 0.0);
   truth[static_cast<std::size_t>(f.dm.find(f.s, "r_shoulder", "z")->value)] = -1.4;
   const auto t = f.targets_for(truth, kHumerus);
-  const auto girdle_error = [&](const std::vector<double>& q) {
-    ChainFrames fr;
-    fr.resize(f.s, f.dm);
-    update_chain_frames(f.s, f.dm, c, p, q, fr);
-    Eigen::Vector3d ec, es;
-    auto rot = [&](model::JointId j) { return fr.joint_rotation[static_cast<std::size_t>(j.value)]; };
-    task.errors(p.rotation, rot(task.frames().clavicle), rot(task.frames().scapula), rot(task.frames().humerus), ec, es);
-    return ec.norm() + es.norm();
-  };
+  const auto girdle_error = [&](const std::vector<double>& q) { return rhythm_distance(f, task, c, p, q); };
   DlsOptions o;
   o.rhythm_weight = 0.5;
   std::vector<double> q = truth;
