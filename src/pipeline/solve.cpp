@@ -47,7 +47,8 @@ std::optional<sim::GroundTruth> truth_of(const std::string& trial_path, std::vec
   return std::nullopt;
 }
 
-report::SolveSettings settings_of(const SolveJob& job, const SolveOutcome& o) {
+// `solve`: the options the trial was solved with (the job's, less a rhythm the model could not have).
+report::SolveSettings settings_of(const SolveJob& job, const SolveOutcome& o, const ik::TrialSolveOptions& solve) {
   report::SolveSettings s;
   s.model = job.model_path;
   s.markers = job.set_path;
@@ -64,7 +65,7 @@ report::SolveSettings settings_of(const SolveJob& job, const SolveOutcome& o) {
   s.joints = job.joints_path.empty() ? "builtin:none" : job.joints_path;
   s.limits = o.problem.joints.limits;
   s.limits_option = !job.problem.joints.limits ? "auto" : *job.problem.joints.limits ? "on" : "off";
-  s.options = job.solve;
+  s.options = solve;
   s.cleaning = o.cleaning;
   return s;
 }
@@ -170,8 +171,7 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
   if (truth) inputs.push_back(io::truth_path_for(job.trial_path));
   o.report = report::make_solve_report(o.record(), truth ? &*truth : nullptr,
                                        truth ? io::truth_path_for(job.trial_path) : std::string());
-  o.settings = settings_of(job, o);
-  o.settings.options = solve;
+  o.settings = settings_of(job, o, solve);
   o.settings.smoothing = std::move(smoothing);
   if (auto e = write_outputs(job, o, inputs); !e) return e.error();
   return o;
