@@ -114,20 +114,37 @@ target_link_libraries(rameno INTERFACE ${RAMENO_MODULE_TARGETS})
 add_library(rameno::rameno ALIAS rameno)
 
 if(RAMENO_BUILD_APPS)
+  # The options of the subcommands and how they become the pipeline's jobs, with the subcommand
+  # registry: a library of their own, since the Python module (python/) parses the same options.
+  set(RAMENO_CLI_OPTION_FILES command common solve_options export_options marker_cleaning solver_options calibrate_options)
+  set(option_srcs "")
+  foreach(f ${RAMENO_CLI_OPTION_FILES})
+    list(APPEND option_srcs ${PROJECT_SOURCE_DIR}/apps/rameno/${f}.cpp)
+  endforeach()
+  add_library(rameno_cli_options STATIC ${option_srcs})
+  set_target_properties(rameno_cli_options PROPERTIES POSITION_INDEPENDENT_CODE ON
+                        UNITY_BUILD ${RAMENO_UNITY} UNITY_BUILD_BATCH_SIZE ${RAMENO_UNITY_BATCH})
+  target_include_directories(rameno_cli_options PUBLIC ${PROJECT_SOURCE_DIR}/apps/rameno)
+  target_compile_definitions(rameno_cli_options PRIVATE RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  target_link_libraries(rameno_cli_options PUBLIC rameno fmt::fmt PRIVATE rameno_warnings)
+
   file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/rameno/*.cpp)
+  list(REMOVE_ITEM app_srcs ${option_srcs})
   add_executable(rameno_cli ${app_srcs})
   set_target_properties(rameno_cli PROPERTIES OUTPUT_NAME rameno RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
                         UNITY_BUILD ${RAMENO_UNITY} UNITY_BUILD_BATCH_SIZE ${RAMENO_UNITY_BATCH})
   target_compile_definitions(rameno_cli PRIVATE RAMENO_VERSION="${PROJECT_VERSION}"
                              RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  target_link_libraries(rameno_cli PRIVATE rameno fmt::fmt rameno_warnings)
+  target_link_libraries(rameno_cli PRIVATE rameno_cli_options rameno fmt::fmt rameno_warnings)
   # Every subcommand file parses CLI11 (header-only, ~6 s of CPU a file) and the pipeline's headers
   # (Eigen); one precompiled header for the CLI halves the compile time of each (measured: 16.8 s ->
   # 8.7 s for solve_options.cpp), which is most of what `make demo` compiles after the library.
   option(RAMENO_CLI_PCH "Precompile CLI11, fmt and Eigen for the command-line tool" ON)
   if(RAMENO_CLI_PCH)
-    target_precompile_headers(rameno_cli PRIVATE <CLI/CLI.hpp> <fmt/format.h> <Eigen/Dense> <Eigen/Geometry>
-                              <filesystem> <optional> <string> <vector>)
+    foreach(tgt rameno_cli rameno_cli_options)
+      target_precompile_headers(${tgt} PRIVATE <CLI/CLI.hpp> <fmt/format.h> <Eigen/Dense> <Eigen/Geometry>
+                                <filesystem> <optional> <string> <vector>)
+    endforeach()
   endif()
   install(TARGETS rameno_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
@@ -148,6 +165,33 @@ endif()
 # The web viewer's page template (npm ci + esbuild; skipped without Node.js), for rameno view.
 if(RAMENO_BUILD_APPS)
   add_subdirectory(viewer)
+endif()
+
+# The Python module (python/, docs/PYTHON.md), with pybind11 and numpy from Debian: on by default
+# when they are there (make test installs them). It is built for the system's python3
+# (/usr/bin/python3, whose Debian packages provide numpy and pytest) unless Python3_EXECUTABLE says
+# otherwise.
+if(RAMENO_BUILD_APPS)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  set(rameno_python_default OFF)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(rameno_python_default ON)
+  endif()
+  option(RAMENO_BUILD_PYTHON "Build the Python module (needs pybind11 and numpy)" ${rameno_python_default})
+  if(RAMENO_BUILD_PYTHON)
+    if(NOT pybind11_FOUND)
+      message(FATAL_ERROR "RAMENO_BUILD_PYTHON needs pybind11 (Debian: python3-pybind11 python3-dev)")
+    endif()
+    add_subdirectory(python)
+  else()
+    message(STATUS "rameno: pybind11 or the Python headers not found, the Python module is not built (make test installs them)")
+  endif()
 endif()
 
 if(RAMENO_BUILD_BENCH)

@@ -24,6 +24,12 @@ TEST_PACKAGES=(
   libgmock-dev      # GoogleMock matchers
   libbenchmark-dev  # Google Benchmark (make bench)
   chromium          # headless browser for the viewer and X3D (X_ITE) tests; tests skip without it
+  python3-dev       # the Python module (docs/PYTHON.md): Python's headers,
+  python3-pybind11  #   its bindings (pybind11),
+  python3-numpy     #   arrays,
+  python3-pytest    #   its tests,
+  python3-matplotlib #  the worked example's plots,
+  python3-distributed # and Dask's distributed scheduler (the cluster example and its test)
 )
 
 # Debian's nodejs comes without npm (its own package); NodeSource's nodejs carries npm and conflicts

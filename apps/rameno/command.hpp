@@ -40,7 +40,9 @@ std::vector<Command>& commands();
 bool register_command(Command c);
 
 /// The folder of rameno's bundled data (models, marker sets, trials): $RAMENO_DATA_DIR, else the
-/// installed share/rameno, else the source tree's data/.
+/// folder set_data_dir gave (the Python module's), else the installed share/rameno next to the
+/// program, else the source tree's data/.
 std::string data_dir();
+void set_data_dir(std::string dir);
 
 }  // namespace rameno::cli

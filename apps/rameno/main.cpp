@@ -1,36 +1,8 @@
 // rameno — inverse kinematics of an anatomically realistic H-Anim humanoid (see README.md).
 #include <algorithm>
-#include <cstdlib>
-#include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
-
-namespace rameno::cli {
-
-std::vector<Command>& commands() {
-  static std::vector<Command> list;
-  return list;
-}
-
-bool register_command(Command c) {
-  commands().push_back(std::move(c));
-  return true;
-}
-
-std::string data_dir() {
-  namespace fs = std::filesystem;
-  if (const char* env = std::getenv("RAMENO_DATA_DIR"); env && *env) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "rameno";
-    if (fs::exists(installed / "models", ec)) return installed.string();
-  }
-  return RAMENO_DATA_DIR;
-}
-
-}  // namespace rameno::cli
 
 int main(int argc, char** argv) {
   using namespace rameno::cli;

@@ -50,6 +50,10 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("--threads", a.threads, "Frames solved in parallel (with --start rest)")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
+  sub.add_option("--decimals", a.decimals, "Decimals of the angles in angles.csv (degrees; 12 keeps every digit a solve "
+                 "resolves)")
+      ->check(CLI::Range(0, 17))
+      ->capture_default_str();
   sub.add_option("--exclude-markers", a.exclude, "Markers left out of the solve and reported for validation, A,B,…");
   sub.add_option("--placement", a.placement, "Root placement: rigid (least squares), robust (least squares, a root marker that disagrees with "
                   "the others by more than 3 cm left out when there are four or more), thesis (§7.3.2), none")
@@ -159,6 +163,7 @@ pipeline::SolveJob solve_job(const SolveArgs& given) {
   job.stiffness_name = a.stiffness;
   job.read = marker_file_options(a.strip_prefix, a.keep_zero, a.axes);
   job.outdir = a.outdir;
+  job.angle_decimals = a.decimals;
 
   ik::ProblemOptions& p = job.problem;
   p.effector_order = split_list(a.order);

@@ -67,6 +67,7 @@ report::SolveSettings settings_of(const SolveJob& job, const SolveOutcome& o, co
   s.limits_option = !job.problem.joints.limits ? "auto" : *job.problem.joints.limits ? "on" : "off";
   s.options = solve;
   s.cleaning = o.cleaning;
+  s.angle_decimals = job.angle_decimals;
   return s;
 }
 
@@ -86,8 +87,10 @@ Result<ik::SolveProblem> assemble(const SolveJob& job, std::vector<Warning>& war
   auto set = read_with_warnings<mocap::MarkerSet>(
       warnings, [&](std::vector<Warning>* w) { return io::load_marker_set(job.set_path, w); });
   if (!set.ok()) return set.error();
-  auto trial = read_with_warnings<mocap::MarkerTrial>(
-      warnings, [&](std::vector<Warning>* w) { return io::read_marker_file(job.trial_path, job.read, w); });
+  auto trial = job.trial ? Result<mocap::MarkerTrial>(*job.trial)
+                         : read_with_warnings<mocap::MarkerTrial>(warnings, [&](std::vector<Warning>* w) {
+                             return io::read_marker_file(job.trial_path, job.read, w);
+                           });
   if (!trial.ok()) return trial.error();
   auto joints = joint_model_set(job, *skel, warnings);
   if (!joints.ok()) return joints.error();
@@ -167,15 +170,18 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
 
   std::vector<std::string> inputs{job.trial_path, job.model_path, job.set_path};
   if (!job.joints_path.empty()) inputs.push_back(job.joints_path);
-  const auto truth = truth_of(job.trial_path, warnings);
+  const auto truth = job.trial ? std::nullopt : truth_of(job.trial_path, warnings);
   if (truth) inputs.push_back(io::truth_path_for(job.trial_path));
   o.report = report::make_solve_report(o.record(), truth ? &*truth : nullptr,
                                        truth ? io::truth_path_for(job.trial_path) : std::string());
   o.settings = settings_of(job, o, solve);
   o.settings.smoothing = std::move(smoothing);
-  if (auto e = write_outputs(job, o, inputs); !e) return e.error();
+  if (!job.outdir.empty())
+    if (auto e = write_outputs(job, o, inputs); !e) return e.error();
   return o;
 }
+
+std::string summary_json(const SolveOutcome& o) { return report::format_summary_json(o.record(), o.report, o.settings); }
 
 namespace {
 constexpr NameTable<Protocol> kProtocolNames[] = {{Protocol::recommended, "recommended"},

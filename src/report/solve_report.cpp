@@ -161,7 +161,7 @@ SolveStats solve_stats(const SolveRecord& r) {
   return st;
 }
 
-std::string format_angles_csv(const SolveRecord& r) {
+std::string format_angles_csv(const SolveRecord& r, int decimals) {
   const auto dofs = solved_dofs(r);
   std::string out = "frame,time";
   for (auto d : dofs) out += "," + csv(r.dofs.label(r.skeleton, d));
@@ -170,7 +170,7 @@ std::string format_angles_csv(const SolveRecord& r) {
     const auto& fr = r.solution.frames[f];
     out += fmt::format("{},{:.6f}", fr.frame, fr.time);
     const auto q = r.solution.q_of(f);
-    for (auto d : dofs) out += "," + num(q[static_cast<std::size_t>(d.value)] * kDegPerRad, 4);
+    for (auto d : dofs) out += "," + num(q[static_cast<std::size_t>(d.value)] * kDegPerRad, decimals);
     out += "\n";
   }
   return out;
@@ -313,7 +313,7 @@ Result<void> write_solve_outputs(const std::string& outdir, const SolveRecord& r
   std::filesystem::create_directories(outdir, ec);
   if (ec) return ParseError{outdir, 0, 0, {}, "cannot create the output folder: " + ec.message()};
   const std::filesystem::path dir(outdir);
-  if (auto e = io::write_file_atomic((dir / "angles.csv").string(), format_angles_csv(r), inputs); !e) return e;
+  if (auto e = io::write_file_atomic((dir / "angles.csv").string(), format_angles_csv(r, settings.angle_decimals), inputs); !e) return e;
   if (auto e = io::write_file_atomic((dir / "residuals.csv").string(), format_residuals_csv(r, report), inputs); !e)
     return e;
   return io::write_file_atomic((dir / "summary.json").string(), format_summary_json(r, report, settings), inputs);

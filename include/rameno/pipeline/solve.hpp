@@ -50,6 +50,9 @@ enum class Protocol : std::uint8_t { recommended, thesis };
 /// solver settings, the placement and the cleaning to another.
 struct SolveJob {
   std::string trial_path, model_path, set_path;
+  /// A trial already in memory (the Python module's arrays): solved instead of reading trial_path,
+  /// which then only names it in messages and the settings. No truth file is looked for.
+  std::optional<mocap::MarkerTrial> trial;
   std::string chains_path;              ///< a chain file (docs/CHAINS.md); empty: the automatic plan
   /// A joint description file (docs/SHOULDER.md); empty: rameno's default joint model
   /// (anatomy::default_joint_model_set).
@@ -71,8 +74,9 @@ struct SolveJob {
   /// solve and before the report; none: off. Its `limits` is set from the solve's.
   std::optional<ik::TrialSmoothingOptions> smoothing;
   report::ExportOptions exports;        ///< csv among the formats: angles.csv, residuals.csv, summary.json
+  int angle_decimals = 4;               ///< decimals of angles.csv (0 to 17)
   std::string frames_text = ":";        ///< the frame selection as given, for the settings
-  std::string outdir;
+  std::string outdir;                   ///< empty: nothing is written (the outcome holds everything)
 
   /// Sets protocol, solve, problem.placement, cleaning and rhythm_if_available to the protocol's.
   void set_protocol(Protocol p);
@@ -89,6 +93,9 @@ struct SolveOutcome {
 
   [[nodiscard]] report::SolveRecord record() const;
 };
+
+/// summary.json's text for an outcome (report::format_summary_json of its record, report and settings).
+[[nodiscard]] std::string summary_json(const SolveOutcome& outcome);
 
 /// Runs the job. Warnings (reader remarks, untracked markers, joints that keep their default
 /// frames, cleaning) are appended to `warnings` as they are found, also when the job then fails.

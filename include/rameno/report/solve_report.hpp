@@ -76,6 +76,7 @@ struct SolveSettings {
   std::string protocol = "recommended";  ///< pipeline::Protocol the settings started from
   std::string model, markers, chains = "auto", effectors, order, frames = ":", start, placement, stiffness = "none";
   std::string joints = "builtin:none", limits_option = "auto", lab_axes;
+  int angle_decimals = 4;             ///< decimals of angles.csv (--decimals)
   std::vector<std::string> exclude_markers;
   ik::TrialSolveOptions options;      ///< tolerance, iteration cap, threads, solver and its settings
   bool limits = false;                ///< box limits in force
@@ -103,7 +104,9 @@ struct SolveReport {
 /// The DOFs that the plan's chains move, in chain order — the columns of angles.csv.
 [[nodiscard]] std::vector<anatomy::DofIndex> solved_dofs(const SolveRecord& r);
 
-[[nodiscard]] std::string format_angles_csv(const SolveRecord& r);
+/// angles.csv: frame, time, then one column a solved DOF in degrees with `decimals` decimals
+/// (`rameno solve --decimals`; 4 by default, 0.0001 deg).
+[[nodiscard]] std::string format_angles_csv(const SolveRecord& r, int decimals = 4);
 [[nodiscard]] std::string format_residuals_csv(const SolveRecord& r, const SolveReport& report);
 /// summary.json's text: statistics, chains, markers, settings, and the truth and realism blocks.
 [[nodiscard]] std::string format_summary_json(const SolveRecord& r, const SolveReport& report,

@@ -1,0 +1,39 @@
+# rameno's Python module (docs/PYTHON.md): the package python/rameno/ and its compiled core
+# _rameno (python/src/module.cpp, pybind11), laid out in ${PROJECT_BINARY_DIR}/python/rameno so
+# that PYTHONPATH=build/python imports it from the build tree; `cmake --install` puts it into
+# RAMENO_PYTHON_INSTALL_DIR.
+set(pkg_dir ${PROJECT_BINARY_DIR}/python/rameno)
+
+pybind11_add_module(rameno_python MODULE src/module.cpp)
+set_target_properties(rameno_python PROPERTIES OUTPUT_NAME _rameno LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
+target_link_libraries(rameno_python PRIVATE rameno_cli_options rameno fmt::fmt rameno_warnings)
+target_compile_definitions(rameno_python PRIVATE RAMENO_VERSION="${PROJECT_VERSION}")
+if(RAMENO_CLI_PCH)
+  target_precompile_headers(rameno_python PRIVATE <CLI/CLI.hpp> <pybind11/pybind11.h> <pybind11/numpy.h>
+                            <Eigen/Dense> <Eigen/Geometry> <string> <vector>)
+endif()
+
+# The pure-Python part, copied next to the module on every build; _paths.py says where the
+# bundled data is (the source tree's here, the installed share/rameno once installed).
+set(py_srcs ${CMAKE_CURRENT_SOURCE_DIR}/rameno/__init__.py)
+add_custom_command(TARGET rameno_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${py_srcs} ${pkg_dir}/
+  COMMENT "rameno: the Python package in ${pkg_dir}")
+set(RAMENO_PY_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+configure_file(_paths.py.in ${pkg_dir}/_paths.py @ONLY)
+set(RAMENO_PY_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/rameno)
+configure_file(_paths.py.in ${PROJECT_BINARY_DIR}/python-install/_paths.py @ONLY)
+
+set(RAMENO_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where cmake --install puts the rameno Python package (relative to the prefix)")
+install(TARGETS rameno_python LIBRARY DESTINATION ${RAMENO_PYTHON_INSTALL_DIR}/rameno)
+install(FILES ${py_srcs} ${PROJECT_BINARY_DIR}/python-install/_paths.py DESTINATION ${RAMENO_PYTHON_INSTALL_DIR}/rameno)
+
+# The Python tests (pytest) run from ctest, with the package from the build tree.
+if(RAMENO_BUILD_TESTS AND GTest_FOUND)
+  add_test(NAME python.pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAMENO_CLI=$<TARGET_FILE:rameno_cli>;RAMENO_BUILD_DIR=${PROJECT_BINARY_DIR};MPLBACKEND=Agg")
+endif()
