@@ -30,7 +30,7 @@ __version__ = _rameno.__version__
 
 __all__ = [
     "Error", "UsageError", "Trial", "Solution", "Calibration", "SolveOptions", "CalibrateOptions",
-    "read_trial", "solve", "calibrate", "data_dir", "__version__",
+    "Simulation", "read_trial", "solve", "calibrate", "simulate", "data_dir", "__version__",
 ]
 
 
@@ -354,3 +354,48 @@ def calibrate(static_trial, output, model=None, markers=None, options=None, **mo
         opts["markers"] = _os.fspath(markers)
     args = [_os.fspath(static_trial)] + _arguments(opts) + ["-o", _os.fspath(output)]
     return Calibration(_rameno._calibrate(args))
+
+
+# --- simulating ---------------------------------------------------------------------------------
+
+class Simulation:
+    """A simulated trial with its truth, as ``rameno simulate`` makes it (docs/SIMULATOR.md).
+
+    - ``trial``: the markers (a rameno.Trial, lab axes "x,z,-y", metres);
+    - ``truth``: the truth file's columns by name (TRIAL.truth.csv: ``frame``, ``time_s``, the ISB
+      humerothoracic and scapular angles ``ht_elevation_deg``, ``scapula_upward_rotation_deg``, ...,
+      true landmark positions ``TS_x_mm``, ..., and every moving DOF by its angles.csv name, degrees),
+      each a numpy array over the frames;
+    - ``truth_csv``: that file's text; ``written``: the files written when ``output`` was given.
+    """
+
+    def __init__(self, d):
+        self.trial = Trial._from_dict(d["trial"])
+        self.truth_csv = d["truth_csv"]
+        lines = [ln for ln in self.truth_csv.splitlines() if ln and not ln.startswith("#")]
+        header = lines[0].split(",")
+        values = _np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]]).reshape(-1, len(header))
+        self.truth = {name: values[:, i] for i, name in enumerate(header)}
+        self.truth["frame"] = self.truth["frame"].astype(_np.int64)
+        self.report = d["report"]
+        self.written = list(d["written"])
+        self.warnings = list(d["warnings"])
+
+    def __repr__(self):
+        return f"<rameno.Simulation {self.trial.frame_count} frames, {len(self.truth)} truth columns>"
+
+
+def simulate(motion, output=None, options=None, **more):
+    """Simulates a trial with known truth, as ``rameno simulate MOTION`` does.
+
+    ``motion``: ABD, FLX, EX, IN, SCAPTION, STATIC, CIRCUMDUCTION, ELBOWFLEX or "curves:FILE".
+    Options by the command line's names: ``frames=1400``, ``seed=7``, ``noise_mm=1.0``, ``sta=0``,
+    ``gaps=10``, ``height=1.8``, ``scapula_markers=True``. With ``output`` (TRIAL.tsv) the trial,
+    TRIAL.truth.csv and TRIAL.subject.x3d are written, exactly as the command line writes them.
+    """
+    opts = dict(options or {})
+    opts.update(more)
+    args = [str(motion)] + _arguments(opts)
+    if output is not None:
+        args += ["-o", _os.fspath(output)]
+    return Simulation(_rameno._simulate(args))

@@ -13,13 +13,16 @@
 #include <vector>
 
 #include "calibrate_options.hpp"
+#include "simulate_options.hpp"
 #include "command.hpp"
 #include "common.hpp"
 #include "solve_options.hpp"
 #include "rameno/io/marker_file.hpp"
 #include "rameno/model/pose.hpp"
 #include "rameno/pipeline/calibrate.hpp"
+#include "rameno/pipeline/simulate.hpp"
 #include "rameno/pipeline/solve.hpp"
+#include "rameno/io/truth.hpp"
 #include "rameno/report/export.hpp"
 
 namespace py = pybind11;
@@ -277,6 +280,26 @@ py::dict calibrate(const std::vector<std::string>& args) {
   return d;
 }
 
+py::dict simulate(const std::vector<std::string>& args) {
+  const cli::SimulateArgs a = parse_args<cli::SimulateArgs>("simulate", args, [](CLI::App& app, cli::SimulateArgs& x) {
+    cli::add_simulate_options(app, x, false);
+  });
+  const pipeline::SimulationJob job = guarded([&] { return cli::simulation_job(a); });
+  std::vector<Warning> warnings;
+  Result<pipeline::SimulationOutcome> outcome = [&] {
+    py::gil_scoped_release release;
+    return pipeline::run_simulation(job, warnings);
+  }();
+  if (!outcome.ok()) raise_error(outcome.error());
+  py::dict d;
+  d["trial"] = trial_dict(outcome->simulated.markers);
+  d["truth_csv"] = io::format_truth_csv(outcome->simulated.truth);
+  d["report"] = pipeline::format_outcome(job, *outcome);
+  d["written"] = outcome->written;
+  d["warnings"] = warning_list(warnings);
+  return d;
+}
+
 }  // namespace
 }  // namespace rameno::python
 
@@ -293,6 +316,7 @@ PYBIND11_MODULE(_rameno, m) {
   m.def("_read_trial", &read_trial, py::arg("path"), py::arg("strip_prefix"), py::arg("keep_zero"), py::arg("axes"));
   m.def("_solve", &solve, py::arg("trial"), py::arg("args"));
   m.def("_calibrate", &calibrate, py::arg("args"));
+  m.def("_simulate", &simulate, py::arg("args"));
   // Options checked as the command line checks them, without running anything.
   m.def("_check_solve", [](const std::vector<std::string>& args) {
     const auto a = parse_args<rameno::cli::SolveArgs>("solve", args, rameno::cli::add_solve_options);
