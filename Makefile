@@ -2,6 +2,7 @@
 #   make demo    install what is missing (Debian packages), build the CLI, solve the bundled sample trial
 #   make test    the same set-up, then the whole test suite
 #   make bench   the same set-up, then the Google Benchmark suite (Release build)
+#   make bench-python  the Python module's overhead over the C++ solve (Release build, docs/PYTHON.md)
 #   make sanitize the same set-up, then the math, model, anatomy, mocap, sim, ik and io tests under ASan and UBSan (build-sanitize/)
 #   make trials  regenerate the bundled synthetic trials data/trials/synthetic (docs/SIMULATOR.md)
 BUILD   ?= build
@@ -9,7 +10,7 @@ JOBS    ?= 2
 # Ninja when it is there, looked for when the recipe runs (bootstrap may just have installed it).
 GEN      = $$(command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize bench trials clean
+.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize bench bench-python trials clean
 
 all: build
 
@@ -61,6 +62,14 @@ bench: bootstrap
 	cmake -S . -B $(BUILD)-bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DRAMENO_BUILD_TESTS=OFF
 	cmake --build $(BUILD)-bench -j$(JOBS) --target rameno_bench
 	$(BUILD)-bench/bin/rameno_bench $(BENCH_ARGS)
+
+# The Python module against the C++ pipeline on the same job (bench/python_overhead.py), with
+# Debian's python3 (the one whose packages provide numpy).
+PYTHON ?= $$(test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
+bench-python: bootstrap
+	cmake -S . -B $(BUILD)-bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DRAMENO_BUILD_TESTS=OFF
+	cmake --build $(BUILD)-bench -j$(JOBS) --target rameno_bench rameno_python
+	PYTHONPATH=$(BUILD)-bench/python $(PYTHON) bench/python_overhead.py --bench $(BUILD)-bench/bin/rameno_bench $(BENCH_ARGS)
 
 # The thesis's four motions (§9.1) with the simulator's defaults; a test checks that ABD regenerates
 # byte for byte, so rerun this (and commit the data) whenever the simulator changes.

@@ -19,13 +19,14 @@ set(py_srcs ${CMAKE_CURRENT_SOURCE_DIR}/rameno/__init__.py)
 add_custom_command(TARGET rameno_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${py_srcs} ${pkg_dir}/
   COMMENT "rameno: the Python package in ${pkg_dir}")
-set(RAMENO_PY_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
-configure_file(_paths.py.in ${pkg_dir}/_paths.py @ONLY)
-set(RAMENO_PY_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/rameno)
-configure_file(_paths.py.in ${PROJECT_BINARY_DIR}/python-install/_paths.py @ONLY)
-
 set(RAMENO_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the rameno Python package (relative to the prefix)")
+set(RAMENO_PY_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+configure_file(_paths.py.in ${pkg_dir}/_paths.py @ONLY)
+# Installed, the data is found relative to the package, so that any --prefix works.
+file(RELATIVE_PATH rel_data /${RAMENO_PYTHON_INSTALL_DIR}/rameno /${CMAKE_INSTALL_DATADIR}/rameno)
+set(RAMENO_PY_DATA_DIR "@PACKAGE@/${rel_data}")
+configure_file(_paths.py.in ${PROJECT_BINARY_DIR}/python-install/_paths.py @ONLY)
 install(TARGETS rameno_python LIBRARY DESTINATION ${RAMENO_PYTHON_INSTALL_DIR}/rameno)
 install(FILES ${py_srcs} ${PROJECT_BINARY_DIR}/python-install/_paths.py DESTINATION ${RAMENO_PYTHON_INSTALL_DIR}/rameno)
 
