@@ -116,7 +116,7 @@ add_library(rameno::rameno ALIAS rameno)
 if(RAMENO_BUILD_APPS)
   # The options of the subcommands and how they become the pipeline's jobs, with the subcommand
   # registry: a library of their own, since the Python module (python/) parses the same options.
-  set(RAMENO_CLI_OPTION_FILES command common solve_options export_options marker_cleaning solver_options calibrate_options simulate_options)
+  set(RAMENO_CLI_OPTION_FILES command common solve_options export_options marker_cleaning solver_options calibrate_options simulate_options validate_options)
   set(option_srcs "")
   foreach(f ${RAMENO_CLI_OPTION_FILES})
     list(APPEND option_srcs ${PROJECT_SOURCE_DIR}/apps/rameno/${f}.cpp)

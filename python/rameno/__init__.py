@@ -30,7 +30,7 @@ __version__ = _rameno.__version__
 
 __all__ = [
     "Error", "UsageError", "Trial", "Solution", "Calibration", "SolveOptions", "CalibrateOptions",
-    "Simulation", "read_trial", "solve", "calibrate", "simulate", "data_dir", "__version__",
+    "Simulation", "Validation", "read_trial", "solve", "calibrate", "simulate", "validate", "data_dir", "__version__",
 ]
 
 
@@ -399,3 +399,55 @@ def simulate(motion, output=None, options=None, **more):
     if output is not None:
         args += ["-o", _os.fspath(output)]
     return Simulation(_rameno._simulate(args))
+
+
+# --- validating ---------------------------------------------------------------------------------
+
+class Validation:
+    """What ``rameno validate`` finds (docs/VALIDATION.md).
+
+    - ``summary``: the dict validation.json holds: ``held_out[NAME]`` with ``rms_mm``, ``median_mm``,
+      ``max_mm``, ``frames`` and the ``site``; with the scapula's AA, TS, AI held out,
+      ``scapula_deg[internal_rotation|upward_rotation|posterior_tilt]`` (``rms``, ``mean``, ``max``:
+      solved minus measured, ISB); ``elevation_bins``, the same per 30 deg of humerothoracic elevation;
+    - ``solve``: the solve's summary.json dict; ``subject_path``: the calibrated model;
+    - ``report``: the text of validation.txt; ``written``: every file written; ``warnings``.
+    """
+
+    def __init__(self, d):
+        self.summary = _json.loads(d["validation_json"])
+        self.solve = _json.loads(d["summary_json"])
+        self.subject_path = d["subject_path"]
+        self.report = d["report"]
+        self.written = list(d["written"])
+        self.warnings = list(d["warnings"])
+
+    def held_out_rms_mm(self):
+        """Held-out marker name -> its RMS distance from its Site, millimetres."""
+        return {name: v["rms_mm"] for name, v in self.summary["held_out"].items()}
+
+    def __repr__(self):
+        return f"<rameno.Validation {', '.join(f'{k} {v:.1f} mm' for k, v in self.held_out_rms_mm().items())}>"
+
+
+def validate(motion, static, hold_out, output, model=None, markers=None, static_frames=None, options=None, **more):
+    """Validates a solve on a real subject by held-out markers, as ``rameno validate`` does.
+
+    Calibrates ``model`` on the ``static`` trial with every marker (``static_frames``, e.g.
+    "1:100"), solves ``motion`` without the ``hold_out`` markers (a list of names) and reports each
+    held-out marker's distance from its Site and, with the scapula's AA, TS and AI held out, the
+    scapular ISB angles measured and solved. Writes into the folder ``output`` (the subject model,
+    the solve's files, validation.json/.txt/.svg). Solve options by the command line's names.
+    """
+    opts = dict(options.options) if isinstance(options, SolveOptions) else dict(options or {})
+    opts.update(more)
+    if model is not None:
+        opts["model"] = _os.fspath(model)
+    if markers is not None:
+        opts["markers"] = _os.fspath(markers)
+    opts["static"] = _os.fspath(static)
+    opts["hold_out"] = list(hold_out) if not isinstance(hold_out, str) else hold_out
+    if static_frames is not None:
+        opts["static_frames"] = static_frames
+    args = [_os.fspath(motion)] + _arguments(opts) + ["-o", _os.fspath(output)]
+    return Validation(_rameno._validate(args))

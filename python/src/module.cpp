@@ -14,6 +14,7 @@
 
 #include "calibrate_options.hpp"
 #include "simulate_options.hpp"
+#include "validate_options.hpp"
 #include "command.hpp"
 #include "common.hpp"
 #include "solve_options.hpp"
@@ -21,6 +22,7 @@
 #include "rameno/model/pose.hpp"
 #include "rameno/pipeline/calibrate.hpp"
 #include "rameno/pipeline/simulate.hpp"
+#include "rameno/pipeline/validate.hpp"
 #include "rameno/pipeline/solve.hpp"
 #include "rameno/io/truth.hpp"
 #include "rameno/report/export.hpp"
@@ -280,6 +282,29 @@ py::dict calibrate(const std::vector<std::string>& args) {
   return d;
 }
 
+py::dict validate(const std::vector<std::string>& args) {
+  const cli::ValidateArgs a = parse_args<cli::ValidateArgs>("validate", args, cli::add_validate_options);
+  const pipeline::ValidationJob job = guarded([&] { return cli::validation_job(a); });
+  std::vector<Warning> warnings;
+  Result<pipeline::ValidationOutcome> outcome = [&] {
+    py::gil_scoped_release release;
+    return pipeline::run_validation(job, warnings);
+  }();
+  if (!outcome.ok()) raise_error(outcome.error());
+  py::dict d;
+  d["validation_json"] = report::format_validation_json(outcome->report, outcome->settings);
+  d["summary_json"] = pipeline::summary_json(outcome->solve);
+  d["subject_path"] = outcome->calibration.subject_path;
+  d["report"] = pipeline::format_outcome(*outcome);
+  std::vector<std::string> written{outcome->calibration.subject_path};
+  for (const auto& w : outcome->solve.written) written.push_back(w);
+  for (const auto& f : outcome->solve.exports.files) written.push_back(f.path);
+  for (const auto& w : outcome->written) written.push_back(w);
+  d["written"] = written;
+  d["warnings"] = warning_list(warnings);
+  return d;
+}
+
 py::dict simulate(const std::vector<std::string>& args) {
   const cli::SimulateArgs a = parse_args<cli::SimulateArgs>("simulate", args, [](CLI::App& app, cli::SimulateArgs& x) {
     cli::add_simulate_options(app, x, false);
@@ -317,6 +342,7 @@ PYBIND11_MODULE(_rameno, m) {
   m.def("_solve", &solve, py::arg("trial"), py::arg("args"));
   m.def("_calibrate", &calibrate, py::arg("args"));
   m.def("_simulate", &simulate, py::arg("args"));
+  m.def("_validate", &validate, py::arg("args"));
   // Options checked as the command line checks them, without running anything.
   m.def("_check_solve", [](const std::vector<std::string>& args) {
     const auto a = parse_args<rameno::cli::SolveArgs>("solve", args, rameno::cli::add_solve_options);

@@ -1,0 +1,166 @@
+#include "rameno/eval/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "rameno/anatomy/isb_frames.hpp"
+#include "rameno/ik/motion.hpp"
+#include "rameno/model/pose.hpp"
+
+namespace rameno::eval {
+
+ValidationStats validation_stats(std::vector<double> v) {
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  ValidationStats s;
+  s.frames = v.size();
+  if (v.empty()) return s;
+  double sq = 0.0, sum = 0.0;
+  for (const double x : v) {
+    sq += x * x;
+    sum += x;
+    s.max = std::max(s.max, std::abs(x));
+  }
+  s.rms = std::sqrt(sq / static_cast<double>(v.size()));
+  s.mean = sum / static_cast<double>(v.size());
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  s.median = *mid;
+  if (v.size() % 2 == 0) s.median = (s.median + *std::max_element(v.begin(), mid)) / 2.0;
+  return s;
+}
+
+namespace {
+
+constexpr double kBin = std::numbers::pi / 6.0;  // 30°
+
+// The held-out marker bound to `site`, as an index into plan.markers.
+std::optional<std::size_t> held_out_at(const ik::SolveProblem& p, const std::vector<std::size_t>& excluded,
+                                       const char* site) {
+  const auto id = p.skeleton.find_site(site);
+  if (!id) return std::nullopt;
+  for (const std::size_t b : excluded)
+    if (p.plan.markers[b].site == *id) return b;
+  return std::nullopt;
+}
+
+}  // namespace
+
+ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSolution& sol) {
+  const std::vector<std::size_t> excluded = p.excluded();
+  if (excluded.empty()) throw std::invalid_argument("validate_held_out: no marker was held out of the solve");
+  ValidationReport r;
+  const std::size_t nf = sol.frames.size(), nb = sol.marker_count;
+  auto error_at = [&](std::size_t f, std::size_t b) {
+    return sol.frames[f].placed ? sol.marker_error_m[f * nb + b] : std::numeric_limits<double>::quiet_NaN();
+  };
+  for (const std::size_t b : excluded) {
+    HeldOutMarker h;
+    h.name = p.trial.marker_names[p.plan.markers[b].marker];
+    h.site = p.skeleton.site(p.plan.markers[b].site).name;
+    std::vector<double> e(nf);
+    for (std::size_t f = 0; f < nf; ++f) e[f] = error_at(f, b);
+    h.error_m = validation_stats(std::move(e));
+    r.held_out.push_back(std::move(h));
+  }
+
+  // The solved thorax, humerus and scapula per frame; the measured scapula from its markers.
+  std::string why;
+  const auto isb = anatomy::isb_shoulder_frames(p.skeleton, &why);
+  std::vector<double> elevation(nf, std::numeric_limits<double>::quiet_NaN());
+  const auto aa = held_out_at(p, excluded, "r_angulus_acromialis"), ts = held_out_at(p, excluded, "r_trigonum_spinae"),
+             ai = held_out_at(p, excluded, "r_angulus_inferior");
+  if (!isb) {
+    r.no_elevation = why;
+  } else {
+    const model::Skeleton& skel = p.skeleton;
+    const model::Motion motion = ik::motion_from_solution(skel, p.dofs(), sol);
+    std::unordered_map<std::int64_t, std::size_t> row;
+    for (std::size_t i = 0; i < p.trial.frame_numbers.size(); ++i) row.emplace(p.trial.frame_numbers[i], i);
+    const model::SiteId s_aa = skel.site_id("r_angulus_acromialis"), s_ts = skel.site_id("r_trigonum_spinae"),
+                        s_ai = skel.site_id("r_angulus_inferior");
+    if (aa && ts && ai) {
+      r.scapula.emplace();
+      r.scapula->aa = p.trial.marker_names[p.plan.markers[*aa].marker];
+      r.scapula->ts = p.trial.marker_names[p.plan.markers[*ts].marker];
+      r.scapula->ai = p.trial.marker_names[p.plan.markers[*ai].marker];
+    }
+    model::Pose pose(skel);
+    model::KinematicsWorkspace ws(skel);
+    for (std::size_t f = 0; f < nf && f < motion.frame_count(); ++f) {
+      if (!sol.frames[f].placed) continue;
+      motion.pose(f, pose);
+      model::forward_kinematics(skel, pose, ws);
+      const Eigen::Matrix3d thorax = ws.joint_rotation[isb->thorax.value] * isb->thorax_rest;
+      const Eigen::Matrix3d humerus = ws.joint_rotation[isb->humerus.value] * isb->humerus_rest;
+      elevation[f] = anatomy::humerothoracic_angles(thorax.transpose() * humerus).elevation;
+      if (!r.scapula) continue;
+      const auto it = row.find(sol.frames[f].frame);
+      if (it == row.end()) continue;
+      const std::size_t i = it->second;
+      const std::size_t m_aa = p.plan.markers[*aa].marker, m_ts = p.plan.markers[*ts].marker,
+                        m_ai = p.plan.markers[*ai].marker;
+      if (p.trial.is_gap(i, m_aa) || p.trial.is_gap(i, m_ts) || p.trial.is_gap(i, m_ai)) continue;
+      try {
+        const Eigen::Matrix3d measured = anatomy::isb_scapula_frame(p.trial.at(i, m_aa), p.trial.at(i, m_ts), p.trial.at(i, m_ai));
+        const Eigen::Matrix3d solved =
+            anatomy::isb_scapula_frame(ws.site_position[s_aa.value], ws.site_position[s_ts.value], ws.site_position[s_ai.value]);
+        r.scapula->frames.push_back({sol.frames[f].frame, elevation[f], anatomy::scapula_angles(thorax.transpose() * measured),
+                                     anatomy::scapula_angles(thorax.transpose() * solved)});
+      } catch (const std::invalid_argument&) {
+        // Three measured points on a line (a marker swapped onto another): no scapula this frame.
+      }
+    }
+    if (r.scapula) {
+      std::vector<double> ir, ur, pt;
+      for (const auto& s : r.scapula->frames) {
+        ir.push_back(s.solved.internal_rotation - s.measured.internal_rotation);
+        ur.push_back(s.solved.upward_rotation - s.measured.upward_rotation);
+        pt.push_back(s.solved.posterior_tilt - s.measured.posterior_tilt);
+      }
+      r.scapula->internal_rotation = validation_stats(ir);
+      r.scapula->upward_rotation = validation_stats(ur);
+      r.scapula->posterior_tilt = validation_stats(pt);
+    }
+  }
+
+  // 30° bins of humerothoracic elevation, from 0 to the largest solved.
+  double top = 0.0;
+  for (const double e : elevation)
+    if (std::isfinite(e)) top = std::max(top, e);
+  if (isb) {
+    const int bins = std::max(1, static_cast<int>(std::floor(top / kBin)) + 1);
+    for (int k = 0; k < bins; ++k) {
+      ElevationBin bin;
+      bin.from = k * kBin;
+      bin.to = (k + 1) * kBin;
+      auto in_bin = [&](double e) { return std::isfinite(e) && e >= bin.from && e < bin.to; };
+      for (std::size_t f = 0; f < nf; ++f) bin.frames += in_bin(elevation[f]) ? 1 : 0;
+      if (bin.frames == 0) continue;
+      for (const std::size_t b : excluded) {
+        std::vector<double> e;
+        for (std::size_t f = 0; f < nf; ++f)
+          if (in_bin(elevation[f])) e.push_back(error_at(f, b));
+        bin.held_out.push_back(validation_stats(std::move(e)));
+      }
+      if (r.scapula) {
+        std::vector<double> ir, ur, pt;
+        for (const auto& s : r.scapula->frames)
+          if (in_bin(s.elevation)) {
+            ir.push_back(s.solved.internal_rotation - s.measured.internal_rotation);
+            ur.push_back(s.solved.upward_rotation - s.measured.upward_rotation);
+            pt.push_back(s.solved.posterior_tilt - s.measured.posterior_tilt);
+          }
+        bin.internal_rotation = validation_stats(ir);
+        bin.upward_rotation = validation_stats(ur);
+        bin.posterior_tilt = validation_stats(pt);
+      }
+      r.bins.push_back(std::move(bin));
+    }
+  }
+  return r;
+}
+
+}  // namespace rameno::eval
