@@ -30,7 +30,7 @@ __version__ = _rameno.__version__
 
 __all__ = [
     "Error", "UsageError", "Trial", "Solution", "Calibration", "SolveOptions", "CalibrateOptions",
-    "Simulation", "Validation", "read_trial", "solve", "calibrate", "simulate", "validate", "data_dir", "__version__",
+    "Simulation", "Validation", "Model", "MarkerSet", "read_model", "read_marker_set", "read_trial", "solve", "calibrate", "simulate", "validate", "data_dir", "__version__",
 ]
 
 
@@ -235,6 +235,55 @@ def read_trial(path, strip_prefix=False, keep_zero=False, axes=None):
     """
     d = _rameno._read_trial(_os.fspath(path), bool(strip_prefix), bool(keep_zero), axes or "")
     return Trial._from_dict(d)
+
+
+# --- models and marker sets --------------------------------------------------------------------
+
+class Model:
+    """An H-Anim humanoid as rameno reads it: ``joints`` (dicts: name, parent, center) and ``sites``
+    (dicts: name, joint, segment, position), positions in model space at rest (metres, +Y up, facing
+    +Z); ``path``, ``name``, ``warnings``. ``site(name)`` and ``joint(name)`` find one by name."""
+
+    def __init__(self, d):
+        self.path = d["path"]
+        self.name = d["name"]
+        self.joints = [dict(j, center=_np.array(j["center"])) for j in d["joints"]]
+        self.sites = [dict(s, position=_np.array(s["position"])) for s in d["sites"]]
+        self.warnings = list(d["warnings"])
+
+    def joint(self, name):
+        return next(j for j in self.joints if j["name"] == name)
+
+    def site(self, name):
+        return next(s for s in self.sites if s["name"] == name)
+
+    def __repr__(self):
+        return f"<rameno.Model {self.name or self.path}: {len(self.joints)} joints, {len(self.sites)} sites>"
+
+
+def read_model(model="default"):
+    """Reads an H-Anim model (X3D, VRML97, ClassicVRML), or "default", the bundled humanoid."""
+    return Model(_rameno._read_model(_os.fspath(model)))
+
+
+class MarkerSet:
+    """A marker set (docs/MARKERSETS.md): ``markers`` (dicts: name, site, weight, role, short_name,
+    aliases, segment), ``name``, ``description``, ``path``, ``warnings``."""
+
+    def __init__(self, d):
+        self.path = d["path"]
+        self.name = d["name"]
+        self.description = d["description"]
+        self.markers = [dict(m) for m in d["markers"]]
+        self.warnings = list(d["warnings"])
+
+    def __repr__(self):
+        return f"<rameno.MarkerSet {self.name}: {len(self.markers)} markers>"
+
+
+def read_marker_set(markers="thesis"):
+    """Reads a marker set: a JSON file or a bundled name (thesis, isb, thesis-scapula, ktk-wheelchair)."""
+    return MarkerSet(_rameno._read_marker_set(_os.fspath(markers)))
 
 
 # --- solving ------------------------------------------------------------------------------------

@@ -18,7 +18,9 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "solve_options.hpp"
+#include "rameno/io/hanim.hpp"
 #include "rameno/io/marker_file.hpp"
+#include "rameno/io/marker_set.hpp"
 #include "rameno/model/pose.hpp"
 #include "rameno/pipeline/calibrate.hpp"
 #include "rameno/pipeline/simulate.hpp"
@@ -175,6 +177,68 @@ py::dict read_trial(const std::string& path, bool strip_prefix, bool keep_zero, 
   }();
   if (!trial.ok()) raise_error(trial.error());
   py::dict d = trial_dict(*trial);
+  d["warnings"] = warning_list(warnings);
+  return d;
+}
+
+// A model's joints and Sites as plain values (model space at rest, metres).
+py::dict read_model(const std::string& name_or_path) {
+  const std::string path = guarded([&] { return cli::resolve_model_path(name_or_path); });
+  std::vector<Warning> warnings;
+  Result<model::Skeleton> skel = [&] {
+    py::gil_scoped_release release;
+    return io::read_hanim(path, {}, &warnings);
+  }();
+  if (!skel.ok()) raise_error(skel.error());
+  auto vec = [](const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };
+  py::list joints, sites;
+  for (const auto& j : skel->joints()) {
+    py::dict d;
+    d["name"] = j.name;
+    d["parent"] = j.parent ? py::object(py::str(skel->joint(*j.parent).name)) : py::object(py::none());
+    d["center"] = vec(j.center);
+    joints.append(d);
+  }
+  for (const auto& s : skel->sites()) {
+    py::dict d;
+    d["name"] = s.name;
+    d["joint"] = skel->joint(s.joint).name;
+    d["segment"] = s.segment ? py::object(py::str(skel->segment(*s.segment).name)) : py::object(py::none());
+    d["position"] = vec(s.position);
+    sites.append(d);
+  }
+  py::dict d;
+  d["path"] = path;
+  d["name"] = skel->info().name;
+  d["joints"] = joints;
+  d["sites"] = sites;
+  d["warnings"] = warning_list(warnings);
+  return d;
+}
+
+// A marker set's entries as plain values.
+py::dict read_marker_set(const std::string& name_or_path) {
+  const std::string path = guarded([&] { return cli::resolve_markerset_path(name_or_path); });
+  std::vector<Warning> warnings;
+  auto set = io::load_marker_set(path, &warnings);
+  if (!set.ok()) raise_error(set.error());
+  py::list entries;
+  for (const auto& m : set->markers) {
+    py::dict d;
+    d["name"] = m.name;
+    d["site"] = m.site;
+    d["weight"] = m.weight;
+    d["role"] = std::string(mocap::to_string(m.role));
+    d["short_name"] = m.short_name ? py::object(py::str(*m.short_name)) : py::object(py::none());
+    d["aliases"] = m.aliases;
+    d["segment"] = m.segment ? py::object(py::str(*m.segment)) : py::object(py::none());
+    entries.append(d);
+  }
+  py::dict d;
+  d["path"] = path;
+  d["name"] = set->name;
+  d["description"] = set->description;
+  d["markers"] = entries;
   d["warnings"] = warning_list(warnings);
   return d;
 }
@@ -340,6 +404,8 @@ PYBIND11_MODULE(_rameno, m) {
   m.def("_data_dir", [] { return rameno::cli::data_dir(); });
   m.def("_read_trial", &read_trial, py::arg("path"), py::arg("strip_prefix"), py::arg("keep_zero"), py::arg("axes"));
   m.def("_solve", &solve, py::arg("trial"), py::arg("args"));
+  m.def("_read_model", &read_model, py::arg("name_or_path"));
+  m.def("_read_marker_set", &read_marker_set, py::arg("name_or_path"));
   m.def("_calibrate", &calibrate, py::arg("args"));
   m.def("_simulate", &simulate, py::arg("args"));
   m.def("_validate", &validate, py::arg("args"));

@@ -62,3 +62,20 @@ def test_calibrate_writes_the_subject_the_cli_writes(tmp_path):
 def test_calibrate_options_are_checked():
     with pytest.raises(rameno.UsageError, match="--frames"):
         rameno.CalibrateOptions(frames="x:y")
+
+
+def test_models_and_marker_sets_read_as_the_cli_lists_them():
+    m = rameno.read_model()
+    info = run_cli("info", m.path, "--json").stdout
+    import json
+    counts = json.loads(info)
+    assert len(m.joints) == counts["joints"] and len(m.sites) == counts["sites"]
+    gh = m.joint("r_shoulder")
+    assert gh["parent"] == "r_acromioclavicular"
+    assert gh["center"].shape == (3,)
+    ts = m.site("r_trigonum_spinae")
+    assert ts["joint"] == "r_acromioclavicular"
+    s = rameno.read_marker_set("thesis")
+    assert {e["site"] for e in s.markers} >= {"r_elbow_lat", "r_elbow_med", "r_deltoid"}
+    with pytest.raises(rameno.Error):
+        rameno.read_marker_set(DATA / "models" / "rameno-humanoid.x3d")
