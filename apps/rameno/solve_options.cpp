@@ -47,7 +47,12 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("--frames", a.frames, "Frame numbers start:stop[:step], inclusive, e.g. 80:1200:10");
   sub.add_option("--start", a.start, "Each frame from the previous solution (previous: continuous curves) or from the rest pose (rest: the thesis, §9.1; frames independent, parallel with --threads)")
       ->capture_default_str();
-  sub.add_option("--threads", a.threads, "Frames solved in parallel (with --start rest)")
+  sub.add_option("--chunk-frames", a.chunk_frames,
+                 "--start previous: the trial in chunks of this many frames, each warm within itself from 50 frames "
+                 "before it, solved in parallel with --threads and stitched where the paths meet; the answer does not "
+                 "depend on --threads (0: one path through the whole trial)")
+      ->capture_default_str();
+  sub.add_option("--threads", a.threads, "Threads: frames in parallel with --start rest, chunks of frames with --start previous (--chunk-frames)")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
   sub.add_option("--decimals", a.decimals, "Decimals of the angles in angles.csv (degrees; 12 keeps every digit a solve "
@@ -197,10 +202,7 @@ pipeline::SolveJob solve_job(const SolveArgs& given) {
   }
   o.start = parse_choice(ik::parse_start_pose(a.start), "--start", a.start, "rest or previous");
   o.threads = std::max(1, a.threads);
-  if (o.start == ik::StartPose::previous && a.threads > 1) {
-    if (!a.quiet) std::cerr << "warning: --threads needs --start rest (a warm start solves the frames in order); using 1 thread\n";
-    o.threads = 1;
-  }
+  o.chunk_frames = a.chunk_frames;
   apply_solver_options(a.solver, o);
   if (a.rts) {
     ik::TrialSmoothingOptions& sm = job.smoothing.emplace();

@@ -22,6 +22,7 @@ struct SolveArgs {
   double tolerance = 0.02;
   int max_iterations = 1000;
   int threads = 1;
+  std::size_t chunk_frames = 2000;   // --chunk-frames: the warm start in chunks (ik::TrialSolveOptions)
   int decimals = 4;                  // --decimals: of angles.csv
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
   bool no_clean = false;  ///< --no-clean

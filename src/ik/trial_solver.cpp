@@ -3,6 +3,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+
+#include <numbers>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -186,17 +188,18 @@ void report_chains(const Plan& plan, const mocap::MarkerTrial& trial, std::size_
   }
 }
 
-// The first of `frames` (an index into it) with enough root markers for the plan's placement;
-// frames.size() when none has.
-std::size_t first_placeable(const Plan& plan, const mocap::MarkerTrial& trial, const std::vector<std::size_t>& frames) {
+// The first of frames[lo, hi) with enough root markers for the plan's placement, counted from lo;
+// hi - lo when none has.
+std::size_t first_placeable(const Plan& plan, const mocap::MarkerTrial& trial, const std::vector<std::size_t>& frames,
+                            std::size_t lo, std::size_t hi) {
   if (plan.placement.method == PlacementMethod::none) return 0;
   const auto& pb = plan.placement.bindings;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
+  for (std::size_t i = lo; i < hi; ++i) {
     std::size_t seen = 0;
     for (auto b : pb) seen += trial.at(frames[i], plan.markers[b].marker).allFinite() && plan.markers[b].weight > 0.0;
-    if (seen >= 3) return i;
+    if (seen >= 3) return i - lo;
   }
-  return frames.size();
+  return hi - lo;
 }
 
 }  // namespace
@@ -380,45 +383,207 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
 
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> done{0};
-  auto solve_one = [&](std::size_t i, FrameWorkspace& ws, std::span<double> q, int passes = 1) {
-    const FrameOutput out{std::span(sol.chain_reports).subspan(i * sol.chain_count, sol.chain_count),
-                          std::span(sol.marker_error_m).subspan(i * sol.marker_count, sol.marker_count),
-                          &sol.placement[i]};
+  const std::size_t nd = dm.size();
+  // Solves frame i (an index into `frames`) into row `row` of `into` (the solution, or a chunk's
+  // scratch rows for the frames it solves only to warm up).
+  auto solve_into = [&](std::size_t i, TrialSolution& into, std::size_t row, FrameWorkspace& ws, std::span<double> q,
+                        int passes) {
+    const FrameOutput out{std::span(into.chain_reports).subspan(row * sol.chain_count, sol.chain_count),
+                          std::span(into.marker_error_m).subspan(row * sol.marker_count, sol.marker_count),
+                          &into.placement[row]};
     int iterations = 0;
     for (int p = 0; p < passes; ++p) {
-      sol.frames[i] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws, out, task, wb);
-      iterations += sol.frames[i].iterations;
+      into.frames[row] = solve_frame(s, dm, plan, trial, frames[i], q, options, ws, out, task, wb);
+      iterations += into.frames[row].iterations;
     }
-    sol.frames[i].iterations = iterations;
+    into.frames[row].iterations = iterations;
+    if (q.data() != into.q.data() + row * nd) std::copy(q.begin(), q.end(), into.q.begin() + static_cast<std::ptrdiff_t>(row * nd));
     const std::size_t d = ++done;
     if (progress) progress(d, n);
   };
+  auto scratch_rows = [&](std::size_t rows) {
+    TrialSolution t;
+    t.frames.resize(rows);
+    t.q.assign(rows * nd, 0.0);
+    t.placement.resize(rows);
+    t.chain_reports.resize(rows * sol.chain_count);
+    t.marker_error_m.assign(rows * sol.marker_count, 0.0);
+    return t;
+  };
 
-  if (options.start == StartPose::previous || options.threads <= 1) {
+  // The warm start over frames [lo, hi): each frame from the solution of the last frame that
+  // converged (the rest pose until one has), so that a frame that failed does not hand its posture
+  // on. Frames before the first one whose root can be placed are solved last, backwards from it, so
+  // that they too can keep its placement (solve_frame). Frames [lo, keep) only warm the path up:
+  // they go to `warm` (row i - lo), the others to the solution.
+  auto warm_path = [&](std::size_t lo, std::size_t keep, std::size_t hi, TrialSolution& warm) {
     FrameWorkspace ws(s, dm, plan, wb);
-    // The warm start: the solution of the last frame that converged (the rest pose until one has),
-    // so that a frame that failed does not hand its posture on. With a warm start, frames before
-    // the first one whose root can be placed are solved last, backwards from it, so that they too
-    // can keep its placement (above).
-    std::vector<double> q(dm.size(), 0.0), start(dm.size(), 0.0);
-    const std::size_t first = options.start == StartPose::previous ? first_placeable(plan, trial, frames) : 0;
-    // The whole-body solve's first frame with a warm start starts from rest, far from its solution
-    // (its held chains by DLS, capped by the iteration limit): it is solved twice,
-    // the second time from the first pass's posture, so that the frames after it do not inherit a
-    // chain the first pass left short of its markers (measured on a real propulsion trial: a head
-    // marker 230 mm off in the first frame with one pass, as close as the next frame's with two).
+    std::vector<double> q(nd, 0.0), start(nd, 0.0);
+    const std::size_t first = lo + first_placeable(plan, trial, frames, lo, hi);
     auto solve_at = [&](std::size_t i) {
       std::copy(start.begin(), start.end(), q.begin());
-      solve_one(i, ws, q, options.solver == SolverKind::lm && options.start == StartPose::previous && i == first ? 2 : 1);
-      std::copy(q.begin(), q.end(), sol.q.begin() + static_cast<std::ptrdiff_t>(i * dm.size()));
-      if (options.start == StartPose::previous && sol.frames[i].converged) start = q;
+      // The whole-body solve's first frame starts from rest, far from its solution (its held chains
+      // by DLS, capped by the iteration limit): it is solved twice, the second time from the first
+      // pass's posture, so that the frames after it do not inherit a chain the first pass left short
+      // of its markers (measured on a real propulsion trial: a head marker 230 mm off in the first
+      // frame with one pass, as close as the next frame's with two).
+      const int passes = options.solver == SolverKind::lm && i == first ? 2 : 1;
+      if (i < keep) solve_into(i, warm, i - lo, ws, q, passes);
+      else solve_into(i, sol, i, ws, q, passes);
+      const FrameResult& r = i < keep ? warm.frames[i - lo] : sol.frames[i];
+      if (r.converged) start = q;
     };
-    for (std::size_t i = first; i < n; ++i) solve_at(i);
-    if (first > 0 && first < n) {
-      ws.pose.root_rotation = sol.placement[first].rotation;
-      ws.pose.root_translation = sol.placement[first].translation;
-      std::copy_n(sol.q.begin() + static_cast<std::ptrdiff_t>(first * dm.size()), dm.size(), start.begin());
-      for (std::size_t i = first; i-- > 0;) solve_at(i);
+    for (std::size_t i = first; i < hi; ++i) solve_at(i);
+    if (first > lo && first < hi) {
+      const mocap::RigidTransform& p = first < keep ? warm.placement[first - lo] : sol.placement[first];
+      ws.pose.root_rotation = p.rotation;
+      ws.pose.root_translation = p.translation;
+      const double* qf = first < keep ? &warm.q[(first - lo) * nd] : &sol.q[first * nd];
+      std::copy_n(qf, nd, start.begin());
+      for (std::size_t i = first; i-- > lo;) solve_at(i);
+    }
+  };
+
+  const std::size_t chunk = options.chunk_frames, overlap = options.chunk_overlap;
+  if (options.start == StartPose::previous && (chunk == 0 || n <= chunk + overlap)) {
+    TrialSolution none;
+    warm_path(0, 0, n, none);
+  } else if (options.start == StartPose::previous) {
+    // Chunks of `chunk` frames, each warm within itself from `overlap` frames before its start, in
+    // parallel; then, seam by seam in order, the solution is stitched: where a chunk's warm-up has
+    // not met the previous chunk's path at the frame before its start, the previous path goes on
+    // into the chunk, frame by frame, until the two agree, and the chunk's frames are kept from
+    // there. The answer depends on the chunk size but not on the thread count (each chunk has a
+    // workspace of its own); docs/SOLVERS.md gives the measurements.
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    std::vector<TrialSolution> warm(chunks);
+    tbb::task_arena arena(std::max(1, options.threads));
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+        const std::size_t b = c * chunk, e = std::min(n, b + chunk), lo = c == 0 ? 0 : b - std::min(b, overlap);
+        warm[c] = scratch_rows(b - lo);
+        warm_path(lo, b, e, warm[c]);
+      }, tbb::simple_partitioner());
+    });
+    // Two paths meet at a frame when every marker is within 0.1 mm of the distance from its Site it
+    // has on the other path — the same optimum — and, once each joint's angles are written as on the
+    // other path (the same rotation: a three-DOF joint has two sets of Euler angles for it, and every
+    // angle its whole turns), every DOF is within 0.02 rad (1.1°) of the other path's: a DOF the
+    // markers hardly see, such as a forearm's twist, keeps what its path gave it. From there the
+    // chunk's frames are kept, written as on the path they join, so that the curves stay continuous.
+    constexpr double kMeetMarker = 1e-4, kMeetDof = 0.02, kTurn = 2.0 * std::numbers::pi, kPi = std::numbers::pi;
+    const std::size_t nm = sol.marker_count;
+    struct Rewrite {
+      std::vector<std::uint8_t> branch;  ///< per joint: 0 as is, 1 (a+π, π−b, c+π), 2 (a+π, −b, c+π)
+      std::vector<double> turns;         ///< per DOF, added after the branch
+    };
+    auto branch_of = [&](std::span<double> q, const anatomy::JointDofs& jd, std::uint8_t k) {
+      if (k == 0) return;
+      const auto f = static_cast<std::size_t>(jd.first);
+      q[f] += kPi;
+      q[f + 1] = k == 1 ? kPi - q[f + 1] : -q[f + 1];
+      q[f + 2] += kPi;
+    };
+    std::vector<double> trial_q(nd);
+    // How to write `own` (a frame of the chunk's path) as `ref` (the same frame on the path it
+    // joins); nullopt when the two are not the same posture.
+    auto rewrite_for = [&](const double* ref, const double* own) -> std::optional<Rewrite> {
+      Rewrite w;
+      w.branch.assign(dm.joint_count(), 0);
+      w.turns.assign(nd, 0.0);
+      std::copy_n(own, nd, trial_q.begin());
+      for (std::size_t j = 0; j < dm.joint_count(); ++j) {
+        const anatomy::JointDofs& jd = dm.joint(model::JointId{static_cast<std::int32_t>(j)});
+        if (jd.count != 3) continue;
+        const auto f = static_cast<std::size_t>(jd.first);
+        const Eigen::Quaterniond r0 = dm.joint_rotation(model::JointId{static_cast<std::int32_t>(j)}, trial_q);
+        double best = std::numeric_limits<double>::infinity();
+        for (std::uint8_t k = 0; k < 3; ++k) {
+          std::vector<double> cand(trial_q.begin() + static_cast<std::ptrdiff_t>(f), trial_q.begin() + static_cast<std::ptrdiff_t>(f + 3));
+          branch_of(trial_q, jd, k);
+          const bool same = std::abs(dm.joint_rotation(model::JointId{static_cast<std::int32_t>(j)}, trial_q).dot(r0)) > 1.0 - 1e-12;
+          double worst = 0.0;
+          for (std::size_t d = f; d < f + 3; ++d) {
+            const double delta = ref[d] - trial_q[d];
+            worst = std::max(worst, std::abs(delta - kTurn * std::round(delta / kTurn)));
+          }
+          if (same && worst < best) {
+            best = worst;
+            w.branch[j] = k;
+          }
+          std::copy(cand.begin(), cand.end(), trial_q.begin() + static_cast<std::ptrdiff_t>(f));
+        }
+        branch_of(trial_q, jd, w.branch[j]);
+      }
+      for (std::size_t d = 0; d < nd; ++d) {
+        const double delta = ref[d] - trial_q[d];
+        w.turns[d] = std::round(delta / kTurn);
+        if (!(std::abs(delta - kTurn * w.turns[d]) <= kMeetDof)) return std::nullopt;
+      }
+      return w;
+    };
+    auto markers_meet = [&](const double* ea, const double* eb) {
+      for (std::size_t m = 0; m < nm; ++m)
+        if (std::isfinite(ea[m]) != std::isfinite(eb[m]) || (std::isfinite(ea[m]) && !(std::abs(ea[m] - eb[m]) <= kMeetMarker)))
+          return false;
+      return true;
+    };
+    auto apply = [&](const Rewrite& w, std::size_t from, std::size_t e) {
+      for (std::size_t i = from; i < e; ++i) {
+        std::span<double> q(sol.q.data() + i * nd, nd);
+        for (std::size_t j = 0; j < dm.joint_count(); ++j)
+          if (w.branch[j]) branch_of(q, dm.joint(model::JointId{static_cast<std::int32_t>(j)}), w.branch[j]);
+        for (std::size_t d = 0; d < nd; ++d) q[d] += w.turns[d] * kTurn;
+      }
+    };
+    std::vector<double> q(nd), kept(nd), start(nd);
+    TrialSolution scratch = scratch_rows(1);
+    for (std::size_t c = 1; c < chunks; ++c) {
+      const std::size_t b = c * chunk, e = std::min(n, b + chunk), lo = b - std::min(b, overlap);
+      const double* own = &warm[c].q[(b - 1 - lo) * nd];
+      if (sol.frames[b - 1].converged && warm[c].frames[b - 1 - lo].converged &&
+          markers_meet(&sol.marker_error_m[(b - 1) * nm], &warm[c].marker_error_m[(b - 1 - lo) * nm]))
+        if (const auto w = rewrite_for(&sol.q[(b - 1) * nd], own)) {
+          apply(*w, b, e);
+          continue;
+        }
+      // Go on along the previous path, from the last frame before b that converged, until it meets
+      // the chunk's.
+      FrameWorkspace ws(s, dm, plan, wb);
+      std::size_t from = b - 1;
+      while (from > 0 && !sol.frames[from].converged) --from;
+      std::copy_n(&sol.q[from * nd], nd, q.begin());
+      ws.pose.root_rotation = sol.placement[b - 1].rotation;
+      ws.pose.root_translation = sol.placement[b - 1].translation;
+      ws.has_placement = sol.frames[b - 1].placed;
+      std::vector<double> kept_errors(nm);
+      for (std::size_t i = b; i < e; ++i) {
+        std::copy_n(&sol.q[i * nd], nd, kept.begin());
+        std::copy_n(&sol.marker_error_m[i * nm], nm, kept_errors.begin());
+        const bool chunk_converged = sol.frames[i].converged;
+        start = q;
+        solve_into(i, scratch, 0, ws, q, 1);
+        if (chunk_converged && scratch.frames[0].converged && markers_meet(scratch.marker_error_m.data(), kept_errors.data()))
+          if (const auto w = rewrite_for(q.data(), kept.data())) {
+            apply(*w, i, e);
+            break;
+          }
+        sol.frames[i] = scratch.frames[0];
+        sol.placement[i] = scratch.placement[0];
+        std::copy_n(scratch.chain_reports.begin(), sol.chain_count,
+                    sol.chain_reports.begin() + static_cast<std::ptrdiff_t>(i * sol.chain_count));
+        std::copy_n(scratch.marker_error_m.begin(), sol.marker_count,
+                    sol.marker_error_m.begin() + static_cast<std::ptrdiff_t>(i * sol.marker_count));
+        std::copy(q.begin(), q.end(), sol.q.begin() + static_cast<std::ptrdiff_t>(i * nd));
+        if (!scratch.frames[0].converged) q = start;  // a failed frame does not hand its posture on
+      }
+    }
+  } else if (options.threads <= 1) {
+    FrameWorkspace ws(s, dm, plan, wb);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::span<double> q(sol.q.data() + i * nd, nd);
+      std::fill(q.begin(), q.end(), 0.0);
+      solve_into(i, sol, i, ws, q, 1);
     }
   } else {
     tbb::task_arena arena(options.threads);
@@ -427,9 +592,9 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4), [&](const tbb::blocked_range<std::size_t>& r) {
         FrameWorkspace& ws = workspaces.local();
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          std::span<double> q(sol.q.data() + i * dm.size(), dm.size());
+          std::span<double> q(sol.q.data() + i * nd, nd);
           std::fill(q.begin(), q.end(), 0.0);
-          solve_one(i, ws, q);
+          solve_into(i, sol, i, ws, q, 1);
         }
       });
     });

@@ -289,7 +289,7 @@ nlohmann::json settings_json(const SolveSettings& s, const mocap::MarkerTrial& t
                       {"convergence", std::string(ik::convergence_name(opt.common.convergence))},
                       {"tolerance_m", opt.common.tolerance_m},
                       {"max_iterations", opt.common.max_iterations}, {"frames", s.frames}, {"start", s.start},
-                      {"threads", opt.threads}, {"placement", s.placement}, {"exclude_markers", s.exclude_markers},
+                      {"threads", opt.threads}, {"chunk_frames", opt.chunk_frames}, {"placement", s.placement}, {"exclude_markers", s.exclude_markers},
                       {"lab_axes", s.lab_axes}, {"stiffness", s.stiffness},
                       {"joints", s.joints}, {"limits", s.limits ? "on" : "off"},
                       {"limits_option", s.limits_option}};

@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +54,39 @@ inline CliResult cli(const std::filesystem::path& dir, const std::string& args) 
   const std::string o = (dir / "stdout").string(), e = (dir / "stderr").string();
   const int status = std::system((std::string(RAMENO_CLI) + " " + args + " >" + o + " 2>" + e).c_str());
   return CliResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), slurp(e)};
+}
+
+/// A CSV file's header and rows; a cell that is not a number (text, empty) reads as NaN.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  /// The column named `name`; throws std::out_of_range when there is none.
+  [[nodiscard]] std::size_t column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    throw std::out_of_range("no column " + name);
+  }
+};
+inline Table read_table(const std::filesystem::path& p) {
+  Table t;
+  std::istringstream in(slurp(p));
+  std::string line, cell;
+  if (std::getline(in, line)) {
+    std::istringstream h(line);
+    while (std::getline(h, cell, ',')) t.header.push_back(cell);
+  }
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::istringstream r(line);
+    std::vector<double> row;
+    while (std::getline(r, cell, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      row.push_back(!cell.empty() && end && *end == '\0' ? v : std::numeric_limits<double>::quiet_NaN());
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
 }
 
 /// A fresh folder in the system's temporary directory, removed with its contents at scope end.

@@ -61,7 +61,13 @@ struct TrialSolveOptions {
   anatomy::RhythmModel rhythm_model = anatomy::RhythmModel::combined;
   StartPose start = StartPose::rest;
   std::optional<FrameSelection> frames;   ///< none = every frame
-  int threads = 1;                        ///< >1: frames in parallel (only with StartPose::rest)
+  /// Threads: frames in parallel with StartPose::rest, chunks of frames with StartPose::previous.
+  int threads = 1;
+  /// The warm start (StartPose::previous) in chunks of this many frames, each warm within itself
+  /// from `chunk_overlap` frames before it, solved in parallel and stitched in order (solve_trial);
+  /// 0: one path through the whole trial. The answer does not depend on `threads`.
+  std::size_t chunk_frames = 2000;
+  std::size_t chunk_overlap = 50;
 };
 
 /// The names of the choices above and of plan.hpp's, as `rameno solve` and summary.json spell them:
