@@ -57,6 +57,9 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("--axes", a.axes, "Lab axes as model x,y,z, e.g. x,z,-y (default: the format's)");
   sub.add_flag("--strip-prefix", a.strip_prefix, "C3D: drop \"Subject:\" prefixes of marker labels");
   sub.add_flag("--keep-zero", a.keep_zero, "A marker at exactly 0 0 0 is a real point, not a gap");
+  sub.add_flag("--strict", a.strict,
+               "Refuse (exit 1) a marker-set entry that drives no effector — its Site missing from the model or its "
+               "marker from the trial — instead of warning and solving without it");
   sub.add_flag("--quiet", a.quiet, "Do not print reader warnings");
   sub.add_flag("--verbose", a.verbose, "Print one line per frame (marker error RMS, max, worst marker)");
   sub.add_option("-o,--output", a.outdir, "Output folder (angles.csv, residuals.csv, summary.json)")->required();
@@ -163,6 +166,7 @@ pipeline::SolveJob solve_job(const SolveArgs& given) {
   ik::ProblemOptions& p = job.problem;
   p.effector_order = split_list(a.order);
   p.excluded_markers = split_list(a.exclude);
+  p.strict = a.strict;
   p.placement = parse_choice(ik::parse_placement_method(a.placement), "--placement", a.placement, "rigid, robust, thesis or none");
   if (a.limits == "on") p.joints.limits = true;
   else if (a.limits == "off") p.joints.limits = false;

@@ -22,7 +22,7 @@ struct SolveArgs {
   double tolerance = 0.02;
   int max_iterations = 1000;
   int threads = 1;
-  bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
+  bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false, strict = false;
   bool no_clean = false;  ///< --no-clean
   bool rts = false;                  // --rts: temporal smoothing of the solved angles (ik/smoothing.hpp)
   std::string rts_model = "auto";    // --rts-model auto|cv|ca

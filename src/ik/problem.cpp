@@ -59,6 +59,19 @@ Result<SolveProblem> make_solve_problem(model::Skeleton skeleton, const mocap::M
   }
   for (const auto& w : p.joints.warnings) p.diagnostics.push_back(warning(w));
   p.binding = mocap::resolve_marker_set(set, skeleton, trial, &p.diagnostics, o.resolve);
+  {
+    const auto& refused = o.strict ? p.binding.unused_entries : p.binding.typos;
+    if (!refused.empty()) {
+      std::string what;
+      for (const auto& m : refused) what += "\n  " + m;
+      return ParseError{set.source_path, 0, 0, {},
+                        (o.strict ? std::string("--strict: ") + std::to_string(refused.size()) +
+                                        " entr" + (refused.size() == 1 ? "y" : "ies") + " of " + set_name +
+                                        " drive no effector:"
+                                  : "a name in " + set_name + " looks misspelt (fix the set, or remove the entry):") +
+                            what};
+    }
+  }
   if (p.binding.markers.empty())
     return ParseError{trial.source_path, 0, 0, {},
                       "no marker of the trial matches the marker set " + set_name + " (is it the right set?)"};

@@ -504,11 +504,11 @@ Result<MarkerSet> SetReader::run() {
   MarkerSet set;
   set.source_path = file_;
   for (const auto& [key, value] : root.items()) {
-    static constexpr std::string_view known[] = {"format",  "version", "name",  "description",
-                                                 "markers", "scaling", "probes"};
+    static constexpr std::string_view known[] = {"format",  "version", "name",   "description",
+                                                 "markers", "scaling", "probes", "unmatched"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       warn("/" + pointer_escape(key), "unknown key \"" + key + "\" is ignored (known: format, version, name, "
-                                      "description, markers, scaling, probes)");
+                                      "description, unmatched, markers, scaling, probes)");
     (void)value;
   }
   std::string format;
@@ -526,6 +526,16 @@ Result<MarkerSet> SetReader::run() {
   set.name = std::filesystem::path(file_).stem().string();
   if (auto e = string_member(root, "", "name", set.name, false)) return *e;
   if (auto e = string_member(root, "", "description", set.description, false)) return *e;
+  if (const auto it = root.find("unmatched"); it != root.end()) {
+    if (!it->is_array()) return error("/unmatched", std::string("\"unmatched\" must be an array of marker names, found ") + type_name(*it));
+    for (std::size_t k = 0; k < it->size(); ++k) {
+      const json& n = (*it)[k];
+      if (!n.is_string() || n.get<std::string>().empty())
+        return error("/unmatched/" + std::to_string(k), std::string("a marker name must be a non-empty string, found ") +
+                                                            (n.is_string() ? "an empty string" : type_name(n)));
+      set.unmatched.push_back(n.get<std::string>());
+    }
+  }
 
   const auto markers = root.find("markers");
   if (markers == root.end()) return error("", "missing \"markers\": expected an array of marker entries");
@@ -597,6 +607,7 @@ std::string format_marker_set(const MarkerSet& set) {
   root["version"] = kVersion;
   if (!set.name.empty()) root["name"] = set.name;
   if (!set.description.empty()) root["description"] = set.description;
+  if (!set.unmatched.empty()) root["unmatched"] = set.unmatched;
   root["markers"] = nlohmann::ordered_json::array();
   for (const MarkerSpec& m : set.markers) {
     nlohmann::ordered_json e;

@@ -4,6 +4,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "rameno/mocap/name_match.hpp"
+
 namespace rameno::mocap {
 
 namespace {
@@ -113,7 +115,16 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
       // A pointer's markers (the set's "probes") are known to the set and never tracked.
       bool probe = false;
       for (const auto& p : set.probes) probe = probe || std::find(p.markers.begin(), p.markers.end(), name) != p.markers.end();
-      if (!probe) warn(trial.source_path, "trial marker \"" + name + "\" is not in " + set_label + "; it is not tracked");
+      // The set's "unmatched" markers are known to be untracked.
+      const std::string_view bare = without_subject_prefix(name);
+      const bool listed = std::any_of(set.unmatched.begin(), set.unmatched.end(),
+                                      [&](const std::string& u) { return u == name || u == bare; });
+      if (!probe && !listed) {
+        std::vector<std::string> entries;
+        for (const auto& m : set.markers) entries.push_back(m.name);
+        warn(trial.source_path, "trial marker \"" + name + "\" is not in " + set_label + "; it is not tracked" +
+                                    did_you_mean(near_names(bare, entries)));
+      }
     }
   }
   // Each entry takes its best match (first in trial order among equals).
@@ -124,6 +135,8 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
     if (!c || match[i]->quality < match[*c]->quality) c = i;
   }
   MarkerBinding b;
+  std::vector<std::string> site_names;
+  for (const auto& st : skeleton.sites()) site_names.push_back(st.name);
   for (std::size_t i = 0; i < n; ++i) {
     if (!match[i]) continue;
     const std::size_t e = match[i]->entry;
@@ -136,8 +149,13 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
     }
     const auto site = skeleton.find_site(spec.site);
     if (!site) {
-      warn(set.source_path, "entry \"" + spec.name + "\" of " + set_label + " maps to site \"" + spec.site +
-                                "\", which the model lacks; trial marker \"" + trial.marker_names[i] + "\" is not tracked");
+      const std::string hint = did_you_mean(near_names(spec.site, site_names));
+      const std::string msg = "entry \"" + spec.name + "\" of " + set_label + " maps to site \"" + spec.site +
+                              "\", which the model lacks; trial marker \"" + trial.marker_names[i] + "\" is not tracked" + hint;
+      warn(set.source_path, msg);
+      b.unused_entries.push_back(msg);
+      // A technical marker's Site is made by calibration (it names its segment): no typo.
+      if (!hint.empty() && !spec.segment) b.typos.push_back(msg);
       continue;
     }
     b.markers.push_back(bind_marker(set, e, trial, i, *site));
@@ -146,12 +164,32 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
   std::vector<std::size_t> absent;
   for (std::size_t e = 0; e < set.markers.size(); ++e)
     if (!chosen[e] && set.markers[e].cluster.empty()) absent.push_back(e);  // probed landmarks live in static trials
+  // Near names among the trial's markers (prefix stripped); a near one the set does not list makes a typo.
+  std::vector<std::string> trial_names, unlisted;
+  for (std::size_t i = 0; i < n; ++i) {
+    trial_names.emplace_back(without_subject_prefix(trial.marker_names[i]));
+    if (!match[i]) unlisted.push_back(trial_names.back());
+  }
+  std::vector<std::string> hints(set.markers.size());
+  for (const std::size_t e : absent) {
+    const MarkerSpec& m = set.markers[e];
+    std::vector<std::string> near = near_names(m.name, unlisted);
+    const bool typo = !near.empty();
+    if (!typo) near = near_names(m.name, trial_names);
+    hints[e] = did_you_mean(near);
+    const std::string msg = "entry \"" + m.name + "\" (site \"" + m.site + "\") of " + set_label +
+                            " has no marker in the trial" + hints[e];
+    b.unused_entries.push_back(msg);
+    if (typo) b.typos.push_back(msg);
+  }
   if (absent.size() == 1) {
-    const MarkerSpec& m = set.markers[absent.front()];
-    warn(trial.source_path, "entry \"" + m.name + "\" (site \"" + m.site + "\") of " + set_label + " has no marker in the trial");
+    warn(trial.source_path, b.unused_entries.back());
   } else if (!absent.empty()) {
     std::string names;
-    for (const std::size_t e : absent) names += (names.empty() ? "\"" : ", \"") + set.markers[e].name + "\"";
+    for (const std::size_t e : absent) {
+      names += (names.empty() ? "\"" : ", \"") + set.markers[e].name + "\"";
+      if (!hints[e].empty()) names += " (" + hints[e].substr(2) + ")";
+    }
     warn(trial.source_path, std::to_string(absent.size()) + " entries of " + set_label +
                                 " have no marker in the trial (their sites are not tracked): " + names);
   }

@@ -31,7 +31,9 @@ struct Candidate {
   NameMatchKind kind = NameMatchKind::name;
 };
 
-constexpr std::size_t kNearMinLength = 5;
+// Near names only for names of seven or more characters (folded): shorter lab codes one edit apart
+// are usually different landmarks (PSISr / ASISr, STERr / STERN, T1 / T8), not typos.
+constexpr std::size_t kNearMinLength = 7;
 
 std::optional<Candidate> find_candidate(std::string_view name, const std::vector<MarkerSet>& refs,
                                         const model::Skeleton& skel, bool allow_near) {
@@ -104,44 +106,64 @@ SetProposal propose_marker_set(const std::vector<std::string>& trial_names, cons
   std::vector<std::vector<std::optional<std::size_t>>> taken(refs.size());
   for (std::size_t r = 0; r < refs.size(); ++r) taken[r].resize(refs[r].markers.size());
   std::set<std::string> sites_taken;
-  for (const auto& trial_name : trial_names) {
-    std::string name = trial_name;
-    if (!out.prefix.empty() && name.rfind(out.prefix, 0) == 0) name.erase(0, out.prefix.size());
-    const auto c = find_candidate(name, refs, skel, options.near);
-    if (!c) {
-      out.unmatched.push_back(name);
-      continue;
-    }
-    const MarkerSpec* ref = c->reference == std::string::npos ? nullptr : &refs[c->reference].markers[c->entry];
-    const std::string where =
-        ref ? "entry \"" + ref->name + "\" of " + refs[c->reference].name : "Site \"" + c->site + "\"";
+  // Every trial marker's best candidate; then the Sites go to the best matches first (an exact
+  // name before an alias before a folded name before a Site name before a near name, trial order
+  // among equals), so a near "STERr" cannot take the Site of the exact "STER" that follows it.
+  const std::size_t n = trial_names.size();
+  std::vector<std::string> bare(n);
+  std::vector<std::optional<Candidate>> cand(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    bare[i] = trial_names[i];
+    if (!out.prefix.empty() && bare[i].rfind(out.prefix, 0) == 0) bare[i].erase(0, out.prefix.size());
+    cand[i] = find_candidate(bare[i], refs, skel, options.near);
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const int ka = cand[a] ? static_cast<int>(cand[a]->kind) : 99, kb = cand[b] ? static_cast<int>(cand[b]->kind) : 99;
+    return ka < kb;
+  });
+  std::vector<std::string> why_not(n);
+  std::vector<bool> accepted(n, false);
+  for (const std::size_t i : order) {
+    if (!cand[i]) continue;
+    const Candidate& c = *cand[i];
+    const MarkerSpec* ref = c.reference == std::string::npos ? nullptr : &refs[c.reference].markers[c.entry];
+    const std::string where = (ref ? "entry \"" + ref->name + "\" of " + refs[c.reference].name : "Site \"" + c.site + "\"") +
+                              " (" + std::string(to_string(c.kind)) + ")";
     // A technical marker of the reference (it names the segment carrying it) needs no Site yet.
-    if (!skel.find_site(c->site) && !(ref && ref->segment)) {
-      out.notes.push_back(fmt::format("{}: matches {}, whose Site \"{}\" the model lacks; left out", name, where, c->site));
+    if (!skel.find_site(c.site) && !(ref && ref->segment))
+      why_not[i] = fmt::format("{}: matches {}, whose Site \"{}\" the model lacks; left out", bare[i], where, c.site);
+    else if (!sites_taken.insert(c.site).second)
+      why_not[i] = fmt::format("{}: matches {}, whose Site \"{}\" a better-matched marker already drives; left out",
+                               bare[i], where, c.site);
+    else
+      accepted[i] = true;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string& name = bare[i];
+    if (!accepted[i]) {
+      if (!why_not[i].empty()) out.notes.push_back(why_not[i]);
       out.unmatched.push_back(name);
       continue;
     }
-    if (!sites_taken.insert(c->site).second) {
-      out.notes.push_back(fmt::format("{}: matches {}, whose Site \"{}\" an earlier marker already drives; left out",
-                                      name, where, c->site));
-      out.unmatched.push_back(name);
-      continue;
-    }
+    const Candidate& c = *cand[i];
+    const MarkerSpec* ref = c.reference == std::string::npos ? nullptr : &refs[c.reference].markers[c.entry];
     MarkerSpec spec;
     if (ref) {
       spec = *ref;
-      taken[c->reference][c->entry] = out.set.markers.size();
-      ++matches_per_ref[c->reference];
+      taken[c.reference][c.entry] = out.set.markers.size();
+      ++matches_per_ref[c.reference];
       // The reference's own name becomes an alias, so the set still reads the reference's spelling.
       if (ref->name != name) spec.aliases.insert(spec.aliases.begin(), ref->name);
       std::erase(spec.aliases, name);
     } else {
-      spec.site = c->site;
+      spec.site = c.site;
     }
     spec.name = name;
     out.set.markers.push_back(std::move(spec));
-    out.matched.push_back(ProposedMarker{trial_name, name, c->site, c->matched,
-                                         ref ? refs[c->reference].name : std::string(), c->kind});
+    out.matched.push_back(ProposedMarker{trial_names[i], name, c.site, c.matched,
+                                         ref ? refs[c.reference].name : std::string(), c.kind});
   }
   // Aliases must denote one entry: drop those that clash with another entry's name, alias or short name.
   {
@@ -251,6 +273,8 @@ std::string format_proposal(const SetProposal& p) {
     if (m.kind == NameMatchKind::site && m.matched != m.name) how += " (folded)";
     if (!m.reference.empty()) how += " in " + m.reference;
     if (m.kind == NameMatchKind::near) how += " — check it";
+    if (const auto e = p.set.find_by_marker(m.name); e && p.set.markers[*e].segment)
+      how += "; technical, on " + *p.set.markers[*e].segment + ": rameno calibrate creates its Site";
     out += fmt::format("  {:<{}}  -> {:<30} ({})\n", m.name, width, m.site, how);
   }
   out += "root markers    " + (p.root_markers.empty() ? std::string("none") : fmt::format("{}", fmt::join(p.root_markers, ", "))) +

@@ -37,9 +37,22 @@ double extent_m(const model::Skeleton& s) {
   return top - bottom;
 }
 
+// The segment carrying a Site: the one the file attaches it to, else the first its joint moves.
+const model::Segment* segment_of(const model::Skeleton& s, const model::Site& site) {
+  if (site.segment) return &s.segment(*site.segment);
+  for (const auto& seg : s.segments())
+    if (seg.joint == site.joint) return &seg;
+  return nullptr;
+}
+
+// A Site's position in its segment's frame: from its joint's centre, the model's axes (rest pose).
+Eigen::Vector3d local_position(const model::Skeleton& s, const model::Site& site) {
+  return site.position - s.joint(site.joint).center;
+}
+
 }  // namespace
 
-std::string format_model_info(const model::Skeleton& s, const std::string& path, bool tree) {
+std::string format_model_info(const model::Skeleton& s, const std::string& path, bool tree, bool sites) {
   const auto& info = s.info();
   std::string t = fmt::format("model     {}\n", path);
   t += fmt::format("humanoid  {} (H-Anim version {}, level of articulation {})\n",
@@ -53,10 +66,28 @@ std::string format_model_info(const model::Skeleton& s, const std::string& path,
     tree_lines(s, s.root(), 0, out);
     t += "\njoint tree (centres in model space, metres):\n" + out;
   }
+  if (sites) {
+    std::size_t wn = 4, ws = 7, wj = 5;
+    for (const auto& st : s.sites()) {
+      const auto* seg = segment_of(s, st);
+      wn = std::max(wn, st.name.size());
+      ws = std::max(ws, seg ? seg->name.size() : 1);
+      wj = std::max(wj, s.joint(st.joint).name.size());
+    }
+    t += fmt::format("\nsites (position in the segment's frame: from its joint's centre, model axes +X left, +Y up, +Z "
+                     "forward, metres):\n  {:<{}}  {:<{}}  {:<{}}  {:>8} {:>8} {:>8}\n",
+                     "site", wn, "segment", ws, "joint", wj, "x", "y", "z");
+    for (const auto& st : s.sites()) {
+      const auto* seg = segment_of(s, st);
+      const Eigen::Vector3d p = local_position(s, st);
+      t += fmt::format("  {:<{}}  {:<{}}  {:<{}}  {:>8.4f} {:>8.4f} {:>8.4f}\n", st.name, wn, seg ? seg->name : "-", ws,
+                       s.joint(st.joint).name, wj, p.x(), p.y(), p.z());
+    }
+  }
   return t;
 }
 
-std::string format_model_info_json(const model::Skeleton& s, const std::string& path, bool tree) {
+std::string format_model_info_json(const model::Skeleton& s, const std::string& path, bool tree, bool with_sites) {
   const auto& info = s.info();
   nlohmann::json j;
   j["kind"] = "model";
@@ -75,9 +106,17 @@ std::string format_model_info_json(const model::Skeleton& s, const std::string& 
                         {"parent", jt.parent ? nlohmann::json(s.joint(*jt.parent).name) : nlohmann::json(nullptr)},
                         {"center_m", vec3_json(jt.center)}});
     j["tree"] = joints;
+  }
+  if (tree || with_sites) {
     nlohmann::json sites = nlohmann::json::array();
-    for (const auto& st : s.sites())
-      sites.push_back({{"name", st.name}, {"joint", s.joint(st.joint).name}, {"position_m", vec3_json(st.position)}});
+    for (const auto& st : s.sites()) {
+      const auto* seg = segment_of(s, st);
+      sites.push_back({{"name", st.name},
+                       {"segment", seg ? nlohmann::json(seg->name) : nlohmann::json(nullptr)},
+                       {"joint", s.joint(st.joint).name},
+                       {"position_m", vec3_json(st.position)},
+                       {"position_segment_m", vec3_json(local_position(s, st))}});
+    }
     j["site_list"] = sites;
   }
   return j.dump(2) + "\n";

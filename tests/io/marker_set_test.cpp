@@ -1,13 +1,16 @@
 #include "rameno/io/marker_set.hpp"
 #include "rameno/mocap/binding.hpp"
+#include "rameno/mocap/name_match.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
 
+#include "rameno/io/marker_file.hpp"
 #include "rameno/io/hanim.hpp"
 
 namespace rameno::io {
@@ -93,7 +96,7 @@ TEST(BundledMarkerSets, IsbSetMapsLandmarksToTheHumanoidSites) {
 }
 
 TEST(BundledMarkerSets, FormatReadsBackEqual) {
-  for (const char* name : {"thesis.json", "isb.json", "ktk-wheelchair.json"}) {
+  for (const char* name : {"thesis.json", "isb.json", "ktk-wheelchair.json", "plug-in-gait.json", "irsst.json"}) {
     auto r = load_marker_set(kSets + name);
     ASSERT_TRUE(r.ok()) << r.error().to_string();
     std::vector<Warning> warnings;
@@ -506,7 +509,7 @@ TEST(ResolveMarkerSet, BundledSetsBindFullyToTheDefaultHumanoid) {
   if (!std::filesystem::exists(model_path)) GTEST_SKIP() << "default humanoid absent: " << model_path;
   auto sk = read_hanim(model_path);
   ASSERT_TRUE(sk.ok()) << sk.error().to_string();
-  for (const char* name : {"thesis.json", "isb.json"}) {
+  for (const char* name : {"thesis.json", "isb.json", "irsst.json"}) {
     auto set = load_marker_set(kSets + name);
     ASSERT_TRUE(set.ok()) << set.error().to_string();
     std::vector<std::string> names;
@@ -517,6 +520,124 @@ TEST(ResolveMarkerSet, BundledSetsBindFullyToTheDefaultHumanoid) {
     for (const auto& x : w) ADD_FAILURE() << name << ": " << x.to_string();
     for (const auto& m : b.markers) EXPECT_EQ(sk->site(m.site).name, set->markers[m.set_index].site);
   }
+}
+
+// Plug-in Gait's UPA, FRM and T10 are technical markers (a "segment", for calibration): every other
+// entry has its Site on the default humanoid.
+TEST(ResolveMarkerSet, PlugInGaitBindsAllButItsTechnicalMarkers) {
+  const std::string model_path = RAMENO_DATA_DIR "/models/rameno-humanoid.x3d";
+  if (!std::filesystem::exists(model_path)) GTEST_SKIP() << "default humanoid absent: " << model_path;
+  auto sk = read_hanim(model_path);
+  ASSERT_TRUE(sk.ok()) << sk.error().to_string();
+  auto set = load_marker_set(kSets + "plug-in-gait.json");
+  ASSERT_TRUE(set.ok()) << set.error().to_string();
+  std::vector<std::string> names;
+  std::size_t technical = 0;
+  for (const auto& m : set->markers) {
+    names.push_back(m.name);
+    technical += m.segment ? 1 : 0;
+  }
+  EXPECT_EQ(technical, 5u);  // T10, RUPA, RFRM, LUPA, LFRM
+  const MarkerBinding b = resolve_marker_set(*set, *sk, trial_with(names));
+  EXPECT_EQ(b.markers.size(), set->markers.size() - technical);
+  for (const auto& m : b.markers) EXPECT_FALSE(set->markers[m.set_index].segment.has_value()) << m.name;
+  EXPECT_EQ(b.unused_entries.size(), technical);
+  EXPECT_TRUE(b.typos.empty());  // a technical marker's Site is made by calibration, not misspelt
+  EXPECT_EQ(set->with_role(MarkerRole::root).size(), 3u);
+}
+
+// The IRSST box-lift C3D (51 markers, "Daphnee:" prefix): the irsst set binds its 16 anatomical
+// markers and lists the other 35 as unmatched, so binding warns of nothing.
+TEST(ResolveMarkerSet, IrsstSetCoversTheIrsstTrial) {
+  const std::string c3d = RAMENO_SHARED_DATA_DIR "/pyomeca-irsst-boxlift/markers_analogs.c3d";
+  const std::string model_path = RAMENO_DATA_DIR "/models/rameno-humanoid.x3d";
+  if (!std::filesystem::exists(c3d)) GTEST_SKIP() << "IRSST data absent: " << c3d;
+  auto trial = read_marker_file(c3d);
+  ASSERT_TRUE(trial.ok()) << trial.error().to_string();
+  ASSERT_EQ(trial->marker_count(), 51u);
+  auto sk = read_hanim(model_path);
+  ASSERT_TRUE(sk.ok()) << sk.error().to_string();
+  auto set = load_marker_set(kSets + "irsst.json");
+  ASSERT_TRUE(set.ok()) << set.error().to_string();
+  std::vector<Warning> w;
+  const MarkerBinding b = resolve_marker_set(*set, *sk, *trial, &w);
+  EXPECT_EQ(b.markers.size(), 16u);
+  std::size_t listed = 0;  // the set lists the box both as the C3D (boite:…) and the TRC (boite_…) name it
+  for (const auto& n : trial->marker_names)
+    listed += std::count(set->unmatched.begin(), set->unmatched.end(), n) +
+              std::count(set->unmatched.begin(), set->unmatched.end(), std::string(mocap::without_subject_prefix(n)));
+  EXPECT_EQ(set->markers.size() + listed, 51u);
+  for (const auto& x : w) ADD_FAILURE() << x.to_string();
+  EXPECT_EQ(b.with_role(MarkerRole::root).size(), 3u);
+  for (const auto& m : b.markers) EXPECT_EQ(m.name.rfind("Daphnee:", 0), 0u) << m.name;
+}
+
+TEST(MarkerSetFormat, UnmatchedListsTrialMarkersTheBindingDoesNotWarnAbout) {
+  const std::string text = R"({ "name": "u", "unmatched": ["BOX1", "PSISr"],
+    "markers": [ { "name": "r_deltoid" } ] })";
+  std::vector<Warning> pw;
+  auto set = parse_marker_set(text, "u.json", &pw);
+  ASSERT_TRUE(set.ok()) << set.error().to_string();
+  EXPECT_TRUE(pw.empty());
+  EXPECT_EQ(set->unmatched, (std::vector<std::string>{"BOX1", "PSISr"}));
+  auto back = parse_marker_set(format_marker_set(*set), "copy.json");
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  EXPECT_EQ(*back, *set);
+  // "Sub:BOX1" is BOX1 without its prefix; "BOX2" is not listed and is warned about.
+  std::vector<Warning> w;
+  const MarkerBinding b = resolve_marker_set(*set, arm(), trial_with({"r_deltoid", "Sub:BOX1", "PSISr", "BOX2"}), &w);
+  EXPECT_EQ(b.markers.size(), 1u);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_THAT(w[0].message, HasSubstr("\"BOX2\" is not in"));
+  auto bad = parse_marker_set(R"({ "unmatched": "BOX1", "markers": [ { "name": "a" } ] })", "bad.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.error().to_string(), HasSubstr("\"unmatched\" must be an array"));
+  bad = parse_marker_set(R"({ "unmatched": ["A", 3], "markers": [ { "name": "a" } ] })", "bad.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.error().to_string(), HasSubstr("/unmatched/1"));
+}
+
+// A Site name one transposition off ("r_deltiod") gets the model's Site as a hint and is a typo.
+TEST(ResolveMarkerSet, MisspeltSiteGetsTheNearSite) {
+  MarkerSet set = small_set();
+  set.markers[1].site = "r_deltiod";
+  std::vector<Warning> w;
+  const MarkerBinding b = resolve_marker_set(set, arm(), trial_with({"r_pelvis", "r_deltoid", "r_elbow_lat"}), &w);
+  EXPECT_EQ(b.markers.size(), 2u);  // the deltoid is not tracked
+  EXPECT_TRUE(any_warning(w, "maps to site \"r_deltiod\", which the model lacks; trial marker \"r_deltoid\" is not "
+                             "tracked; did you mean r_deltoid?", "small.json"));
+  ASSERT_EQ(b.typos.size(), 1u);
+  EXPECT_THAT(b.typos[0], HasSubstr("did you mean r_deltoid?"));
+  // Also unused: the absent r_elbow_med, r_hand and l_pelvis, which are no typos (no near name).
+  EXPECT_EQ(b.unused_entries.size(), 4u);
+}
+
+// An entry name one transposition off: the trial's marker goes unlisted, the entry unbound; both
+// warnings name the other as the near name, and the entry is a typo. An entry absent with only a
+// listed trial marker near it is not a typo, but still gets the hint.
+TEST(ResolveMarkerSet, MisspeltEntryGetsTheNearTrialMarker) {
+  MarkerSet set = small_set();
+  set.markers[1].name = "r_deltiod";
+  set.markers[1].site = "r_deltoid";
+  std::vector<Warning> w;
+  const MarkerBinding b =
+      resolve_marker_set(set, arm(), trial_with({"r_pelvis", "Sub:r_deltoid", "r_elbow_lat", "r_elbow_med"}), &w);
+  EXPECT_EQ(b.markers.size(), 3u);
+  EXPECT_TRUE(any_warning(w, "trial marker \"Sub:r_deltoid\" is not in marker set \"small\"; it is not tracked; did you "
+                             "mean r_deltiod?", "trial.tsv"));
+  EXPECT_TRUE(any_warning(w, "\"r_deltiod\" (did you mean r_deltoid?)", "trial.tsv"));
+  ASSERT_EQ(b.typos.size(), 1u);
+  EXPECT_THAT(b.typos[0], HasSubstr("entry \"r_deltiod\""));
+  EXPECT_EQ(b.unused_entries.size(), 3u);  // r_deltiod, r_hand, l_pelvis
+
+  set = small_set();
+  set.markers[4].name = "r_elbow_mad";  // r_hand renamed: near r_elbow_med, which the set lists
+  const MarkerBinding c = resolve_marker_set(set, arm(), trial_with({"r_pelvis", "r_elbow_med"}));
+  EXPECT_TRUE(c.typos.empty());
+  bool hinted = false;
+  for (const auto& m : c.unused_entries) hinted = hinted || m.find("r_elbow_mad") != std::string::npos &&
+                                                               m.find("did you mean r_elbow_med?") != std::string::npos;
+  EXPECT_TRUE(hinted);
 }
 
 }  // namespace

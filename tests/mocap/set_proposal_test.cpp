@@ -152,13 +152,30 @@ TEST(SetProposal, MatchesThroughPrefixAliasesFoldingSitesAndNearNames) {
 TEST(SetProposal, RigidGroupsOfTheReferenceAreKept) {
   const auto skel = testing::test_humanoid();
   const SetProposal p = propose_marker_set({"RRS", "R_RS"}, skel, {reference()});
-  // "RRS" folds to "rrs" = "R_RS": the first takes the Site, the second is left out with a note.
+  // "RRS" folds to "rrs" = "R_RS"; the exact name, though later in the trial, takes the Site.
   ASSERT_EQ(p.set.markers.size(), 1u);
-  EXPECT_EQ(p.set.markers[0].name, "RRS");
+  EXPECT_EQ(p.set.markers[0].name, "R_RS");
   EXPECT_EQ(p.set.markers[0].group, "r_wrist_bar");
-  EXPECT_THAT(p.unmatched, ElementsAre("R_RS"));
+  EXPECT_THAT(p.unmatched, ElementsAre("RRS"));
   ASSERT_EQ(p.notes.size(), 1u);
   EXPECT_THAT(p.notes[0], HasSubstr("already drives"));
+}
+
+// A near name never takes a Site from an exact one, whatever the trial order; and short codes one
+// edit apart (PSISr, ASISr) are different landmarks, not typos.
+TEST(SetProposal, BetterMatchesTakeTheSitesFirst) {
+  const auto skel = testing::test_humanoid();
+  MarkerSet ref;
+  ref.name = "s2m";
+  ref.markers = {{.name = "ASISr", .site = "r_pelvis"}};
+  const SetProposal p = propose_marker_set({"r_deltoidd", "PSISr", "r_deltoid", "ASISr"}, skel, {ref});
+  ASSERT_EQ(p.matched.size(), 2u);
+  EXPECT_EQ(p.matched[0].name, "r_deltoid");
+  EXPECT_EQ(p.matched[0].kind, NameMatchKind::site);
+  EXPECT_EQ(p.matched[1].name, "ASISr");
+  EXPECT_THAT(p.unmatched, ElementsAre("r_deltoidd", "PSISr"));
+  ASSERT_EQ(p.notes.size(), 1u);  // PSISr matched nothing at all
+  EXPECT_THAT(p.notes[0], HasSubstr("r_deltoidd: matches Site \"r_deltoid\" (near)"));
 }
 
 TEST(SetProposal, NearNamesCanBeTurnedOff) {

@@ -6,7 +6,9 @@
 /// joint model once (anatomy/joint_model.hpp), plans the chains (thesis §7.3.5) and returns what
 /// it noticed as data: Warnings for untracked markers, set entries the trial lacks and joints
 /// that keep their default frames; a ParseError for a problem that cannot be solved (no marker
-/// matches the set, root markers without Sites, no chain can be formed).
+/// matches the set, root markers without Sites, no chain can be formed), for a set entry whose
+/// name is a near miss of a model Site or an unlisted trial marker (MarkerBinding::typos), and with
+/// `strict` for any entry that drives nothing.
 
 #include <cstddef>
 #include <string>
@@ -36,6 +38,10 @@ struct ProblemOptions {
   std::vector<std::string> excluded_markers;
   PlacementMethod placement = PlacementMethod::rigid;
   mocap::ResolveOptions resolve;
+  /// Refuse a set entry that drives no effector (its Site missing from the model, its marker from
+  /// the trial) instead of warning (`rameno solve --strict`). A near-miss name ("r_deltiod") is
+  /// refused either way.
+  bool strict = false;
   anatomy::JointModelOptions joints;
   /// How messages name the model and the marker set (their files); empty: "the model", "the set".
   std::string model_name, set_name;

@@ -47,6 +47,16 @@ struct ResolveOptions {
 /// then the excluded ones) from for_solve().
 struct MarkerBinding {
   std::vector<BoundMarker> markers;
+  /// Set entries that drive nothing because of a near-miss name: a Site the model lacks, one edit
+  /// or so from a Site it has, or a marker the trial lacks, near a trial marker the set does not
+  /// list ("r_deltiod" for "r_deltoid"). One message each, ending "did you mean …?"; a solve fails
+  /// on them (ik::make_solve_problem). A technical marker (MarkerSpec::segment), whose Site
+  /// calibration creates, is never a typo.
+  std::vector<std::string> typos;
+  /// Every set entry that drives no Site — its Site missing from the model, or its marker from the
+  /// trial (probed landmarks, which live in static trials, aside) — one message each, with the near
+  /// names where there are any: what `rameno solve --strict` refuses.
+  std::vector<std::string> unused_entries;
 
   /// Index into `markers` by trial marker name, set entry name, alias or short name.
   [[nodiscard]] std::optional<std::size_t> find(std::string_view key) const;
@@ -72,9 +82,11 @@ struct MarkerBinding {
                                       std::size_t column, model::SiteId site = {});
 
 /// Binds `set` to `skeleton` and `trial`. Nothing here is fatal: a trial marker the set does not
-/// list, an entry whose Site the skeleton lacks, an entry the trial does not contain, and a second
-/// trial marker matching an entry already bound are each reported as a Warning (file = the trial's
-/// or the set's source path) and left out of the binding. Every bound marker with role root has
+/// list (nor names in its "unmatched"), an entry whose Site the skeleton lacks, an entry the trial
+/// does not contain, and a second trial marker matching an entry already bound are each reported
+/// as a Warning (file = the trial's or the set's source path) and left out of the binding; a Site
+/// or marker name that is near one the model or the trial has gets "did you mean …?"
+/// (mocap/name_match.hpp) and is also listed in `typos`. Every bound marker with role root has
 /// `root` set.
 MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& skeleton, const MarkerTrial& trial,
                                  std::vector<Warning>* warnings = nullptr, const ResolveOptions& options = {});

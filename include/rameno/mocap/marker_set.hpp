@@ -94,6 +94,10 @@ struct MarkerSet {
   std::vector<ScalingRule> scaling;
   /// Pointers used to probe the landmarks that have a `cluster` (docs/MARKERSETS.md, "probes").
   std::vector<ProbeDefinition> probes;
+  /// Trial markers the set knowingly leaves untracked (what `rameno markerset init` could not match
+  /// to a Site: box markers, technical markers of clusters): the binding does not warn about them.
+  /// Compared as the trial writes them and without a "Subject:" prefix.
+  std::vector<std::string> unmatched;
   /// File the set was read from (for messages); not part of equality.
   std::string source_path;
 
@@ -121,7 +125,8 @@ struct MarkerSet {
       if (probes[i].name != o.probes[i].name || probes[i].markers != o.probes[i].markers ||
           probes[i].local != o.probes[i].local || probes[i].tip != o.probes[i].tip)
         return false;
-    return name == o.name && description == o.description && markers == o.markers && scaling == o.scaling;
+    return name == o.name && description == o.description && markers == o.markers && scaling == o.scaling &&
+           unmatched == o.unmatched;
   }
 };
 

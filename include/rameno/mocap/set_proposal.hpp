@@ -24,7 +24,7 @@ enum class NameMatchKind {
   alias,   ///< equal to one of a reference entry's aliases
   folded,  ///< equal to a reference name or alias after folding case and separators (fold_marker_name)
   site,    ///< equal to a model Site's name, as it is or folded
-  near,    ///< one edit from a reference name, alias or Site name (a typo or a variant spelling: check it)
+  near,    ///< one edit from a reference name, alias or Site name of seven or more characters (a typo: check it)
 };
 /// "name", "alias", "folded", "site", "near".
 [[nodiscard]] std::string_view to_string(NameMatchKind kind);
@@ -58,12 +58,13 @@ struct SetProposal {
 struct ProposalOptions {
   /// The proposed set's name and description.
   std::string name = "proposed", description;
-  /// Accept near names (one edit, folded names of five or more characters) as matches.
+  /// Accept near names (one edit, folded names of seven or more characters) as matches.
   bool near = true;
 };
 
 /// Proposes a set for the marker names of a trial. `references` are consulted in order (the first
-/// that knows a marker names it); then the model's Sites. Root markers: the reference's when three
+/// that knows a marker names it); then the model's Sites. Each Site goes to one marker: the best
+/// match (by NameMatchKind, then trial order); the others are unmatched, with a note. Root markers: the reference's when three
 /// or more of them matched; otherwise the matched markers on the thorax (the joints above the
 /// pelvis that carry the sternoclavicular joints: the ISB thorax), when there are three, else those
 /// on the pelvis (the root joint and the joint below it carrying the sacroiliac Sites), else none
