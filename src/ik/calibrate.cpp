@@ -1,5 +1,7 @@
 #include "rameno/ik/calibrate.hpp"
 
+#include "rameno/mocap/name_match.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -126,6 +128,9 @@ std::vector<CalibrationMarker> bind(const model::Skeleton& base, const mocap::Ma
     for (std::size_t e = 0; e < set.markers.size() && !used; ++e) used = set.column_in(e, trial.marker_names) == i;
     for (const auto& p : set.probes)
       used = used || std::find(p.markers.begin(), p.markers.end(), trial.marker_names[i]) != p.markers.end();
+    // The set's "unmatched" markers are known to be unused.
+    const std::string_view bare = mocap::without_subject_prefix(trial.marker_names[i]);
+    for (const auto& u : set.unmatched) used = used || u == trial.marker_names[i] || u == bare;
     if (!used) unknown += (unknown.empty() ? "" : ", ") + trial.marker_names[i];
   }
   if (!unknown.empty()) warnings.push_back("markers of " + trial.source_path + " that the set does not name (not used): " + unknown);

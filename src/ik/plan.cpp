@@ -10,9 +10,13 @@ std::vector<ChainSpec> plan_chains(const model::Skeleton& s, const anatomy::DofM
                                    const std::vector<model::JointId>& primary_bases) {
   // "In DATA" (§7.3.5): the joint carries a Site that a measured marker drives.
   std::vector<std::vector<std::size_t>> carried(s.joint_count());
+  // Joints carrying root markers: the placement fits their Sites where the rest pose has them, so
+  // the joints between the root and them stay at rest, and chains below start from them.
+  std::vector<bool> placed(s.joint_count(), false);
   for (std::size_t b = 0; b < markers.size(); ++b) {
-    if (markers[b].root) continue;
-    carried[static_cast<std::size_t>(s.site(markers[b].site).joint.value)].push_back(b);
+    const auto j = static_cast<std::size_t>(s.site(markers[b].site).joint.value);
+    if (markers[b].root) placed[j] = true;
+    else carried[j].push_back(b);
   }
   std::vector<model::JointId> bases = primary_bases;
   if (bases.empty()) bases.push_back(s.root());
@@ -37,6 +41,8 @@ std::vector<ChainSpec> plan_chains(const model::Skeleton& s, const anatomy::DofM
         for (auto b : carried[static_cast<std::size_t>(j.value)]) c.effectors.push_back(markers[b].label);
         c.name = s.joint(j).name;
         if (!c.joints.empty()) out.push_back(std::move(c));
+        next_base = j;
+      } else if (placed[static_cast<std::size_t>(j.value)]) {
         next_base = j;
       }
       const auto& ch = s.joint(j).children;

@@ -64,6 +64,21 @@ TEST(PlanChains, MissingMarkersMergeChainsAndSeveralPrimaryBasesWork) {
   EXPECT_EQ(chains[3].joints, (std::vector<std::string>{"r_wrist"}));  // from the second base
 }
 
+// A thorax marker that places the root (the ISB sets' IJ, PX, C7, T8) holds the joints between the
+// root and it at rest: the chains below start from its joint. As an ordinary marker it would close
+// the vt1 chain; without it, vt1 would join the clavicle's chain and be bent to fit the acromion.
+TEST(PlanChains, RootMarkersAboveThePelvisMakeTheirJointABase) {
+  const auto s = testing::test_arm();
+  const auto dm = anatomy::DofModel::uniform(s);
+  auto chains = plan_chains(s, dm, bind_all(s, {"vt1", "r_acromion", "r_deltoid"}, {"vt1"}));
+  ASSERT_EQ(chains.size(), 2u);
+  EXPECT_EQ(chains[0].joints, (std::vector<std::string>{"r_sternoclavicular"}));
+  EXPECT_EQ(chains[1].joints, (std::vector<std::string>{"r_shoulder", "r_acromioclavicular"}));
+  chains = plan_chains(s, dm, bind_all(s, {"r_pelvis", "r_acromion", "r_deltoid"}, {"r_pelvis"}));
+  ASSERT_EQ(chains.size(), 2u);
+  EXPECT_EQ(chains[0].joints, (std::vector<std::string>{"r_sternoclavicular", "vt1"}));
+}
+
 TEST(MakePlan, ResolvesEffectorsByLabelAndRejectsUnknownNames) {
   const auto s = testing::test_arm();
   const auto dm = anatomy::DofModel::uniform(s);

@@ -48,6 +48,10 @@ struct Plan {
 /// effector joints and a stack of their bases; a joint carrying a measured (non-root) marker closes
 /// a chain of the joints from it up to, not including, the current base, and becomes the base of
 /// the chains below it. Joints without DOFs are skipped. Primary bases default to the root.
+/// A joint carrying only root markers is a base too, closing no chain: the placement fits those
+/// markers' Sites where the rest pose has them, so the joints above it stay at rest. With the
+/// thorax markers as root (the ISB and IRSST sets) the spine is then not bent to fit the clavicle:
+/// on the IRSST box lift it was, and XIPH ended 109 mm RMS from its Site.
 std::vector<ChainSpec> plan_chains(const model::Skeleton& s, const anatomy::DofModel& dm,
                                    const std::vector<BoundMarker>& markers,
                                    const std::vector<model::JointId>& primary_bases = {});
