@@ -149,13 +149,15 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
     }
     const auto site = skeleton.find_site(spec.site);
     if (!site) {
-      const std::string hint = did_you_mean(near_names(spec.site, site_names));
+      // A technical marker's Site is made by calibration (it names its segment): no typo, no hint.
+      const std::string hint = spec.segment ? "; it is a technical marker on " + *spec.segment +
+                                                  ": rameno calibrate with a static trial creates its Site"
+                                            : did_you_mean(near_names(spec.site, site_names));
       const std::string msg = "entry \"" + spec.name + "\" of " + set_label + " maps to site \"" + spec.site +
                               "\", which the model lacks; trial marker \"" + trial.marker_names[i] + "\" is not tracked" + hint;
       warn(set.source_path, msg);
       b.unused_entries.push_back(msg);
-      // A technical marker's Site is made by calibration (it names its segment): no typo.
-      if (!hint.empty() && !spec.segment) b.typos.push_back(msg);
+      if (!spec.segment && !hint.empty()) b.typos.push_back(msg);
       continue;
     }
     b.markers.push_back(bind_marker(set, e, trial, i, *site));

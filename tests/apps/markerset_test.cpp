@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 
 #include "rameno/anatomy/defaults.hpp"
 #include "rameno/io/hanim.hpp"
@@ -177,6 +178,56 @@ TEST(SolveTypoHint, StrictRefusesEntriesThatDriveNothing) {
   EXPECT_EQ(r.code, 1);
   EXPECT_TRUE(has(r.err, "--strict: 7 entries")) << r.err;  // l_acromion … l_hand
   EXPECT_TRUE(has(r.err, "\"l_hand\"")) << r.err;
+}
+
+// The how-to's example (docs/MARKERSETS.md): the IRSST box lift's C3D, `markerset init`, then a
+// default solve. Every one of the file's 580 frames converges. Before the thorax root markers held
+// the spine at rest (ik/plan.hpp), the clavicle markers bent it and XIPH ended 109 mm RMS off its
+// Site; the thorax markers alone fit theirs to about 25 mm, the bound here is 40 mm.
+TEST(MarkersetInit, IrsstBoxLiftSolvesFromTheProposedSet) {
+  const std::string c3d = std::string(RAMENO_SHARED_DATA_DIR) + "/pyomeca-irsst-boxlift/markers_analogs.c3d";
+  if (!fs::exists(c3d)) GTEST_SKIP() << "IRSST data absent: " << c3d;
+  TempDir tmp("markerset-irsst");
+  const fs::path set = tmp.path / "daphnee.json";
+  const CliResult r = cli(tmp.path, "markerset init " + c3d + " -o " + set.string());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_TRUE(has(r.out, "subject prefix \"Daphnee:\" stripped")) << r.out;
+  EXPECT_TRUE(has(r.out, "root markers    STER, XIPH, T1")) << r.out;
+  const auto j = nlohmann::json::parse(slurp(set));
+  EXPECT_EQ(j["markers"].size() + j["unmatched"].size(), 51u);  // every marker of the file, once
+  const fs::path out = tmp.path / "out";
+  const CliResult s = cli(tmp.path, "solve " + c3d + " --markers " + set.string() + " -o " + out.string());
+  ASSERT_EQ(s.code, 0) << s.err << s.out;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["frames"], 580);
+  EXPECT_EQ(summary["converged"], 580);
+  const auto& e = summary["marker_error_m"];
+  EXPECT_LT(e["worst_marker_rms"].get<double>(), 0.080);
+  const std::string residuals = slurp(out / "residuals.csv");
+  // XIPH's own RMS over the frames, from residuals.csv.
+  std::istringstream in(residuals);
+  std::string line;
+  std::getline(in, line);
+  std::size_t col = 0, xiph = std::string::npos;
+  for (std::size_t a = 0, b; a <= line.size(); a = b + 1, ++col) {
+    b = line.find(',', a);
+    if (b == std::string::npos) b = line.size();
+    if (line.substr(a, b - a) == "Daphnee:XIPH_mm") xiph = col;
+  }
+  ASSERT_NE(xiph, std::string::npos);
+  double sum = 0;
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    std::size_t c = 0, a = 0;
+    for (; c < xiph; ++c) a = line.find(',', a) + 1;
+    const double v = std::atof(line.c_str() + a);
+    if (std::isfinite(v) && line[a] != ',') {
+      sum += v * v;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 500u);
+  EXPECT_LT(std::sqrt(sum / static_cast<double>(n)), 40.0);
 }
 
 TEST(InfoSites, ListsEverySiteWithItsSegmentAndLocalPosition) {
