@@ -14,7 +14,7 @@ namespace rameno::cli {
 namespace {
 
 struct InitArgs {
-  std::string trial, model = "default", output, name, axes;
+  std::string trial, model = "default", output, name;
   std::vector<std::string> like;
   bool no_near = false, quiet = false;
 };
@@ -36,7 +36,10 @@ std::vector<mocap::MarkerSet> reference_sets(const std::vector<std::string>& lik
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::path(data_dir()) / "markersets", ec))
     if (e.path().extension() == ".json") bundled.push_back(e.path().string());
-  std::sort(bundled.begin(), bundled.end());
+  // By name ("thesis" before "thesis-scapula"), so a set comes before its variants.
+  std::sort(bundled.begin(), bundled.end(), [](const std::string& a, const std::string& b) {
+    return fs::path(a).stem().string() < fs::path(b).stem().string();
+  });
   for (const auto& b : bundled)
     if (std::find_if(paths.begin(), paths.end(), [&](const std::string& p) { return fs::equivalent(p, b, ec); }) == paths.end())
       paths.push_back(b);
@@ -46,7 +49,7 @@ std::vector<mocap::MarkerSet> reference_sets(const std::vector<std::string>& lik
 
 void run_init(const InitArgs& a) {
   const model::Skeleton skel = load_model(resolve_model_path(a.model), a.quiet);
-  const mocap::MarkerTrial trial = load_trial(a.trial, marker_file_options(false, false, a.axes), a.quiet);
+  const mocap::MarkerTrial trial = load_trial(a.trial, marker_file_options(false, false, ""), a.quiet);
   mocap::ProposalOptions o;
   o.near = !a.no_near;
   o.name = !a.name.empty() ? a.name : a.output == "-" ? std::string("proposed") : std::filesystem::path(a.output).stem().string();
@@ -87,7 +90,6 @@ const bool markerset_registered = register_command(Command{
                        "may be repeated. Every bundled set is consulted after it");
       init->add_option("--model", a->model, "H-Anim model whose Sites the markers drive, or \"default\"")->capture_default_str();
       init->add_option("--name", a->name, "The set's name (default: the output file's name)");
-      init->add_option("--axes", a->axes, "Lab axes as model x,y,z (default: the format's); not used for matching");
       init->add_flag("--no-near", a->no_near, "Match only names, aliases and folded names, never a near name");
       init->add_flag("--quiet", a->quiet, "Print nothing but errors");
       init->add_option("-o,--output", a->output, "The marker set to write, SET.json (\"-\": standard output)")->required();
