@@ -151,7 +151,7 @@ MarkerBinding resolve_marker_set(const MarkerSet& set, const model::Skeleton& sk
     if (!site) {
       // A technical marker's Site is made by calibration (it names its segment): no typo, no hint.
       const std::string hint = spec.segment ? "; it is a technical marker on " + *spec.segment +
-                                                  ": rameno calibrate with a static trial creates its Site"
+                                                  ", whose Site calibration creates from a static trial that sees it"
                                             : did_you_mean(near_names(spec.site, site_names));
       const std::string msg = "entry \"" + spec.name + "\" of " + set_label + " maps to site \"" + spec.site +
                               "\", which the model lacks; trial marker \"" + trial.marker_names[i] + "\" is not tracked" + hint;
