@@ -24,7 +24,7 @@ struct SolveArgs {
   int threads = 1;
   std::size_t chunk_frames = 2000;   // --chunk-frames: the warm start in chunks (ik::TrialSolveOptions)
   int decimals = 4;                  // --decimals: of angles.csv
-  bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;
+  bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false, strict = false;
   bool no_clean = false;  ///< --no-clean
   bool rts = false;                  // --rts: temporal smoothing of the solved angles (ik/smoothing.hpp)
   std::string rts_model = "auto";    // --rts-model auto|cv|ca
