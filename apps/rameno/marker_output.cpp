@@ -71,10 +71,13 @@ MarkerWritePlan plan_marker_write(const std::string& out, const MarkerWriteArgs&
   MarkerWritePlan p;
   p.to = *to;
   if (!a.out_axes.empty()) p.out_axes = parse_axes_option("--out-axes", a.out_axes);
-  if (a.decimals != -1 && (a.decimals < 0 || a.decimals > (*to == io::MarkerFileFormat::opensim_trc ? 12 : 9)))
-    throw UsageError(*to == io::MarkerFileFormat::opensim_trc ? "--decimals must be 0 to 12 for TRC"
-                                                              : "--decimals must be 0 to 9 for TSV");
-  if (a.decimals != -1 && *to == io::MarkerFileFormat::c3d)
+  if (a.decimals && *to != io::MarkerFileFormat::c3d) {
+    const int most = *to == io::MarkerFileFormat::opensim_trc ? 12 : 9;
+    if (*a.decimals < 0 || *a.decimals > most)
+      throw UsageError(fmt::format("--decimals {}: {} takes 0 to {} digits after the decimal point (writing {})", *a.decimals,
+                                   *to == io::MarkerFileFormat::opensim_trc ? "TRC" : "TSV", most, out));
+  }
+  if (a.decimals && *to == io::MarkerFileFormat::c3d)
     throw UsageError("--decimals does not apply to C3D (coordinates are stored as 32-bit floats)");
   if (a.tsv_layout != "frame-time" && a.tsv_layout != "2005")
     throw UsageError("--tsv-layout must be frame-time or 2005, not \"" + a.tsv_layout + "\"");
@@ -127,7 +130,7 @@ std::string write_marker_file(const std::string& in, const std::string& out, moc
       io::TsvWriteOptions o;
       o.layout = a.tsv_layout == "2005" ? io::TsvLayout::qtm_2005 : io::TsvLayout::qtm_frame_time;
       o.gaps = o.layout == io::TsvLayout::qtm_2005 ? io::TsvGapStyle::zeros : io::TsvGapStyle::empty;
-      if (a.decimals != -1) o.decimals = a.decimals;
+      if (a.decimals) o.decimals = *a.decimals;
       if (o.layout == io::TsvLayout::qtm_2005) {
         for (std::size_t f = 0; f < trial.frame_count(); ++f)
           if (trial.frame_numbers[f] != static_cast<std::int64_t>(f) + 1)
@@ -143,7 +146,7 @@ std::string write_marker_file(const std::string& in, const std::string& out, moc
     case io::MarkerFileFormat::opensim_trc: {
       io::TrcWriteOptions o;
       o.units = units == "m" ? io::TrcUnits::m : units == "cm" ? io::TrcUnits::cm : io::TrcUnits::mm;
-      if (a.decimals != -1) o.decimals = a.decimals;
+      if (a.decimals) o.decimals = *a.decimals;
       if (auto why = io::trc_unwritable_reason(trial, o)) throw Failure(in + ": cannot be written as TRC: " + *why);
       err = io::write_trc(out, trial, o, inputs);
       const int dec = o.decimals.value_or(units == "m" ? 7 : units == "cm" ? 5 : 4);

@@ -14,7 +14,7 @@ namespace rameno::cli {
 
 struct MarkerWriteArgs {
   std::string units, out_axes, tsv_layout = "frame-time";
-  int decimals = -1;  ///< -1: the format's default
+  std::optional<int> decimals;  ///< none: the format's default
 };
 
 /// --units, --decimals, --out-axes, --tsv-layout, in `group`.

@@ -10,6 +10,7 @@
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/io/hanim.hpp"
+#include "rameno/io/result.hpp"
 #include "rameno/io/motion_curves.hpp"
 #include "rameno/io/qualisys_tsv.hpp"
 #include "rameno/io/truth.hpp"
@@ -109,8 +110,7 @@ void run(const SimulateArgs& a) {
   simulated.truth.metadata["perturbed"] = a.no_perturb ? "no" : "yes";
   simulated.truth.metadata["model"] = a.model == "default" ? "default" : fs::path(model_path).filename().string();
 
-  std::error_code ec;
-  if (const fs::path dir = fs::path(a.output).parent_path(); !dir.empty()) fs::create_directories(dir, ec);
+  if (auto e = io::create_folder_of(a.output); !e) throw_error(e.error());
   if (auto e = io::write_hanim_x3d(subject_path, subject, {}, inputs); !e) throw_error(e.error());
   if (auto e = io::write_truth_csv(truth_path, simulated.truth, inputs); !e) throw_error(e.error());
   io::TsvWriteOptions topt;

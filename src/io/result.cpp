@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -63,6 +64,46 @@ void remove_stale_temporaries(const std::filesystem::path& dir, const std::strin
 
 }  // namespace
 
+std::string folder_problem(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path d = dir.empty() ? fs::path(".") : fs::path(dir);
+  // From the root down: the first part that is not a folder stands in the way; below the last
+  // folder that exists, the rest can be created if that folder is writable.
+  fs::path part, existing = d.is_absolute() ? d.root_path() : fs::path(".");
+  for (const auto& piece : d) {
+    if (piece.empty()) continue;  // a trailing separator
+    part /= piece;
+    const fs::file_status st = fs::status(part, ec);
+    if (!fs::exists(st)) break;
+    if (!fs::is_directory(st)) return part.string() + " is a file, not a folder";
+    existing = part;
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) return existing.string() + ": " + std::strerror(errno);
+  return {};
+}
+
+Result<void> create_output_folder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) return {};
+  if (std::string why = folder_problem(dir); !why.empty())
+    return ParseError{dir, 0, 0, {}, "cannot create the output folder: " + why};
+  fs::create_directories(dir, ec);
+  if (ec) return ParseError{dir, 0, 0, {}, "cannot create the output folder: " + ec.message()};
+  return {};
+}
+
+Result<void> create_folder_of(const std::string& file) {
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  if (dir.empty()) return {};
+  if (auto e = create_output_folder(dir.string()); !e) {
+    const std::string why = folder_problem(dir.string());
+    return ParseError{file, 0, 0, {}, "cannot write the file: " + (why.empty() ? e.error().message : why)};
+  }
+  return {};
+}
+
 Result<void> write_file_atomic(const std::string& path, const std::string& contents,
                                              const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
@@ -79,12 +120,17 @@ Result<void> write_file_atomic(const std::string& path, const std::string& conte
       dir / (temporary_prefix(target.filename().string()) + std::to_string(::getpid()) + "." + std::to_string(rd()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return ParseError{{}, 0, 0, {}, "cannot create " + tmp.string() + " (does the folder exist and is it writable?)"};
+    if (!out) {
+      const int err = errno;
+      std::string why = std::filesystem::is_directory(dir, ec) ? std::string() : folder_problem(dir.string());
+      if (why.empty()) why = std::strerror(err);
+      return ParseError{path, 0, 0, {}, "cannot write the file: " + why};
+    }
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
     if (!out) {
       fs::remove(tmp, ec);
-      return ParseError{{}, 0, 0, {}, "cannot write " + tmp.string() + " (disk full?)"};
+      return ParseError{path, 0, 0, {}, "cannot write the file (disk full?)"};
     }
   }
   fs::rename(tmp, target, ec);

@@ -15,6 +15,7 @@
 #include "rameno/io/joint_description.hpp"
 #include "rameno/io/marker_file.hpp"
 #include "rameno/io/marker_set.hpp"
+#include "rameno/io/result.hpp"
 #include "rameno/io/truth.hpp"
 
 namespace rameno::pipeline {
@@ -127,6 +128,9 @@ Result<report::ExperimentRun> run_configuration(const ExperimentJob& job, TrialD
 Result<report::ExperimentResults> run_experiment(const ExperimentJob& job, std::vector<Warning>& warnings,
                                                  const ExperimentProgress& progress) {
   const auto t_start = std::chrono::steady_clock::now();
+  // An output folder that cannot be made fails now, not after the experiment.
+  if (const std::string why = io::folder_problem(job.outdir); !why.empty())
+    return ParseError{job.outdir, 0, 0, {}, "cannot create the output folder: " + why};
   auto set = io::load_marker_set(job.set_path, &warnings);
   if (!set.ok()) return set.error();
   report::ExperimentResults res;

@@ -236,10 +236,9 @@ std::string realism_cell(const ExperimentRun& r) {
 
 Result<void> write_experiment(const std::string& outdir, const ExperimentResults& res,
                               const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  fs::create_directories(fs::path(outdir) / "frames", ec);
-  fs::create_directories(fs::path(outdir) / "plots", ec);
-  if (ec) return ParseError{outdir, 0, 0, {}, "cannot create the output folder: " + ec.message()};
+  if (auto e = io::create_output_folder(outdir); !e) return e.error();
+  for (const char* sub : {"frames", "plots"})
+    if (auto e = io::create_output_folder((fs::path(outdir) / sub).string()); !e) return e.error();
   const auto write = [&](const std::string& name, const std::string& text) {
     return io::write_file_atomic((fs::path(outdir) / name).string(), text, inputs);
   };

@@ -161,17 +161,70 @@ SolveStats solve_stats(const SolveRecord& r) {
   return st;
 }
 
-std::string format_angles_csv(const SolveRecord& r) {
+AngleQuality angle_quality(const SolveRecord& r, double max_velocity_deg_s) {
+  constexpr double pi = std::numbers::pi;
+  AngleQuality out;
+  out.max_velocity_deg_s = max_velocity_deg_s;
+  const auto dofs = solved_dofs(r);
+  const auto& sol = r.solution;
+  const std::vector<std::size_t> rows = r.trial.filled.empty() ? std::vector<std::size_t>{} : trial_rows(r);
+  const double limit = max_velocity_deg_s / kDegPerRad;  // rad/s
+  for (std::size_t f = 0; f < sol.frames.size(); ++f) {
+    const auto& fr = sol.frames[f];
+    const bool failed = !fr.converged || !fr.placed;
+    const bool filled = !rows.empty() && filled_in_frame(r, rows[f]) > 0;
+    bool jump = false, wrapped = false;
+    if (f > 0) {
+      const double dt = fr.time - sol.frames[f - 1].time;
+      const auto q0 = sol.q_of(f - 1), q1 = sol.q_of(f);
+      for (auto d : dofs) {
+        const auto i = static_cast<std::size_t>(d.value);
+        if (!std::isfinite(q0[i]) || !std::isfinite(q1[i])) continue;
+        const double raw = q1[i] - q0[i];
+        const double turn = std::remainder(raw, 2 * pi);  // the rotation's change about the DOF's axis
+        if (std::abs(raw - turn) > pi) wrapped = true;
+        if (dt > 0.0 && std::abs(turn) > limit * dt) {
+          jump = true;
+          if (std::abs(turn) * kDegPerRad > out.worst_jump_deg) {
+            out.worst_jump_deg = std::abs(turn) * kDegPerRad;
+            out.worst_dof = r.dofs.label(r.skeleton, d);
+            out.worst_frame = fr.frame;
+          }
+        }
+      }
+    }
+    std::string flag;
+    const auto add = [&](bool on, const char* name, std::size_t& count) {
+      if (!on) return;
+      flag += (flag.empty() ? "" : "+") + std::string(name);
+      ++count;
+    };
+    add(failed, "not_converged", out.not_converged);
+    add(filled, "filled", out.filled);
+    add(jump, "jump", out.jump);
+    add(wrapped, "wrapped", out.wrapped);
+    if (flag.empty()) {
+      flag = "ok";
+      ++out.ok;
+    }
+    out.flags.push_back(std::move(flag));
+  }
+  return out;
+}
+
+std::string format_angles_csv(const SolveRecord& r, const AngleQuality* quality) {
+  const AngleQuality computed = quality ? AngleQuality{} : angle_quality(r);
+  const AngleQuality& qa = quality ? *quality : computed;
   const auto dofs = solved_dofs(r);
   std::string out = "frame,time";
   for (auto d : dofs) out += "," + csv(r.dofs.label(r.skeleton, d));
-  out += "\n";
+  out += ",quality\n";
   for (std::size_t f = 0; f < r.solution.frames.size(); ++f) {
     const auto& fr = r.solution.frames[f];
     out += fmt::format("{},{:.6f}", fr.frame, fr.time);
     const auto q = r.solution.q_of(f);
     for (auto d : dofs) out += "," + num(q[static_cast<std::size_t>(d.value)] * kDegPerRad, 4);
-    out += "\n";
+    out += "," + (f < qa.flags.size() ? qa.flags[f] : std::string("ok")) + "\n";
   }
   return out;
 }
@@ -300,6 +353,17 @@ nlohmann::json summary_json(const SolveRecord& r, const SolveReport& report, con
     j["realism"] = nullptr;
     j["realism_unavailable"] = report.realism_unavailable;
   }
+  const AngleQuality& qa = report.quality;
+  j["quality"] = {{"frames", {{"ok", qa.ok}, {"not_converged", qa.not_converged}, {"filled", qa.filled},
+                              {"jump", qa.jump}, {"wrapped", qa.wrapped}}},
+                  {"max_angular_velocity_deg_s", qa.max_velocity_deg_s},
+                  {"largest_jump", qa.jump ? nlohmann::json{{"dof", qa.worst_dof}, {"deg", qa.worst_jump_deg},
+                                                            {"frame", qa.worst_frame}}
+                                           : nlohmann::json(nullptr)}};
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const Warning& w : report.warnings)
+    warnings.push_back({{"text", w.to_string()}, {"file", w.file}, {"line", w.line}, {"message", w.message}});
+  j["warnings"] = warnings;
   return j;
 }
 
@@ -309,11 +373,10 @@ std::string format_summary_json(const SolveRecord& r, const SolveReport& report,
 
 Result<void> write_solve_outputs(const std::string& outdir, const SolveRecord& r, const SolveReport& report,
                                  const SolveSettings& settings, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  std::filesystem::create_directories(outdir, ec);
-  if (ec) return ParseError{outdir, 0, 0, {}, "cannot create the output folder: " + ec.message()};
+  if (auto e = io::create_output_folder(outdir); !e) return e;
   const std::filesystem::path dir(outdir);
-  if (auto e = io::write_file_atomic((dir / "angles.csv").string(), format_angles_csv(r), inputs); !e) return e;
+  if (auto e = io::write_file_atomic((dir / "angles.csv").string(), format_angles_csv(r, &report.quality), inputs); !e)
+    return e;
   if (auto e = io::write_file_atomic((dir / "residuals.csv").string(), format_residuals_csv(r, report), inputs); !e)
     return e;
   return io::write_file_atomic((dir / "summary.json").string(), format_summary_json(r, report, settings), inputs);
@@ -374,11 +437,14 @@ std::string format_frame_lines(const SolveRecord& r, const SolveReport& report, 
 SolveRecord record_of(const ik::SolveProblem& p, const ik::TrialSolution& solution, bool report_filled) {
   SolveRecord r{p.skeleton, p.dofs(), p.plan, p.trial, solution, p.excluded()};
   r.report_filled = report_filled;
+  r.ranges = &p.joints.key_ranges;
   return r;
 }
 
-SolveReport make_solve_report(const SolveRecord& r, const sim::GroundTruth* truth, const std::string& truth_path) {
+SolveReport make_solve_report(const SolveRecord& r, const sim::GroundTruth* truth, const std::string& truth_path,
+                              double max_velocity_deg_s) {
   SolveReport rep;
+  rep.quality = angle_quality(r, max_velocity_deg_s);
   rep.stats = solve_stats(r);
   rep.frame_errors = eval::frame_marker_errors(r.solution, r.excluded);
   if (truth) {
@@ -409,6 +475,12 @@ std::string format_realism_line(const SolveReport& report) {
   if (!report.realism) return {};
   const auto& s = report.realism->summary;
   const auto deg = [](double v) { return math::rad_to_deg(v); };
+  if (!s.applicable())
+    return fmt::format("realism ({} frames, against the {} rhythm): n/a — the humerus is never elevated {:.0f} deg or "
+                       "more (at most {:.1f} deg), where the rhythm says nothing reliable about the scapula; AI "
+                       "{:.0f}-{:.0f} mm from the spine\n",
+                       s.frames, anatomy::rhythm_model_name(s.rhythm), deg(eval::kRealismMinElevation),
+                       deg(s.max_elevation), 1000 * s.ai_spine_min, 1000 * s.ai_spine.max);
   return fmt::format(
       "realism ({} frames, against the {} rhythm): scapula upward rotation {:.1f}, tilt {:.1f}, protraction {:.1f} deg "
       "RMS; TS {:.0f} mm, AI {:.0f} mm from the rhythm's; AI {:.0f}-{:.0f} mm from the spine, in {} frames more than "

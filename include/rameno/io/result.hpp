@@ -26,4 +26,18 @@ Result<std::string> read_file_bytes(const std::string& path,
 Result<void> write_file_atomic(const std::string& path, const std::string& contents,
                                              const std::vector<std::string>& inputs = {});
 
+/// Why the folder `dir` cannot be written into or created — "afile is a file, not a folder",
+/// "/data: Permission denied" — or "" when nothing obvious stands in the way (missing folders
+/// below a writable one can be created). The path named is the user's (the part of `dir` in the
+/// way), never a temporary's. For checks before the work (solve, experiment, calibrate).
+std::string folder_problem(const std::string& dir);
+
+/// Creates the output folder `dir` and its parents when missing. The error names `dir` and the
+/// cause ("cannot create the output folder: afile is a file, not a folder").
+Result<void> create_output_folder(const std::string& dir);
+
+/// Creates the folder of the output file `file` when missing; the error names `file` and the
+/// cause ("afile/x.x3d: cannot write the file: afile is a file, not a folder").
+Result<void> create_folder_of(const std::string& file);
+
 }  // namespace rameno::io
