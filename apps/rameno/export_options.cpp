@@ -20,7 +20,14 @@ void add_export_options(CLI::App& sub, ExportArgs& a) {
       ->check(CLI::Range(0.0, 180.0));
   sub.add_flag("--smooth{6}", a.smooth_hz,
                "Zero-lag 4th-order Butterworth on the exported rotation curves; --smooth=HZ sets the cut-off "
-               "(default 6 Hz)");
+               "(default 6 Hz), below half the frame rate; refused before solving otherwise. The quaternions are made "
+               "hemisphere-continuous before filtering. The exported files then differ from angles.csv, which stays "
+               "the solver's");
+  sub.add_option("--smooth-max-change", a.smooth_max_change_deg,
+                 "--smooth refuses (exit 2, nothing written) when it would move any joint or root rotation by more than "
+                 "this, degrees: such a change is a jump or flip of the solve, not noise")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
   sub.add_option("--show-sites", a.show_sites, "X3D/VRML spheres on model Sites: none, scapula, markers, all")
       ->capture_default_str();
   sub.add_option("--x3d-motion", a.x3d_motion, "X3D animation: interpolators, or hanim (one X3D 4 HAnimMotion)")
@@ -39,6 +46,7 @@ report::ExportOptions export_options(const ExportArgs& a, const std::string& tit
   if (a.reduce_rotation_deg >= 0.0) o.reduction.rotation_rad = a.reduce_rotation_deg * std::numbers::pi / 180.0;
   if (a.smooth_hz < 0.0) throw UsageError("--smooth: the cut-off must be a positive frequency in Hz");
   if (a.smooth_hz > 0.0) o.smooth_hz = a.smooth_hz;
+  o.smooth_max_change_rad = a.smooth_max_change_deg * std::numbers::pi / 180.0;
   const auto spheres = report::parse_site_spheres(a.show_sites);
   if (!spheres) throw UsageError("--show-sites must be none, scapula, markers or all, not \"" + a.show_sites + "\"");
   o.site_spheres = *spheres;

@@ -15,6 +15,7 @@ struct ExportArgs {
   double reduce_position_m = -1.0;   ///< < 0: no reduction
   double reduce_rotation_deg = -1.0;
   double smooth_hz = 0.0;            ///< 0: no smoothing
+  double smooth_max_change_deg = report::kDefaultSmoothMaxChangeDeg;
   std::string show_sites = "markers";
   std::string x3d_motion = "interpolators";
   std::string bvh_order = "zxy";

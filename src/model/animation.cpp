@@ -68,7 +68,7 @@ SmoothingReport smooth_motion(Motion& m, double cutoff_hz) {
   rep.applied = true;
 
   std::vector<double> line(n), scratch;
-  const auto smooth_quaternions = [&](std::vector<Eigen::Quaterniond>& curve) {
+  const auto smooth_quaternions = [&](std::vector<Eigen::Quaterniond>& curve, std::optional<JointId> joint) {
     std::vector<Eigen::Quaterniond> original = curve;
     math::make_sign_continuous(curve);
     for (int c = 0; c < 4; ++c) {
@@ -78,15 +78,20 @@ SmoothingReport smooth_motion(Motion& m, double cutoff_hz) {
     }
     for (std::size_t f = 0; f < n; ++f) {
       curve[f].normalize();
-      rep.max_rotation_change_rad = std::max(rep.max_rotation_change_rad, math::angle_between(curve[f], original[f]));
+      const double change = math::angle_between(curve[f], original[f]);
+      if (change > rep.max_rotation_change_rad) {
+        rep.max_rotation_change_rad = change;
+        rep.max_rotation_joint = joint;
+        rep.max_rotation_frame = f;
+      }
     }
   };
-  smooth_quaternions(m.root_rotation);
+  smooth_quaternions(m.root_rotation, std::nullopt);
   for (std::size_t j = 0; j < m.joint_count; ++j) {
     const JointId id{static_cast<std::int32_t>(j)};
     if (!m.joint_moves(id)) continue;  // the identity filters to itself
     std::vector<Eigen::Quaterniond> curve = m.joint_curve(id);
-    smooth_quaternions(curve);
+    smooth_quaternions(curve, id);
     for (std::size_t f = 0; f < n; ++f) m.rotation(f, id) = curve[f];
   }
   const std::vector<Eigen::Vector3d> translation = m.root_translation;

@@ -16,6 +16,7 @@
 #include "rameno/io/motion_x3d.hpp"
 #include "rameno/io/result.hpp"
 #include "rameno/io/sites_csv.hpp"
+#include "rameno/math/angle.hpp"
 #include "rameno/report/motion_json.hpp"
 
 namespace rameno::report {
@@ -146,9 +147,7 @@ Result<void> write_exports(const std::string& outdir, const SolveRecord& r, cons
   namespace fs = std::filesystem;
   ExportReport report;
   const auto wants = [&](ExportFormat f) { return std::find(o.formats.begin(), o.formats.end(), f) != o.formats.end(); };
-  std::error_code ec;
-  fs::create_directories(outdir, ec);
-  if (ec) return ParseError{outdir, 0, 0, {}, "cannot create the output folder: " + ec.message()};
+  if (auto e = create_output_folder(outdir); !e) return e;
 
   model::Motion motion = motion_from_solve(r);
   std::vector<double> q = r.solution.q;
@@ -158,7 +157,24 @@ Result<void> write_exports(const std::string& outdir, const SolveRecord& r, cons
     } catch (const std::invalid_argument& e) {
       return ParseError{{}, 0, 0, {}, std::string("--smooth: ") + e.what()};
     }
-    if (report.smoothing->applied) q = anatomy::dof_angles_from_motion(r.skeleton, r.dofs, motion, r.solution.q);
+    const model::SmoothingReport& sm = *report.smoothing;
+    if (sm.applied && sm.max_rotation_change_rad > o.smooth_max_change_rad) {
+      const std::string what = sm.max_rotation_joint ? r.skeleton.joint(*sm.max_rotation_joint).name : "the root";
+      ParseError e{{}, 0, 0, {},
+                   fmt::format("--smooth={:g}: the filter would move the rotation of {} by {:.1f} deg at frame {}, more "
+                               "than the bound of {:g} deg (--smooth-max-change): the solved motion jumps or flips "
+                               "there (see the quality column of angles.csv), which a low-pass filter would smear over "
+                               "the neighbouring frames. Nothing was written. Fix the jump (--rts, the marker set, "
+                               "the tracking), raise the cut-off, or raise --smooth-max-change",
+                               sm.cutoff_hz, what, math::rad_to_deg(sm.max_rotation_change_rad),
+                               motion.frame_numbers[sm.max_rotation_frame], math::rad_to_deg(o.smooth_max_change_rad))};
+      e.argument = true;
+      return e;
+    }
+    if (sm.applied) {
+      q = anatomy::dof_angles_from_motion(r.skeleton, r.dofs, motion, r.solution.q);
+      if (r.ranges) anatomy::wrap_angles_to_ranges(r.dofs, *r.ranges, q);
+    }
   }
 
   const auto write = [&](ExportFormat f, const std::string& text) -> Result<void> {

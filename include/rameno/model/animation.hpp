@@ -30,6 +30,10 @@ struct SmoothingReport {
   /// Largest change of any joint or root rotation (rad) and of the root translation (m).
   double max_rotation_change_rad = 0.0;
   double max_translation_change_m = 0.0;
+  /// Where the largest rotation change is: the joint (none: the root's rotation) and the frame
+  /// index into the motion.
+  std::optional<JointId> max_rotation_joint;
+  std::size_t max_rotation_frame = 0;
 };
 
 /// Zero-lag low-pass filtering of the animation (thesis §7.4, §10.3.1: "clean the curves so the

@@ -59,10 +59,17 @@ enum class SiteSpheres {
 };
 [[nodiscard]] std::optional<SiteSpheres> parse_site_spheres(std::string_view text);
 
+/// `--smooth-max-change`'s default, degrees.
+inline constexpr double kDefaultSmoothMaxChangeDeg = 10.0;
+
 struct ExportOptions {
   std::vector<ExportFormat> formats;
   model::KeyReduction reduction;          ///< X3D / VRML interpolators
   std::optional<double> smooth_hz;        ///< zero-lag low-pass cut-off (io::smooth_motion)
+  /// The most the smoothing may move any joint or root rotation (rad): beyond it write_exports
+  /// refuses (an argument error naming the joint, the frame and the change) and writes nothing;
+  /// such a change is a flip or a jump of the solve, not noise (`--smooth-max-change`).
+  double smooth_max_change_rad = kDefaultSmoothMaxChangeDeg * 3.14159265358979323846 / 180.0;
   SiteSpheres site_spheres = SiteSpheres::markers;
   bool measured_markers = true;           ///< X3D / VRML: the measured markers, animated
   io::X3dAnimation x3d_animation = io::X3dAnimation::interpolators;
