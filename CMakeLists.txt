@@ -120,7 +120,7 @@ if(RAMENO_BUILD_APPS)
                         UNITY_BUILD ${RAMENO_UNITY} UNITY_BUILD_BATCH_SIZE ${RAMENO_UNITY_BATCH})
   target_compile_definitions(rameno_cli PRIVATE RAMENO_VERSION="${PROJECT_VERSION}"
                              RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-  target_link_libraries(rameno_cli PRIVATE rameno fmt::fmt rameno_warnings)
+  target_link_libraries(rameno_cli PRIVATE rameno fmt::fmt nlohmann_json::nlohmann_json rameno_warnings)
   # Every subcommand file parses CLI11 (header-only, ~6 s of CPU a file) and the pipeline's headers
   # (Eigen); one precompiled header for the CLI halves the compile time of each (measured: 16.8 s ->
   # 8.7 s for solve_options.cpp), which is most of what `make demo` compiles after the library.

@@ -55,7 +55,7 @@ void run(const CalibrateArgs& a) {
   if (!outcome.ok()) throw_error(outcome.error());
   if (a.quiet) return;
   std::cout << pipeline::format_outcome(*outcome);
-  for (const auto& w : outcome->calibration.warnings) std::cerr << "rameno: warning: " << w << "\n";
+  print_warnings(outcome->calibration.warnings, outcome->reports.json);
 }
 
 const bool calibrate_registered = register_command(Command{

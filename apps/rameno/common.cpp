@@ -8,6 +8,8 @@
 #include <iostream>
 #include <mutex>
 
+#include <nlohmann/json.hpp>
+
 #include "command.hpp"
 #include "rameno/io/hanim.hpp"
 
@@ -22,9 +24,42 @@ bool is_model_file(const std::string& path) {
   return head.ok() && io::detect_hanim_syntax(std::string_view(*head).substr(0, 4096)).has_value();
 }
 
-void print_warnings(const std::vector<Warning>& warnings, std::size_t limit) {
+RunLog& run_log() {
+  static RunLog log;
+  return log;
+}
+
+void RunLog::record(const char* lvl, const std::string& message, const std::string& file, std::size_t line) {
+  if (json_path.empty()) return;
+  nlohmann::json j{{"level", lvl}, {"command", command}, {"message", message}};
+  if (!file.empty()) j["file"] = file;
+  if (line > 0) j["line"] = line;
+  lines.push_back(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+namespace {
+std::string rest_hint(std::size_t rest, const std::string& kept_in) {
+  std::string s = "(" + std::to_string(rest) + " more warning" + (rest == 1 ? "" : "s") + ": ";
+  if (!kept_in.empty()) s += "every warning is in " + kept_in + "; ";
+  return s + "--log-level info prints them all, --log-json FILE keeps them)";
+}
+}  // namespace
+
+void print_warnings(const std::vector<Warning>& warnings, std::size_t limit, const std::string& kept_in) {
+  RunLog& log = run_log();
+  for (const auto& w : warnings) log.record("warning", w.message, w.file, w.line);
+  if (log.level < LogLevel::warn) return;
+  if (log.level >= LogLevel::info) limit = warnings.size();
   for (std::size_t i = 0; i < warnings.size() && i < limit; ++i) std::cerr << warnings[i].to_string() << "\n";
-  if (warnings.size() > limit) std::cerr << "(" << warnings.size() - limit << " more warnings)\n";
+  if (warnings.size() > limit) std::cerr << rest_hint(warnings.size() - limit, kept_in) << "\n";
+}
+
+void print_warnings(const std::vector<std::string>& warnings, const std::string& kept_in) {
+  RunLog& log = run_log();
+  for (const auto& w : warnings) log.record("warning", w);
+  if (log.level < LogLevel::warn) return;
+  for (const auto& w : warnings) std::cerr << "rameno: warning: " << w << "\n";
+  (void)kept_in;
 }
 
 model::Skeleton load_model(const std::string& path, bool quiet) {

@@ -33,8 +33,28 @@ mocap::MarkerTrial load_trial(const std::string& path, const io::MarkerFileOptio
 std::string resolve_markerset_path(const std::string& name_or_path);
 std::string resolve_model_path(const std::string& name_or_path);
 
-/// Prints warnings to stderr, at most `limit` of them and a count of the rest.
-void print_warnings(const std::vector<Warning>& warnings, std::size_t limit = 10);
+/// How much goes to stderr (`--log-level`): errors only; and warnings (the default, at most 10 of
+/// a batch, then a count and where the rest are); and every warning; and the per-frame lines.
+enum class LogLevel { error, warn, info, debug };
+
+/// The run's log: the console's level, and every warning and error of the run for the JSON-lines
+/// log (`--log-json FILE`), written when the command ends (main.cpp).
+struct RunLog {
+  LogLevel level = LogLevel::warn;
+  std::string json_path;
+  std::string command;
+  std::vector<std::string> lines;  ///< JSON objects, one a line
+  /// Records a message ("warning", "error", "info") with its file and line where it has them.
+  void record(const char* level, const std::string& message, const std::string& file = {}, std::size_t line = 0);
+};
+RunLog& run_log();
+
+/// Prints warnings to stderr as --log-level says, at most `limit` of them (warn) and a count of the
+/// rest with where they are kept (`kept_in`, e.g. "OUTDIR/summary.json"); records every one in the
+/// run's log.
+void print_warnings(const std::vector<Warning>& warnings, std::size_t limit = 10, const std::string& kept_in = {});
+/// The same for plain-text warnings (the calibration's), printed "rameno: warning: TEXT".
+void print_warnings(const std::vector<std::string>& warnings, const std::string& kept_in);
 
 /// A progress bar on stderr when it is a terminal; silent otherwise.
 class ProgressBar {

@@ -18,9 +18,11 @@ void run(const SolveArgs& a) {
   ProgressBar bar("solving");
   auto outcome = pipeline::run_solve(job, warnings, [&](std::size_t d, std::size_t n) { bar.update(d, n); });
   bar.finish();
-  if (!a.quiet) print_warnings(warnings);
+  const bool summary = outcome.ok() && !outcome->written.empty();
+  if (!a.quiet) print_warnings(warnings, 10, summary ? outcome->written.back() : std::string());
+  else for (const auto& w : warnings) run_log().record("warning", w.message, w.file, w.line);
   if (!outcome.ok()) throw_error(outcome.error());
-  std::cout << pipeline::format_outcome(*outcome, a.verbose);
+  std::cout << pipeline::format_outcome(*outcome, a.verbose || run_log().level >= LogLevel::debug);
 }
 
 const bool solve_registered = register_command(Command{

@@ -41,9 +41,14 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
       ->capture_default_str();
   sub.add_option("--limit-stage", a.limit_stage, "averaging: apply limits before or after averaging")
       ->capture_default_str();
-  sub.add_option("--tolerance", a.tolerance, "The tolerance test's distance, metres: every end effector within it (--convergence tolerance, --protocol "
+  sub.add_option("--tolerance", a.tolerance, "The tolerance test's distance, metres (a warning above 0.1): every end effector within it (--convergence tolerance, --protocol "
                  "thesis; also where --solver lm's held chains, such as the spine, stop)")->capture_default_str();
   sub.add_option("--max-iterations", a.max_iterations, "Iteration cap per chain and frame")->capture_default_str();
+  sub.add_option("--max-angular-velocity", a.max_angular_velocity,
+                 "deg/s: a DOF of angles.csv turning faster than this between two solved frames flags the frame "
+                 "\"jump\" in its quality column (raise it for throws)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub.add_option("--frames", a.frames, "Frame numbers start:stop[:step], inclusive, e.g. 80:1200:10");
   sub.add_option("--start", a.start, "Each frame from the previous solution (previous: continuous curves) or from the rest pose (rest: the thesis, §9.1; frames independent, parallel with --threads)")
       ->capture_default_str();
@@ -159,6 +164,7 @@ pipeline::SolveJob solve_job(const SolveArgs& given) {
   job.stiffness_name = a.stiffness;
   job.read = marker_file_options(a.strip_prefix, a.keep_zero, a.axes);
   job.outdir = a.outdir;
+  job.max_angular_velocity_deg_s = a.max_angular_velocity;
 
   ik::ProblemOptions& p = job.problem;
   p.effector_order = split_list(a.order);

@@ -20,6 +20,7 @@ struct SolveArgs {
   std::string order, frames, start = "previous", exclude, placement = "rigid", axes, outdir, limit_stage = "after";
   std::string stiffness = "none", limits = "auto";
   double tolerance = 0.02;
+  double max_angular_velocity = 2000.0;  ///< deg/s: faster is a `jump` in angles.csv
   int max_iterations = 1000;
   int threads = 1;
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false;

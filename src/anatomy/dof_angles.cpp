@@ -1,6 +1,8 @@
 #include "rameno/anatomy/dof_angles.hpp"
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -55,6 +57,35 @@ std::vector<double> dof_angles_from_motion(const model::Skeleton& s, const DofMo
     }
   }
   return q;
+}
+
+double report_window_centre(const DofModel& dofs, DofIndex d, const Range& range, std::span<const double> q) {
+  constexpr double pi = std::numbers::pi;
+  double c = std::isfinite(range.lower) && std::isfinite(range.upper) ? 0.5 * (range.lower + range.upper) : 0.0;
+  if (const auto ctrl = dofs.flip_controller(d);
+      ctrl && std::abs(std::remainder(q[static_cast<std::size_t>(ctrl->value)], 2 * pi)) > pi / 2)
+    c += pi;
+  return std::remainder(c, 2 * pi);
+}
+
+void wrap_angles_to_ranges(const DofModel& dofs, std::span<const Range> ranges, std::span<double> q) {
+  constexpr double pi = std::numbers::pi;
+  const std::size_t nd = dofs.size();
+  if (nd == 0) return;
+  if (q.size() % nd != 0) throw std::invalid_argument("wrap_angles_to_ranges: q must hold frames × DOFs angles");
+  for (std::size_t f = 0; f < q.size() / nd; ++f) {
+    const std::span<double> qf = q.subspan(f * nd, nd);
+    // The centres first, from the frame's angles as solved (a flip is decided by its controller).
+    std::vector<double> centre(nd);
+    for (std::size_t i = 0; i < nd; ++i)
+      centre[i] = report_window_centre(dofs, DofIndex{static_cast<std::int32_t>(i)}, i < ranges.size() ? ranges[i] : Range{}, qf);
+    for (std::size_t i = 0; i < nd; ++i) {
+      if (!std::isfinite(qf[i])) continue;
+      const double v = centre[i] + std::remainder(qf[i] - centre[i], 2 * pi);  // in [c − π, c + π]
+      // The same angle when it is already in the window (no rounding of an angle in range).
+      if (std::abs(qf[i] - centre[i]) > pi) qf[i] = v;
+    }
+  }
 }
 
 }  // namespace rameno::anatomy

@@ -223,6 +223,8 @@ RealismSummary summarize(const std::vector<FrameRealism>& frames, anatomy::Rhyth
   bool ellipsoid = false;
   s.ai_spine_min = frames.empty() ? 0.0 : std::numeric_limits<double>::infinity();
   for (const auto& f : frames) {
+    s.max_elevation = std::max(s.max_elevation, f.humerothoracic.elevation);
+    s.elevated_frames += f.humerothoracic.elevation >= kRealismMinElevation;
     pro.add(f.rhythm_error.scapula_protraction);
     up.add(f.rhythm_error.scapula_upward_rotation);
     tilt.add(f.rhythm_error.scapula_posterior_tilt);

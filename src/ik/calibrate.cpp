@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -812,6 +813,56 @@ void report_residuals(const std::vector<CalibrationMarker>& bound, const Residua
   res.after_all_rms_m = alln ? std::sqrt(all2 / static_cast<double>(alln)) : 0.0;
 }
 
+// How far each bound marker strays from its median position over the static frames; a warning
+// names those beyond kStaticMotionWarning_m, the farthest first.
+void measure_static_motion(const mocap::MarkerTrial& trial, const std::vector<std::size_t>& frames,
+                           const std::vector<CalibrationMarker>& bound, CalibrationResult& res) {
+  std::vector<std::pair<double, std::string>> moving;
+  std::vector<std::size_t> done;
+  for (const auto& m : bound) {
+    const std::size_t col = m.binding.marker;
+    if (std::find(done.begin(), done.end(), col) != done.end()) continue;
+    done.push_back(col);
+    std::array<std::vector<double>, 3> xyz;
+    for (const std::size_t f : frames) {
+      const Eigen::Vector3d& p = trial.at(f, col);
+      if (!p.allFinite()) continue;
+      for (int k = 0; k < 3; ++k) xyz[static_cast<std::size_t>(k)].push_back(p[k]);
+    }
+    if (xyz[0].size() < 2) continue;
+    Eigen::Vector3d median;
+    for (int k = 0; k < 3; ++k) {
+      auto& v = xyz[static_cast<std::size_t>(k)];
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      median[k] = v[v.size() / 2];
+    }
+    double far = 0.0;
+    for (const std::size_t f : frames)
+      if (const Eigen::Vector3d& p = trial.at(f, col); p.allFinite()) far = std::max(far, (p - median).norm());
+    const std::string& name = trial.marker_names[col];
+    if (far > res.static_motion_m) {
+      res.static_motion_m = far;
+      res.static_motion_marker = name;
+    }
+    if (far > kStaticMotionWarning_m) moving.emplace_back(far, name);
+  }
+  if (moving.empty()) return;
+  std::sort(moving.begin(), moving.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string list;
+  for (std::size_t i = 0; i < moving.size() && i < 8; ++i) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, " %.0f mm", moving[i].first * 1e3);
+    list += (i ? ", " : "") + moving[i].second + buf;
+  }
+  if (moving.size() > 8) list += ", and " + std::to_string(moving.size() - 8) + " more";
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%.0f mm", kStaticMotionWarning_m * 1e3);
+  res.warnings.push_back("the static trial " + trial.source_path + " moves: " + std::to_string(moving.size()) + " of " +
+                         std::to_string(done.size()) + " markers stray more than " + limit +
+                         " from their median position over the static frames (" + list +
+                         "); calibrate on frames where the subject stands still (--frames START:STOP)");
+}
+
 }  // namespace
 
 CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,
@@ -846,6 +897,16 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
   CalibrationSolver after_solver(res.subject, c.dofs(res.subject), c.bound, trial, true, nullptr);
   report_residuals(c.bound, before, residuals(after_solver, c.bound, trial, c.frames, o), res);
   for (auto& w : solver_warnings) res.warnings.push_back(w);
+  measure_static_motion(trial, select_frames(trial, o.frames), c.bound, res);
+  if (res.before_rms_m > 0.0 && res.after_rms_m > res.before_rms_m + kCalibrationWorseWarning_m) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%.1f mm RMS before, %.1f mm after", res.before_rms_m * 1e3, res.after_rms_m * 1e3);
+    res.warnings.push_back(std::string("calibration made the static fit worse (") + buf +
+                           ", over the markers the base model has Sites for): the subject model written fits the "
+                           "static trial less well than the model it started from" +
+                           (res.static_motion_m > kStaticMotionWarning_m ? " — the static trial moves (see above)"
+                                                                         : "; check the marker set and the static trial"));
+  }
   return res;
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "rameno/io/hanim.hpp"
+#include "rameno/io/result.hpp"
 #include "rameno/io/marker_set.hpp"
 #include "rameno/mocap/binding.hpp"
 #include "rameno/mocap/probe.hpp"
@@ -256,6 +257,10 @@ report::CalibrationRecord CalibrationOutcome::record() const {
 Result<CalibrationOutcome> run_calibration(const CalibrationJob& job, std::vector<Warning>& warnings) {
   if (fs::path(job.subject_path).extension() != ".x3d")
     return argument_error("-o must name an H-Anim X3D file, e.g. subject.x3d");
+  // A folder the subject model cannot be written to fails now, not after the calibration.
+  if (const fs::path dir = fs::path(job.subject_path).parent_path(); !dir.empty())
+    if (const std::string why = io::folder_problem(dir.string()); !why.empty())
+      return ParseError{job.subject_path, 0, 0, {}, "cannot write the file: " + why};
   auto in = read_inputs(job, warnings);
   if (!in.ok()) return in.error();
   CalibrationOutcome o;
@@ -279,11 +284,7 @@ Result<CalibrationOutcome> run_calibration(const CalibrationJob& job, std::vecto
   o.subject_path = job.subject_path;
   o.reports = report::calibration_report_paths(job.subject_path);
 
-  std::error_code ec;
-  if (const fs::path dir = fs::path(job.subject_path).parent_path(); !dir.empty()) {
-    fs::create_directories(dir, ec);
-    if (ec) return ParseError{dir.string(), 0, 0, {}, "cannot create the output folder: " + ec.message()};
-  }
+  if (auto e = io::create_folder_of(job.subject_path); !e) return e.error();
   if (auto e = io::write_hanim_x3d(job.subject_path, o.calibration.subject, {}, in->paths); !e) return e.error();
   if (auto e = report::write_calibration_reports(o.record(), in->paths); !e) return e.error();
   return o;

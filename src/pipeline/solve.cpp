@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
+#include "rameno/anatomy/dof_angles.hpp"
 #include "rameno/anatomy/isb_frames.hpp"
 #include "rameno/core/names.hpp"
 #include "rameno/anatomy/shoulder.hpp"
@@ -12,6 +14,7 @@
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/joint_description.hpp"
 #include "rameno/io/marker_set.hpp"
+#include "rameno/io/result.hpp"
 #include "rameno/io/truth.hpp"
 #include "rameno/mocap/binding.hpp"
 
@@ -118,12 +121,48 @@ Result<ik::SolveProblem> assemble(const SolveJob& job, std::vector<Warning>& war
 
 Result<void> write_outputs(const SolveJob& job, SolveOutcome& o, std::vector<std::string> inputs) {
   const report::SolveRecord rec = o.record();
+  // The exports first: a smoothing they refuse (report::ExportOptions::smooth_max_change_rad)
+  // leaves nothing written.
+  if (auto e = report::write_exports(job.outdir, rec, job.exports, inputs, &o.exports); !e) return e;
   if (wants(job.exports, report::ExportFormat::csv)) {
     if (auto e = report::write_solve_outputs(job.outdir, rec, o.report, o.settings, inputs); !e) return e;
     for (const char* f : {"angles.csv", "residuals.csv", "summary.json"})
       o.written.push_back((std::filesystem::path(job.outdir) / f).string());
   }
-  return report::write_exports(job.outdir, rec, job.exports, inputs, &o.exports);
+  return {};
+}
+
+// --smooth's cut-off against the frames that will be solved, before solving: below half their
+// rate, and the frames evenly spaced (model::smooth_motion's conditions). An argument error.
+Result<void> check_smoothing(const SolveJob& job, const mocap::MarkerTrial& trial) {
+  if (!job.exports.smooth_hz) return {};
+  const double hz = *job.exports.smooth_hz;
+  std::vector<std::size_t> rows;
+  if (job.solve.frames) rows = job.solve.frames->pick(trial);
+  else
+    for (std::size_t i = 0; i < trial.frame_count(); ++i) rows.push_back(i);
+  if (rows.size() < 4) return {};  // left as solved (model::SmoothingReport::applied)
+  const double step = (trial.times[rows.back()] - trial.times[rows.front()]) / static_cast<double>(rows.size() - 1);
+  const auto refuse = [&](const std::string& why) {
+    ParseError e{{}, 0, 0, {}, fmt::format("--smooth={:g}: {} (nothing was solved)", hz, why)};
+    e.argument = true;
+    return e;
+  };
+  if (!(step > 0.0)) return refuse(job.trial_path + "'s frames have no time step to filter at");
+  const double rate = 1.0 / step;
+  if (!(hz < rate / 2.0))
+    return refuse(fmt::format("the cut-off must be below half the rate of the solved frames of {} ({:g} Hz{}, so below "
+                              "{:g} Hz; 6 Hz, the default of --smooth, suits most human motion)",
+                              job.trial_path, rate,
+                              job.solve.frames && job.solve.frames->step > 1
+                                  ? fmt::format(", every {}th frame of {:g} Hz", job.solve.frames->step, trial.rate_hz)
+                                  : std::string(),
+                              rate / 2.0));
+  for (std::size_t k = 1; k < rows.size(); ++k)
+    if (std::abs((trial.times[rows[k]] - trial.times[rows[k - 1]]) - step) > 0.01 * step)
+      return refuse(fmt::format("the frames of {} are not evenly spaced in time (frame {}), so no filter rate applies",
+                                job.trial_path, trial.frame_numbers[rows[k]]));
+  return {};
 }
 
 }  // namespace
@@ -132,12 +171,56 @@ report::SolveRecord SolveOutcome::record() const {
   return report::record_of(problem, solution, cleaning.fill_requested());
 }
 
+namespace {
+
+// Warnings about the settings themselves, before anything is read.
+void check_settings(const SolveJob& job, std::vector<Warning>& warnings) {
+  const double tol = job.solve.common.tolerance_m;
+  if (tol > kToleranceWarning_m)
+    warnings.push_back(warning(fmt::format(
+        "--tolerance {:g} is in metres ({:g} mm): an end effector that far from its marker counts as converged{}; "
+        "did you mean --tolerance {:g} ({:g} mm)?",
+        tol, tol * 1000.0,
+        job.solve.solver == ik::SolverKind::lm ? " where a held chain stops"
+                                               : ", so the tolerance test stops before the first iteration",
+        tol / 1000.0, tol)));
+}
+
+// Warnings about the result: a model that does not match the subject, frames flagged in angles.csv.
+void check_result(const SolveOutcome& o, std::vector<Warning>& warnings) {
+  const report::SolveStats& st = o.report.stats;
+  if (st.median_marker_error_m > 0.03)
+    warnings.push_back(warning(fmt::format(
+        "the median marker error is {:.0f} mm: the model does not seem to match this subject (scale it to the "
+        "subject: rameno calibrate STATIC_TRIAL --model MODEL --markers SET -o subject.x3d, then solve with --model "
+        "subject.x3d, docs/CALIBRATION.md; or check --axes and the marker set)",
+        st.median_marker_error_m * 1000)));
+  const report::AngleQuality& q = o.report.quality;
+  if (q.jump > 0)
+    warnings.push_back(warning(fmt::format(
+        "{} frame(s) jump: a DOF turns faster than {:g} deg/s between two frames (the largest: {} by {:.1f} deg at "
+        "frame {}), a flip or a lost track rather than motion; they are flagged \"jump\" in the quality column of "
+        "angles.csv",
+        q.jump, q.max_velocity_deg_s, q.worst_dof, q.worst_jump_deg, q.worst_frame)));
+  if (st.failed > 0)
+    warnings.push_back(warning(fmt::format("{} of {} frames did not converge; they are flagged \"not_converged\" in "
+                                           "the quality column of angles.csv",
+                                           st.failed, st.frames)));
+}
+
+}  // namespace
+
 Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnings, const ik::Progress& progress) {
+  check_settings(job, warnings);
+  // An output folder that cannot be made fails now, not after the solve.
+  if (const std::string why = io::folder_problem(job.outdir); !why.empty())
+    return ParseError{job.outdir, 0, 0, {}, "cannot create the output folder: " + why};
   bool rhythm_dropped = false;
   auto problem = assemble(job, warnings, &rhythm_dropped);
   if (!problem.ok()) return problem.error();
   ik::TrialSolveOptions solve = job.solve;
   if (rhythm_dropped) solve.dls.rhythm_weight = solve.lm.rhythm_weight = 0.0;
+  if (auto e = check_smoothing(job, problem->trial); !e) return e.error();
   SolveOutcome o;
   o.problem = std::move(problem).value();
   // Outliers (when asked; rigidity and swaps within each segment's markers), gap filling (rigid:
@@ -165,14 +248,21 @@ Result<SolveOutcome> run_solve(const SolveJob& job, std::vector<Warning>& warnin
     smoothing = ik::smooth_trial(o.problem, o.solution, so);
   }
 
+  // The angles as reported: each DOF within one turn around its physical range (the same
+  // rotations; a solve may have wound an unconstrained DOF up through whole turns).
+  anatomy::wrap_angles_to_ranges(o.problem.dofs(), o.problem.joints.key_ranges, o.solution.q);
+
   std::vector<std::string> inputs{job.trial_path, job.model_path, job.set_path};
   if (!job.joints_path.empty()) inputs.push_back(job.joints_path);
   const auto truth = truth_of(job.trial_path, warnings);
   if (truth) inputs.push_back(io::truth_path_for(job.trial_path));
   o.report = report::make_solve_report(o.record(), truth ? &*truth : nullptr,
-                                       truth ? io::truth_path_for(job.trial_path) : std::string());
+                                       truth ? io::truth_path_for(job.trial_path) : std::string(),
+                                       job.max_angular_velocity_deg_s);
   o.settings = settings_of(job, o, solve);
   o.settings.smoothing = std::move(smoothing);
+  check_result(o, warnings);
+  o.report.warnings = warnings;
   if (auto e = write_outputs(job, o, inputs); !e) return e.error();
   return o;
 }
@@ -250,7 +340,6 @@ std::string settings_line(const report::SolveSettings& st) {
 
 std::string format_outcome(const SolveOutcome& o, bool every_frame) {
   const report::SolveRecord rec = o.record();
-  const report::SolveStats& st = o.report.stats;
   // In the order things happened: what ran, the cleaning, the frames, the summary, then how it
   // compares (truth, realism) and what was written.
   std::string s = settings_line(o.settings) + mocap::format_cleaning_summary(o.cleaning);
@@ -262,12 +351,6 @@ std::string format_outcome(const SolveOutcome& o, bool every_frame) {
   if (o.settings.smoothing) s += report::format_smoothing_line(*o.settings.smoothing);
   s += report::format_solve_summary(o.report) + report::format_chains_line(o.problem.plan) +
        report::format_truth_line(o.report) + report::format_realism_line(o.report) + o.exports.summary();
-  if (st.median_marker_error_m > 0.03)
-    s += fmt::format("warning: the median marker error is {:.0f} mm: the model does not seem to match this subject "
-                     "(scale it to the subject: rameno calibrate STATIC_TRIAL --model MODEL --markers SET -o "
-                     "subject.x3d, then solve with --model subject.x3d, docs/CALIBRATION.md; or check --axes and "
-                     "the marker set)\n",
-                     st.median_marker_error_m * 1000);
   if (!o.written.empty()) s += fmt::format("wrote {}, {}, {}\n", o.written[0], o.written[1], o.written[2]);
   return s;
 }

@@ -223,6 +223,7 @@ std::string format_calibration_json(const CalibrationRecord& record) {
   j["settings"] = settings_json(record.settings);
   j["probed"] = probed_json(record.probed);
   j["static_frames"] = r.static_frames;
+  j["static_motion_m"] = {{"max", r.static_motion_m}, {"marker", r.static_motion_marker}};
   j["scaling_iterations"] = r.scaling_iterations;
   j["marker_error_m"] = {{"before", {{"rms", r.before_rms_m}, {"max", r.before_max_m}}},
                          {"after", {{"rms", r.after_rms_m}, {"max", r.after_max_m}}},

@@ -43,6 +43,15 @@ nlohmann::json realism_json(const eval::RealismReport& r, double slide_tolerance
   nlohmann::json j;
   j["frames"] = s.frames;
   j["rhythm"] = std::string(anatomy::rhythm_model_name(s.rhythm));
+  j["elevated_frames"] = s.elevated_frames;
+  j["max_elevation_deg"] = s.max_elevation * kDegPerRad;
+  j["min_elevation_deg"] = eval::kRealismMinElevation * kDegPerRad;
+  // The humerus never elevated: the figures against the rhythm are kept, but marked n/a.
+  j["applicable"] = s.applicable();
+  if (!s.applicable())
+    j["not_applicable"] = fmt::format("the humerus is never elevated {:.0f} deg or more (at most {:.1f} deg): the "
+                                      "rhythm says nothing reliable about the scapula below it",
+                                      eval::kRealismMinElevation * kDegPerRad, s.max_elevation * kDegPerRad);
   j["scapula_protraction_err_deg"] = stats(s.scapula_protraction, kDegPerRad);
   j["scapula_upward_rotation_err_deg"] = stats(s.scapula_upward_rotation, kDegPerRad);
   j["scapula_tilt_err_deg"] = stats(s.scapula_posterior_tilt, kDegPerRad);

@@ -21,4 +21,18 @@ namespace rameno::anatomy {
 [[nodiscard]] std::vector<double> dof_angles_from_motion(const model::Skeleton& skeleton, const anatomy::DofModel& dofs,
                                                          const model::Motion& motion, std::span<const double> start);
 
+/// The middle of the window an angle of DOF d is reported in (radians, in (−π, π]): the middle of
+/// its physical range `range` (anatomy::BuiltJointModel::key_ranges; 0 for an unlimited DOF),
+/// shifted by 180° when the DOF's second-swing flip is in force in posture q (§8.1.1, as
+/// DofModel::range shifts the range).
+[[nodiscard]] double report_window_centre(const DofModel& dofs, DofIndex d, const Range& range, std::span<const double> q);
+
+/// Every angle of `q` (frames × dofs.size(), like TrialSolution::q) replaced by its representative
+/// (± whole turns, the same rotation) within 180° of report_window_centre: a solve that winds a DOF
+/// up through whole turns reports it within one turn around its physical range, and an angle
+/// within that range as it is. The reported curve is continuous except where an angle passes 180°
+/// from the middle of its range, beyond any physical range, where it steps by 360°. Every angle
+/// ends up in (−360°, 360°]. `ranges` by DofIndex (missing entries: unlimited).
+void wrap_angles_to_ranges(const DofModel& dofs, std::span<const Range> ranges, std::span<double> q);
+
 }  // namespace rameno::anatomy

@@ -149,8 +149,18 @@ struct Summary {
   std::size_t count = 0;
 };
 
+/// Below this humerothoracic elevation the rhythm says nothing reliable about the scapula (its
+/// "setting phase", Inman 1944; the regressions are fitted from about 30° up): a trial whose humerus
+/// never reaches it has its realism reported as "n/a" (radians).
+inline constexpr double kRealismMinElevation = 30.0 * 3.14159265358979323846 / 180.0;
+
 struct RealismSummary {
   std::size_t frames = 0;
+  /// Frames with the humerus elevated at least kRealismMinElevation, and the largest elevation
+  /// (radians). No elevated frame: the figures against the rhythm are not meaningful ("n/a").
+  std::size_t elevated_frames = 0;
+  double max_elevation = 0.0;
+  [[nodiscard]] bool applicable() const { return elevated_frames > 0; }
   anatomy::RhythmModel rhythm = anatomy::RhythmModel::combined;
   Summary scapula_protraction, scapula_upward_rotation, scapula_posterior_tilt, clavicle_elevation,
       clavicle_retraction;                            ///< errors against the rhythm, radians

@@ -148,9 +148,20 @@ struct CalibrationResult {
   std::vector<SitePlacement> sites;
   std::vector<FunctionalReport> functional;
   std::size_t static_frames = 0;
+  /// How much the static trial moves: the largest distance of a bound marker from its median
+  /// position over the static frames (all of the selection, not only those sampled), and which
+  /// marker (docs/CALIBRATION.md, "A static trial that moves").
+  double static_motion_m = 0.0;
+  std::string static_motion_marker;
   int scaling_iterations = 0;
   std::vector<std::string> warnings;
 };
+
+/// A static trial's marker moving more than this from its median position draws a warning (m).
+inline constexpr double kStaticMotionWarning_m = 0.02;
+/// Calibration that leaves the static fit's RMS more than this worse than the base model's draws
+/// a warning (m).
+inline constexpr double kCalibrationWorseWarning_m = 0.0005;
 
 /// Calibrates `base` to the subject of `static_trial`. Markers are matched to set entries by
 /// name, alias, or the part after a "Subject:" prefix. Throws std::invalid_argument naming the

@@ -26,6 +26,10 @@
 
 namespace rameno::pipeline {
 
+/// A --tolerance above this (metres) draws a warning: it is a length in metres, and 0.1 m is
+/// already far beyond any marker's error; 20 was meant as 20 mm.
+inline constexpr double kToleranceWarning_m = 0.1;
+
 /// The two ways rameno solves a trial when nothing else is said (docs/SOLVERS.md, "Defaults and
 /// the thesis's protocol"):
 /// - `recommended` (rameno's default): the whole-body least-squares solve (ik::SolverKind::lm) to
@@ -72,6 +76,9 @@ struct SolveJob {
   std::optional<ik::TrialSmoothingOptions> smoothing;
   report::ExportOptions exports;        ///< csv among the formats: angles.csv, residuals.csv, summary.json
   std::string frames_text = ":";        ///< the frame selection as given, for the settings
+  /// A DOF turning faster than this between two solved frames is flagged `jump` in angles.csv
+  /// (report::AngleQuality; `rameno solve --max-angular-velocity`).
+  double max_angular_velocity_deg_s = report::kDefaultMaxAngularVelocityDegS;
   std::string outdir;
 
   /// Sets protocol, solve, problem.placement, cleaning and rhythm_if_available to the protocol's.

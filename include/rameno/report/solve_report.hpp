@@ -43,6 +43,9 @@ struct SolveRecord {
   /// position was gap-filled, mocap::MarkerTrial::filled). Counts of filled samples are reported
   /// in summary.json and the frame lines whenever the trial has any.
   bool report_filled = false;
+  /// Every DOF's physical range by DofIndex (anatomy::BuiltJointModel::key_ranges): the window
+  /// angles are reported in (anatomy::wrap_angles_to_ranges); null: unknown.
+  const std::vector<anatomy::Range>* ranges = nullptr;
 };
 
 /// The record of a solved problem.
@@ -83,8 +86,33 @@ struct SolveSettings {
   std::optional<ik::TrialSmoothingReport> smoothing;  ///< what the temporal smoother did (ik/smoothing.hpp)
 };
 
+/// A DOF of angles.csv that turns faster than this between two solved frames is a jump (deg/s):
+/// well above what a shoulder or an arm reaches in the tasks labs record (a few hundred deg/s;
+/// the fastest throws, ~7000 deg/s of humeral axial rotation, are the exception to raise it for).
+inline constexpr double kDefaultMaxAngularVelocityDegS = 2000.0;
+
+/// angles.csv's per-frame `quality` column (docs/EXPORT.md, "The quality column"): `ok`, or the
+/// flags that apply joined by `+`, in this order: `not_converged` (the solve of the frame did not
+/// converge, or its root could not be placed), `filled` (a tracked marker of the frame was
+/// gap-filled), `jump` (a DOF turned faster than max_velocity_deg_s since the previous solved
+/// frame), `wrapped` (a DOF's reported angle stepped by 360° since the previous frame, as it passed
+/// 180° from the middle of its range: the same rotation, a different number).
+struct AngleQuality {
+  std::vector<std::string> flags;     ///< per solved frame
+  std::size_t ok = 0, not_converged = 0, filled = 0, jump = 0, wrapped = 0;  ///< frames with each flag
+  double max_velocity_deg_s = kDefaultMaxAngularVelocityDegS;
+  std::string worst_dof;              ///< the largest jump: its DOF, its change and the frame it lands on
+  double worst_jump_deg = 0.0;
+  std::int64_t worst_frame = 0;
+};
+
+/// The flags of every solved frame (AngleQuality), a jump being a DOF that turns faster than
+/// `max_velocity_deg_s` between consecutive solved frames.
+[[nodiscard]] AngleQuality angle_quality(const SolveRecord& r, double max_velocity_deg_s = kDefaultMaxAngularVelocityDegS);
+
 /// The report: computed once from the record, then written and printed.
 struct SolveReport {
+  AngleQuality quality;
   SolveStats stats;
   /// Per solved frame, the tracked markers' errors (eval/marker_errors.hpp).
   std::vector<eval::FrameMarkerErrors> frame_errors;
@@ -93,17 +121,23 @@ struct SolveReport {
   std::optional<eval::RealismReport> realism;
   std::string realism_unavailable;    ///< why there is no realism (a model without the ISB landmarks)
   double slide_tolerance_m = 0.0;
+  /// Every warning of the run, in the order found (readers, problem, cleaning, solve, quality):
+  /// summary.json's `warnings`, all of them, whatever the console showed.
+  std::vector<Warning> warnings;
 };
 
 /// Computes the report. `truth` (with the file it was read from) adds the errors against it, and
 /// realism against it as well as against the published rhythm.
 [[nodiscard]] SolveReport make_solve_report(const SolveRecord& record, const sim::GroundTruth* truth = nullptr,
-                                            const std::string& truth_path = {});
+                                            const std::string& truth_path = {},
+                                            double max_velocity_deg_s = kDefaultMaxAngularVelocityDegS);
 
 /// The DOFs that the plan's chains move, in chain order — the columns of angles.csv.
 [[nodiscard]] std::vector<anatomy::DofIndex> solved_dofs(const SolveRecord& r);
 
-[[nodiscard]] std::string format_angles_csv(const SolveRecord& r);
+/// angles.csv: frame, time, one column per solved DOF (degrees), then `quality` (AngleQuality;
+/// computed from the record when not given).
+[[nodiscard]] std::string format_angles_csv(const SolveRecord& r, const AngleQuality* quality = nullptr);
 [[nodiscard]] std::string format_residuals_csv(const SolveRecord& r, const SolveReport& report);
 /// summary.json's text: statistics, chains, markers, settings, and the truth and realism blocks.
 [[nodiscard]] std::string format_summary_json(const SolveRecord& r, const SolveReport& report,
