@@ -158,7 +158,7 @@ struct CalibrationResult {
 };
 
 /// A static trial's marker moving more than this from its median position draws a warning (m).
-inline constexpr double kStaticMotionWarning_m = 0.02;
+inline constexpr double kStaticMotionWarning_m = 0.03;
 /// Calibration that leaves the static fit's RMS more than this worse than the base model's draws
 /// a warning (m).
 inline constexpr double kCalibrationWorseWarning_m = 0.0005;
