@@ -81,12 +81,12 @@ Angles read_angles(const fs::path& p) {
   std::istringstream h(line);
   std::string cell;
   for (int i = 0; std::getline(h, cell, ','); ++i)
-    if (i >= 2) a.labels.push_back(cell);
+    if (i >= 2 && cell != "quality") a.labels.push_back(cell);  // the last column: the frame's quality flag
   while (std::getline(in, line)) {
     std::istringstream r(line);
     std::vector<double> row;
     for (int i = 0; std::getline(r, cell, ','); ++i)
-      if (i >= 2) row.push_back(std::stod(cell));
+      if (i >= 2 && row.size() < a.labels.size()) row.push_back(std::stod(cell));
     if (!row.empty()) a.rows.push_back(row);
   }
   return a;

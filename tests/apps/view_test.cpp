@@ -143,10 +143,11 @@ TEST_F(Export, SmoothOptionTakesAnOptionalCutOff) {
   const ShellRun r2 = sh(kCli + " solve " + trial.string() + " --format bvh --smooth=4 -o " + (dir / "s4").string() + " 2>&1");
   ASSERT_EQ(r2.code, 0) << r2.out;
   EXPECT_NE(r2.out.find("smoothing: 4 Hz"), std::string::npos) << r2.out;
-  // 50 Hz frames cannot be low-passed at 30 Hz.
+  // 50 Hz frames cannot be low-passed at 30 Hz: bad usage, found before solving (docs/EXPORT.md).
   const ShellRun r3 = sh(kCli + " solve " + trial.string() + " --format bvh --smooth=30 -o " + (dir / "s30").string() + " 2>&1");
-  EXPECT_EQ(r3.code, 1) << r3.out;
-  EXPECT_NE(r3.out.find("half the frame rate"), std::string::npos) << r3.out;
+  EXPECT_EQ(r3.code, 2) << r3.out;
+  EXPECT_NE(r3.out.find("below half the rate of the solved frames"), std::string::npos) << r3.out;
+  EXPECT_EQ(r3.out.find(" converged"), std::string::npos) << r3.out;  // nothing was solved
 }
 
 TEST_F(Export, ViewWritesOneSelfContainedPage) {

@@ -63,8 +63,17 @@ TEST(WriteExports, WritesEveryChosenFileAndReportsTheReduction) {
   const auto e = write_exports(dir.string(), rec, o);
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.error().to_string().find("half the frame rate"), std::string::npos) << e.error().to_string();
+  // The chain solve of this trial flips the shoulder between two frames: smoothing would smear it,
+  // and is refused with the default bound (an argument error naming the joint), applied with 180°.
   o.smooth_hz = 6.0;
-  ASSERT_TRUE(write_exports(dir.string(), rec, o, {}, &rep).ok());
+  const auto refused = write_exports(dir.string(), rec, o);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_TRUE(refused.error().argument);
+  EXPECT_NE(refused.error().to_string().find("would move the rotation of r_shoulder by"), std::string::npos)
+      << refused.error().to_string();
+  o.smooth_max_change_rad = 3.14159265358979;
+  { const auto e6 = write_exports(dir.string(), rec, o, {}, &rep); ASSERT_TRUE(e6.ok()) << e6.error().to_string(); }
+  EXPECT_GT(rep.smoothing->max_rotation_change_rad, 10.0 * 3.14159265358979 / 180.0);
   ASSERT_TRUE(rep.smoothing && rep.smoothing->applied);
   EXPECT_NE(rep.summary().find("smoothing: 6 Hz"), std::string::npos) << rep.summary();
   // It never writes over an input.
