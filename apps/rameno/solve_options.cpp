@@ -199,7 +199,7 @@ pipeline::SolveJob solve_job(const SolveArgs& given) {
   o.start = parse_choice(ik::parse_start_pose(a.start), "--start", a.start, "rest or previous");
   o.threads = std::max(1, a.threads);
   if (o.start == ik::StartPose::previous && a.threads > 1) {
-    if (!a.quiet) std::cerr << "warning: --threads needs --start rest (a warm start solves the frames in order); using 1 thread\n";
+    job.notes.push_back(warning("--threads needs --start rest (a warm start solves the frames in order); using 1 thread"));
     o.threads = 1;
   }
   apply_solver_options(a.solver, o);

@@ -175,6 +175,7 @@ namespace {
 
 // Warnings about the settings themselves, before anything is read.
 void check_settings(const SolveJob& job, std::vector<Warning>& warnings) {
+  warnings.insert(warnings.end(), job.notes.begin(), job.notes.end());
   const double tol = job.solve.common.tolerance_m;
   if (tol > kToleranceWarning_m)
     warnings.push_back(warning(fmt::format(

@@ -80,6 +80,9 @@ struct SolveJob {
   /// (report::AngleQuality; `rameno solve --max-angular-velocity`).
   double max_angular_velocity_deg_s = report::kDefaultMaxAngularVelocityDegS;
   std::string outdir;
+  /// Warnings the front end found in the settings (e.g. an option it overrode): the run's first
+  /// warnings, kept in summary.json with the others.
+  std::vector<Warning> notes;
 
   /// Sets protocol, solve, problem.placement, cleaning and rhythm_if_available to the protocol's.
   void set_protocol(Protocol p);
