@@ -155,7 +155,7 @@ Result<void> check_smoothing(const SolveJob& job, const mocap::MarkerTrial& tria
                               "{:g} Hz; 6 Hz, the default of --smooth, suits most human motion)",
                               job.trial_path, rate,
                               job.solve.frames && job.solve.frames->step > 1
-                                  ? fmt::format(", every {}th frame of {:g} Hz", job.solve.frames->step, trial.rate_hz)
+                                  ? fmt::format(", one frame in {} of {:g} Hz", job.solve.frames->step, trial.rate_hz)
                                   : std::string(),
                               rate / 2.0));
   for (std::size_t k = 1; k < rows.size(); ++k)

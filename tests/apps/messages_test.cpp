@@ -72,7 +72,7 @@ TEST(Messages, SmoothAboveHalfTheFrameRateIsAUsageErrorBeforeSolving) {
   // Every 4th frame: the rate of the solved frames is 50 Hz, so 30 Hz is refused too.
   const CliResult s = cli(dir.path, "solve " + kAbd + " --frames 1:400:4 --smooth=30 -o " + out.string());
   EXPECT_EQ(s.code, 2) << s.err;
-  EXPECT_TRUE(has(s.err, "50 Hz, every 4th frame of 200 Hz")) << s.err;
+  EXPECT_TRUE(has(s.err, "50 Hz, one frame in 4 of 200 Hz")) << s.err;
 }
 
 TEST(Messages, ViewOfAMissingFolderSaysItDoesNotExist) {
