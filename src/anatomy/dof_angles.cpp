@@ -73,17 +73,23 @@ void wrap_angles_to_ranges(const DofModel& dofs, std::span<const Range> ranges, 
   const std::size_t nd = dofs.size();
   if (nd == 0) return;
   if (q.size() % nd != 0) throw std::invalid_argument("wrap_angles_to_ranges: q must hold frames × DOFs angles");
+  const std::vector<double> zeros(nd, 0.0);  // a posture without any flip in force
   for (std::size_t f = 0; f < q.size() / nd; ++f) {
     const std::span<double> qf = q.subspan(f * nd, nd);
     // The centres first, from the frame's angles as solved (a flip is decided by its controller).
-    std::vector<double> centre(nd);
-    for (std::size_t i = 0; i < nd; ++i)
-      centre[i] = report_window_centre(dofs, DofIndex{static_cast<std::int32_t>(i)}, i < ranges.size() ? ranges[i] : Range{}, qf);
+    std::vector<double> nominal(nd), active(nd);
+    for (std::size_t i = 0; i < nd; ++i) {
+      const DofIndex d{static_cast<std::int32_t>(i)};
+      const Range r = i < ranges.size() ? ranges[i] : Range{};
+      nominal[i] = report_window_centre(dofs, d, r, zeros);
+      active[i] = report_window_centre(dofs, d, r, qf);
+    }
     for (std::size_t i = 0; i < nd; ++i) {
       if (!std::isfinite(qf[i])) continue;
-      const double v = centre[i] + std::remainder(qf[i] - centre[i], 2 * pi);  // in [c − π, c + π]
-      // The same angle when it is already in the window (no rounding of an angle in range).
-      if (std::abs(qf[i] - centre[i]) > pi) qf[i] = v;
+      // As solved within half a turn of the range's middle, or of the flipped range's where the
+      // flip is in force (no rounding, no step where a flip starts); else within the active window.
+      if (std::abs(qf[i] - nominal[i]) <= pi || std::abs(qf[i] - active[i]) <= pi) continue;
+      qf[i] = active[i] + std::remainder(qf[i] - active[i], 2 * pi);
     }
   }
 }

@@ -79,13 +79,19 @@ TEST(WrapAngles, TheSecondSwingFlipShiftsTheWindowByHalfATurn) {
   std::vector<Range> ranges(dm.size());
   ranges[d] = Range{deg(-60), deg(60)};
   std::vector<double> q(dm.size(), 0.0);
-  q[d] = deg(170);
+  q[d] = deg(200);
   wrap_angles_to_ranges(dm, ranges, q);
-  EXPECT_NEAR(q[d], deg(170), 1e-12) << "controller at 0: window (−180°, 180°]";
+  EXPECT_NEAR(q[d], deg(-160), 1e-9) << "controller at 0: window [−180°, 180°]";
   q[c] = deg(120);  // beyond 90°: the range is judged shifted by 180° (§8.1.1)
+  q[d] = deg(200);
+  wrap_angles_to_ranges(dm, ranges, q);
+  EXPECT_EQ(q[d], deg(200)) << "within the flipped window [0°, 360°]: as solved";
   q[d] = deg(-170);
   wrap_angles_to_ranges(dm, ranges, q);
-  EXPECT_NEAR(q[d], deg(190), 1e-9) << "window (0°, 360°] around 180°";
+  EXPECT_EQ(q[d], deg(-170)) << "within half a turn of the range's middle: as solved, no step where the flip starts";
+  q[d] = deg(200 + 720);
+  wrap_angles_to_ranges(dm, ranges, q);
+  EXPECT_NEAR(q[d], deg(200), 1e-9) << "wound up: into the flipped window";
   EXPECT_NEAR(report_window_centre(dm, *flipped, ranges[d], q), kPi, 1e-12);
 }
 

@@ -27,12 +27,13 @@ namespace rameno::anatomy {
 /// DofModel::range shifts the range).
 [[nodiscard]] double report_window_centre(const DofModel& dofs, DofIndex d, const Range& range, std::span<const double> q);
 
-/// Every angle of `q` (frames × dofs.size(), like TrialSolution::q) replaced by its representative
-/// (± whole turns, the same rotation) within 180° of report_window_centre: a solve that winds a DOF
-/// up through whole turns reports it within one turn around its physical range, and an angle
-/// within that range as it is. The reported curve is continuous except where an angle passes 180°
-/// from the middle of its range, beyond any physical range, where it steps by 360°. Every angle
-/// ends up in (−360°, 360°]. `ranges` by DofIndex (missing entries: unlimited).
+/// Every angle of `q` (frames × dofs.size(), like TrialSolution::q) that is more than 180° from
+/// the middle of its DOF's range — and, where the DOF's second-swing flip is in force, from the
+/// middle of the flipped range — replaced by its representative (± whole turns, the same rotation)
+/// within 180° of report_window_centre. A solve that winds a DOF up through whole turns reports it
+/// within one turn around its physical range; an angle within half a turn of its range's middle is
+/// written as solved. Every angle ends up in [−360°, 360°]. `ranges` by DofIndex (missing
+/// entries: unlimited).
 void wrap_angles_to_ranges(const DofModel& dofs, std::span<const Range> ranges, std::span<double> q);
 
 }  // namespace rameno::anatomy
