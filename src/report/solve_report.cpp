@@ -482,10 +482,11 @@ std::string format_realism_line(const SolveReport& report) {
                        s.frames, anatomy::rhythm_model_name(s.rhythm), deg(eval::kRealismMinElevation),
                        deg(s.max_elevation), 1000 * s.ai_spine_min, 1000 * s.ai_spine.max);
   return fmt::format(
-      "realism ({} frames, against the {} rhythm): scapula upward rotation {:.1f}, tilt {:.1f}, protraction {:.1f} deg "
+      "realism ({} frames, {} of them with the humerus elevated {:.0f} deg or more, against the {} rhythm): scapula upward rotation {:.1f}, tilt {:.1f}, protraction {:.1f} deg "
       "RMS; TS {:.0f} mm, AI {:.0f} mm from the rhythm's; AI {:.0f}-{:.0f} mm from the spine, in {} frames more than "
       "{:.0f} mm from where the rhythm puts it\n",
-      s.frames, anatomy::rhythm_model_name(s.rhythm), deg(s.scapula_upward_rotation.rms), deg(s.scapula_posterior_tilt.rms),
+      s.frames, s.elevated_frames, deg(eval::kRealismMinElevation), anatomy::rhythm_model_name(s.rhythm),
+      deg(s.scapula_upward_rotation.rms), deg(s.scapula_posterior_tilt.rms),
       deg(s.scapula_protraction.rms), 1000 * s.ts_from_rhythm.rms, 1000 * s.ai_from_rhythm.rms, 1000 * s.ai_spine_min,
       1000 * s.ai_spine.max, s.ai_spine_out_of_range, 1000 * report.slide_tolerance_m);
 }
