@@ -62,7 +62,7 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("--axes", a.axes, "Lab axes as model x,y,z, e.g. x,z,-y (default: the format's)");
   sub.add_flag("--strip-prefix", a.strip_prefix, "C3D: drop \"Subject:\" prefixes of marker labels");
   sub.add_flag("--keep-zero", a.keep_zero, "A marker at exactly 0 0 0 is a real point, not a gap");
-  sub.add_flag("--quiet", a.quiet, "Do not print reader warnings");
+  sub.add_flag("--quiet", a.quiet, "Do not print warnings (summary.json and --log-json keep them)");
   sub.add_flag("--verbose", a.verbose, "Print one line per frame (marker error RMS, max, worst marker)");
   sub.add_option("-o,--output", a.outdir, "Output folder (angles.csv, residuals.csv, summary.json)")->required();
   add_export_options(sub, a.exports);
