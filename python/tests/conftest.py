@@ -29,12 +29,13 @@ def run_cli(*args, check=True):
 
 
 def read_angles_csv(path):
-    """angles.csv as (frames, column names, frames x DOFs array)."""
+    """angles.csv as (frames, DOF column names, frames x DOFs array); the quality column left out."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    data = np.array([[float(v) if v else np.nan for v in r] for r in rows[1:]])
-    return data[:, 0].astype(np.int64), header[2:], data[:, 2:]
+    keep = [i for i, h in enumerate(header) if h != "quality"]
+    data = np.array([[float(r[i]) if r[i] else np.nan for i in keep] for r in rows[1:]])
+    return data[:, 0].astype(np.int64), [header[i] for i in keep][2:], data[:, 2:]
 
 
 def summary_without_timings(path_or_dict):

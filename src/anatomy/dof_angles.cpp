@@ -1,6 +1,8 @@
 #include "rameno/anatomy/dof_angles.hpp"
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -55,6 +57,41 @@ std::vector<double> dof_angles_from_motion(const model::Skeleton& s, const DofMo
     }
   }
   return q;
+}
+
+double report_window_centre(const DofModel& dofs, DofIndex d, const Range& range, std::span<const double> q) {
+  constexpr double pi = std::numbers::pi;
+  double c = std::isfinite(range.lower) && std::isfinite(range.upper) ? 0.5 * (range.lower + range.upper) : 0.0;
+  if (const auto ctrl = dofs.flip_controller(d);
+      ctrl && std::abs(std::remainder(q[static_cast<std::size_t>(ctrl->value)], 2 * pi)) > pi / 2)
+    c += pi;
+  return std::remainder(c, 2 * pi);
+}
+
+void wrap_angles_to_ranges(const DofModel& dofs, std::span<const Range> ranges, std::span<double> q) {
+  constexpr double pi = std::numbers::pi;
+  const std::size_t nd = dofs.size();
+  if (nd == 0) return;
+  if (q.size() % nd != 0) throw std::invalid_argument("wrap_angles_to_ranges: q must hold frames × DOFs angles");
+  const std::vector<double> zeros(nd, 0.0);  // a posture without any flip in force
+  for (std::size_t f = 0; f < q.size() / nd; ++f) {
+    const std::span<double> qf = q.subspan(f * nd, nd);
+    // The centres first, from the frame's angles as solved (a flip is decided by its controller).
+    std::vector<double> nominal(nd), active(nd);
+    for (std::size_t i = 0; i < nd; ++i) {
+      const DofIndex d{static_cast<std::int32_t>(i)};
+      const Range r = i < ranges.size() ? ranges[i] : Range{};
+      nominal[i] = report_window_centre(dofs, d, r, zeros);
+      active[i] = report_window_centre(dofs, d, r, qf);
+    }
+    for (std::size_t i = 0; i < nd; ++i) {
+      if (!std::isfinite(qf[i])) continue;
+      // As solved within half a turn of the range's middle, or of the flipped range's where the
+      // flip is in force (no rounding, no step where a flip starts); else within the active window.
+      if (std::abs(qf[i] - nominal[i]) <= pi || std::abs(qf[i] - active[i]) <= pi) continue;
+      qf[i] = active[i] + std::remainder(qf[i] - active[i], 2 * pi);
+    }
+  }
 }
 
 }  // namespace rameno::anatomy

@@ -10,6 +10,7 @@
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/motion_curves.hpp"
 #include "rameno/io/qualisys_tsv.hpp"
+#include "rameno/io/result.hpp"
 #include "rameno/io/truth.hpp"
 
 namespace rameno::pipeline {
@@ -55,8 +56,7 @@ Result<SimulationOutcome> run_simulation(const SimulationJob& job, std::vector<W
   meta["model"] = job.model_label == "default" ? "default" : fs::path(job.model_path).filename().string();
   if (job.output.empty()) return o;
 
-  std::error_code ec;
-  if (const fs::path dir = fs::path(job.output).parent_path(); !dir.empty()) fs::create_directories(dir, ec);
+  if (auto e = io::create_folder_of(job.output); !e) return e.error();
   if (auto e = io::write_hanim_x3d(subject_path, o.subject, {}, inputs); !e) return e.error();
   if (auto e = io::write_truth_csv(truth_path, o.simulated.truth, inputs); !e) return e.error();
   io::TsvWriteOptions topt;

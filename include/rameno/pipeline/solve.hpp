@@ -26,6 +26,10 @@
 
 namespace rameno::pipeline {
 
+/// A --tolerance above this (metres) draws a warning: it is a length in metres, and 0.1 m is
+/// already far beyond any marker's error; 20 was meant as 20 mm.
+inline constexpr double kToleranceWarning_m = 0.1;
+
 /// The two ways rameno solves a trial when nothing else is said (docs/SOLVERS.md, "Defaults and
 /// the thesis's protocol"):
 /// - `recommended` (rameno's default): the whole-body least-squares solve (ik::SolverKind::lm) to
@@ -76,7 +80,13 @@ struct SolveJob {
   report::ExportOptions exports;        ///< csv among the formats: angles.csv, residuals.csv, summary.json
   int angle_decimals = 4;               ///< decimals of angles.csv (0 to 17)
   std::string frames_text = ":";        ///< the frame selection as given, for the settings
+  /// A DOF turning faster than this between two solved frames is flagged `jump` in angles.csv
+  /// (report::AngleQuality; `rameno solve --max-angular-velocity`).
+  double max_angular_velocity_deg_s = report::kDefaultMaxAngularVelocityDegS;
   std::string outdir;                   ///< empty: nothing is written (the outcome holds everything)
+  /// Warnings the front end found in the settings (e.g. an option it overrode): the run's first
+  /// warnings, kept in summary.json with the others.
+  std::vector<Warning> notes;
 
   /// Sets protocol, solve, problem.placement, cleaning and rhythm_if_available to the protocol's.
   void set_protocol(Protocol p);
