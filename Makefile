@@ -3,6 +3,7 @@
 #   make test    the same set-up, then the whole test suite
 #   make bench   the same set-up, then the Google Benchmark suite (Release build)
 #   make bench-python  the Python module's overhead over the C++ solve (Release build, docs/PYTHON.md)
+#   make validate  rameno validate on the real trials of ../shared/data; the tables of docs/VALIDATION.md
 #   make sanitize the same set-up, then the math, model, anatomy, mocap, sim, ik and io tests under ASan and UBSan (build-sanitize/)
 #   make trials  regenerate the bundled synthetic trials data/trials/synthetic (docs/SIMULATOR.md)
 BUILD   ?= build
@@ -10,7 +11,7 @@ JOBS    ?= 2
 # Ninja when it is there, looked for when the recipe runs (bootstrap may just have installed it).
 GEN      = $$(command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize bench bench-python trials clean
+.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize bench bench-python validate trials clean
 
 all: build
 
@@ -70,6 +71,12 @@ bench-python: bootstrap
 	cmake -S . -B $(BUILD)-bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DRAMENO_BUILD_TESTS=OFF
 	cmake --build $(BUILD)-bench -j$(JOBS) --target rameno_bench rameno_python
 	PYTHONPATH=$(BUILD)-bench/python $(PYTHON) bench/python_overhead.py --bench $(BUILD)-bench/bin/rameno_bench $(BENCH_ARGS)
+
+# rameno validate on the real trials of ../shared/data; rewrites docs/VALIDATION.md's tables.
+validate: bootstrap-demo
+	@$(CONFIGURE)
+	cmake --build $(BUILD) -j$(JOBS) --target rameno_cli
+	@bash scripts/validate.sh $(BUILD)
 
 # The thesis's four motions (§9.1) with the simulator's defaults; a test checks that ABD regenerates
 # byte for byte, so rerun this (and commit the data) whenever the simulator changes.

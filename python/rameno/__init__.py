@@ -295,7 +295,8 @@ class Solution:
     - ``frames``, ``times``: the solved frames' numbers and seconds;
     - ``residuals``: frames x markers, each marker's distance from its model Site, millimetres, NaN
       where the marker was not measured; ``residual_names`` the markers (held-out ones included);
-    - ``converged``: per frame, whether the solver converged;
+    - ``converged``: per frame, whether the solver converged; ``quality``: per frame, angles.csv's
+      quality flag ("ok", or not_converged, filled, jump, wrapped joined by "+");
     - ``sites``: frames x Sites x 3, every model Site (landmarks, joint centres), metres, in the
       trial's lab axes; ``site_names``;
     - ``summary``: the dict summary.json holds (statistics, settings, convergence, truth, realism);
@@ -311,6 +312,7 @@ class Solution:
         self.residuals = d["residuals"]
         self.residual_names = list(d["residual_names"])
         self.converged = d["converged"]
+        self.quality = list(d["quality"])
         self.sites = d["sites"]
         self.site_names = list(d["site_names"])
         self.summary = _json.loads(d["summary_json"])

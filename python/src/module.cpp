@@ -314,6 +314,7 @@ py::dict solve(const py::object& trial, const std::vector<std::string>& args) {
   d["residuals"] = residuals;
   d["residual_names"] = marker_names;
   d["converged"] = converged;
+  d["quality"] = o.report.quality.flags;
   d["sites"] = sites;
   d["site_names"] = site_names;
   d["summary_json"] = pipeline::summary_json(o);

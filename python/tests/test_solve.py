@@ -28,6 +28,10 @@ def test_python_and_cli_give_the_same_angles_to_1e_12(trial, tmp_path):
     assert s.angles.shape == cli.shape
     assert np.nanmax(np.abs(s.angles - cli)) <= 1e-12
     assert np.array_equal(np.isnan(s.angles), np.isnan(cli))
+    with open(tmp_path / "cli" / "angles.csv") as f:
+        header = f.readline().strip().split(",")
+        q = header.index("quality")
+        assert s.quality == [line.rstrip("\n").split(",")[q] for line in f]
     # The summary is the one the CLI writes, timings aside.
     assert summary_without_timings(s.summary) == summary_without_timings(tmp_path / "cli" / "summary.json")
 

@@ -93,7 +93,10 @@ std::string format_validation_text(const eval::ValidationReport& r, const Valida
   }
   if (!r.bins.empty()) {
     t += "per 30 deg of humerothoracic elevation (RMS):\n  elevation   frames";
-    for (const auto& h : r.held_out) t += fmt::format(" {:>10}", h.name.substr(0, 10));
+    for (const auto& h : r.held_out) {
+      const std::size_t colon = h.name.rfind(':');  // a subject prefix ("Daphnee:SCAP_AA")
+      t += fmt::format(" {:>10}", h.name.substr(colon == std::string::npos ? 0 : colon + 1).substr(0, 10));
+    }
     if (r.scapula) t += "   IR deg   UR deg   PT deg";
     t += "\n";
     for (const auto& b : r.bins) {
