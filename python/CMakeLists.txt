@@ -16,9 +16,12 @@ endif()
 # The pure-Python part, copied next to the module on every build; _paths.py says where the
 # bundled data is (the source tree's here, the installed share/rameno once installed).
 set(py_srcs ${CMAKE_CURRENT_SOURCE_DIR}/rameno/__init__.py)
-add_custom_command(TARGET rameno_python POST_BUILD
+add_custom_command(OUTPUT ${pkg_dir}/__init__.py
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${py_srcs} ${pkg_dir}/
+  DEPENDS ${py_srcs}
   COMMENT "rameno: the Python package in ${pkg_dir}")
+add_custom_target(rameno_python_package ALL DEPENDS ${pkg_dir}/__init__.py)
+add_dependencies(rameno_python rameno_python_package)
 set(RAMENO_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the rameno Python package (relative to the prefix)")
 set(RAMENO_PY_DATA_DIR "${PROJECT_SOURCE_DIR}/data")

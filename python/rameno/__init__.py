@@ -342,6 +342,17 @@ class Solution:
                 f"{c.get('converged', '?')} converged>")
 
 
+def _options_of(options, kind, more, model=None, markers=None):
+    """The keyword options of a call: an options object's, then the keywords, then model and markers."""
+    opts = dict(options.options) if isinstance(options, kind) else dict(options or {})
+    opts.update(more)
+    if model is not None:
+        opts["model"] = _os.fspath(model)
+    if markers is not None:
+        opts["markers"] = _os.fspath(markers)
+    return opts
+
+
 def _trial_argument(trial):
     if isinstance(trial, Trial):
         return trial, (trial.path or "trial")
@@ -361,12 +372,7 @@ def solve(trial, model=None, markers=None, output=None, options=None, **more):
     can solve trials in parallel. Raises rameno.Error (a file or the data) or rameno.UsageError (an
     option), with the file and line where there is one.
     """
-    opts = dict(options.options) if isinstance(options, SolveOptions) else dict(options or {})
-    opts.update(more)
-    if model is not None:
-        opts["model"] = _os.fspath(model)
-    if markers is not None:
-        opts["markers"] = _os.fspath(markers)
+    opts = _options_of(options, SolveOptions, more, model, markers)
     in_memory, name = _trial_argument(trial)
     args = [name] + _arguments(opts) + ["-o", _os.fspath(output) if output is not None else ""]
     d = _rameno._solve(in_memory._to_dict() if in_memory is not None else None, args)
@@ -397,12 +403,7 @@ def calibrate(static_trial, output, model=None, markers=None, options=None, **mo
     solve() as ``model=``. Options by the command line's names: ``frames="1:100"``, ``no_scale=True``,
     ``functional=["shoulder.tsv:r_shoulder"]``, ``clean=True``.
     """
-    opts = dict(options.options) if isinstance(options, CalibrateOptions) else dict(options or {})
-    opts.update(more)
-    if model is not None:
-        opts["model"] = _os.fspath(model)
-    if markers is not None:
-        opts["markers"] = _os.fspath(markers)
+    opts = _options_of(options, CalibrateOptions, more, model, markers)
     args = [_os.fspath(static_trial)] + _arguments(opts) + ["-o", _os.fspath(output)]
     return Calibration(_rameno._calibrate(args))
 
@@ -444,8 +445,7 @@ def simulate(motion, output=None, options=None, **more):
     ``gaps=10``, ``height=1.8``, ``scapula_markers=True``. With ``output`` (TRIAL.tsv) the trial,
     TRIAL.truth.csv and TRIAL.subject.x3d are written, exactly as the command line writes them.
     """
-    opts = dict(options or {})
-    opts.update(more)
+    opts = _options_of(options, _Options, more)
     args = [str(motion)] + _arguments(opts)
     if output is not None:
         args += ["-o", _os.fspath(output)]
@@ -490,12 +490,7 @@ def validate(motion, static, hold_out, output, model=None, markers=None, static_
     scapular ISB angles measured and solved. Writes into the folder ``output`` (the subject model,
     the solve's files, validation.json/.txt/.svg). Solve options by the command line's names.
     """
-    opts = dict(options.options) if isinstance(options, SolveOptions) else dict(options or {})
-    opts.update(more)
-    if model is not None:
-        opts["model"] = _os.fspath(model)
-    if markers is not None:
-        opts["markers"] = _os.fspath(markers)
+    opts = _options_of(options, SolveOptions, more, model, markers)
     opts["static"] = _os.fspath(static)
     opts["hold_out"] = list(hold_out) if not isinstance(hold_out, str) else hold_out
     if static_frames is not None:

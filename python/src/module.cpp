@@ -92,10 +92,28 @@ auto guarded(F&& f) {
   }
 }
 
+// Parses a command's arguments, makes its job, runs it with the GIL released; the job, its outcome
+// and the warnings. Raises the package's exceptions for bad arguments and failed jobs.
+template <class Args, class Add, class MakeJob, class Run>
+auto run_command(const char* command, const std::vector<std::string>& args, Add add, MakeJob make_job, Run run);
+
 py::list warning_list(const std::vector<Warning>& warnings) {
   py::list out;
   for (const auto& w : warnings) out.append(w.to_string());
   return out;
+}
+
+template <class Args, class Add, class MakeJob, class Run>
+auto run_command(const char* command, const std::vector<std::string>& args, Add add, MakeJob make_job, Run run) {
+  const Args a = parse_args<Args>(command, args, add);
+  auto job = guarded([&] { return make_job(a); });
+  std::vector<Warning> warnings;
+  auto outcome = [&] {
+    py::gil_scoped_release release;
+    return run(job, warnings);
+  }();
+  if (!outcome.ok()) raise_error(outcome.error());
+  return std::make_tuple(std::move(job), std::move(outcome).value(), std::move(warnings));
 }
 
 // A trial as the package's plain values: markers frames x markers x 3 in the lab's axes (metres).
@@ -327,65 +345,49 @@ py::dict solve(const py::object& trial, const std::vector<std::string>& args) {
 }
 
 py::dict calibrate(const std::vector<std::string>& args) {
-  const cli::CalibrateArgs a = parse_args<cli::CalibrateArgs>("calibrate", args, cli::add_calibrate_options);
-  const pipeline::CalibrationJob job = guarded([&] { return cli::calibration_job(a); });
-  std::vector<Warning> warnings;
-  Result<pipeline::CalibrationOutcome> outcome = [&] {
-    py::gil_scoped_release release;
-    return pipeline::run_calibration(job, warnings);
-  }();
-  if (!outcome.ok()) raise_error(outcome.error());
+  const auto [job, outcome, warnings] = run_command<cli::CalibrateArgs>(
+      "calibrate", args, cli::add_calibrate_options, cli::calibration_job,
+      [](const pipeline::CalibrationJob& j, std::vector<Warning>& w) { return pipeline::run_calibration(j, w); });
   py::dict d;
-  d["subject_path"] = outcome->subject_path;
-  d["report_json_path"] = outcome->reports.json;
-  d["report_text_path"] = outcome->reports.text;
-  d["report"] = pipeline::format_outcome(*outcome);
+  d["subject_path"] = outcome.subject_path;
+  d["report_json_path"] = outcome.reports.json;
+  d["report_text_path"] = outcome.reports.text;
+  d["report"] = pipeline::format_outcome(outcome);
   py::list calibration_warnings;
-  for (const auto& w : outcome->calibration.warnings) calibration_warnings.append(w);
+  for (const auto& w : outcome.calibration.warnings) calibration_warnings.append(w);
   d["calibration_warnings"] = calibration_warnings;
   d["warnings"] = warning_list(warnings);
   return d;
 }
 
 py::dict validate(const std::vector<std::string>& args) {
-  const cli::ValidateArgs a = parse_args<cli::ValidateArgs>("validate", args, cli::add_validate_options);
-  const pipeline::ValidationJob job = guarded([&] { return cli::validation_job(a); });
-  std::vector<Warning> warnings;
-  Result<pipeline::ValidationOutcome> outcome = [&] {
-    py::gil_scoped_release release;
-    return pipeline::run_validation(job, warnings);
-  }();
-  if (!outcome.ok()) raise_error(outcome.error());
+  const auto [job, outcome, warnings] = run_command<cli::ValidateArgs>(
+      "validate", args, cli::add_validate_options, cli::validation_job,
+      [](const pipeline::ValidationJob& j, std::vector<Warning>& w) { return pipeline::run_validation(j, w); });
   py::dict d;
-  d["validation_json"] = report::format_validation_json(outcome->report, outcome->settings);
-  d["summary_json"] = pipeline::summary_json(outcome->solve);
-  d["subject_path"] = outcome->calibration.subject_path;
-  d["report"] = pipeline::format_outcome(*outcome);
-  std::vector<std::string> written{outcome->calibration.subject_path};
-  for (const auto& w : outcome->solve.written) written.push_back(w);
-  for (const auto& f : outcome->solve.exports.files) written.push_back(f.path);
-  for (const auto& w : outcome->written) written.push_back(w);
+  d["validation_json"] = report::format_validation_json(outcome.report, outcome.settings);
+  d["summary_json"] = pipeline::summary_json(outcome.solve);
+  d["subject_path"] = outcome.calibration.subject_path;
+  d["report"] = pipeline::format_outcome(outcome);
+  std::vector<std::string> written{outcome.calibration.subject_path};
+  for (const auto& w : outcome.solve.written) written.push_back(w);
+  for (const auto& f : outcome.solve.exports.files) written.push_back(f.path);
+  for (const auto& w : outcome.written) written.push_back(w);
   d["written"] = written;
   d["warnings"] = warning_list(warnings);
   return d;
 }
 
 py::dict simulate(const std::vector<std::string>& args) {
-  const cli::SimulateArgs a = parse_args<cli::SimulateArgs>("simulate", args, [](CLI::App& app, cli::SimulateArgs& x) {
-    cli::add_simulate_options(app, x, false);
-  });
-  const pipeline::SimulationJob job = guarded([&] { return cli::simulation_job(a); });
-  std::vector<Warning> warnings;
-  Result<pipeline::SimulationOutcome> outcome = [&] {
-    py::gil_scoped_release release;
-    return pipeline::run_simulation(job, warnings);
-  }();
-  if (!outcome.ok()) raise_error(outcome.error());
+  const auto [job, outcome, warnings] = run_command<cli::SimulateArgs>(
+      "simulate", args, [](CLI::App& app, cli::SimulateArgs& x) { cli::add_simulate_options(app, x, false); },
+      cli::simulation_job,
+      [](const pipeline::SimulationJob& j, std::vector<Warning>& w) { return pipeline::run_simulation(j, w); });
   py::dict d;
-  d["trial"] = trial_dict(outcome->simulated.markers);
-  d["truth_csv"] = io::format_truth_csv(outcome->simulated.truth);
-  d["report"] = pipeline::format_outcome(job, *outcome);
-  d["written"] = outcome->written;
+  d["trial"] = trial_dict(outcome.simulated.markers);
+  d["truth_csv"] = io::format_truth_csv(outcome.simulated.truth);
+  d["report"] = pipeline::format_outcome(job, outcome);
+  d["written"] = outcome.written;
   d["warnings"] = warning_list(warnings);
   return d;
 }
