@@ -4,7 +4,8 @@
 # RAMENO_PYTHON_INSTALL_DIR.
 set(pkg_dir ${PROJECT_BINARY_DIR}/python/rameno)
 
-pybind11_add_module(rameno_python MODULE src/module.cpp)
+# NO_EXTRAS: no link-time optimisation of the module (it would add a minute of linking to every build).
+pybind11_add_module(rameno_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(rameno_python PROPERTIES OUTPUT_NAME _rameno LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 target_link_libraries(rameno_python PRIVATE rameno_cli_options rameno fmt::fmt rameno_warnings)
 target_compile_definitions(rameno_python PRIVATE RAMENO_VERSION="${PROJECT_VERSION}")
