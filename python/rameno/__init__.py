@@ -297,6 +297,9 @@ class Solution:
       where the marker was not measured; ``residual_names`` the markers (held-out ones included);
     - ``converged``: per frame, whether the solver converged; ``quality``: per frame, angles.csv's
       quality flag ("ok", or not_converged, filled, jump, wrapped joined by "+");
+    - ``isb_angles``: frames x 15, the ISB shoulder angles of angles-isb.csv (degrees: humerothoracic
+      and glenohumeral Y-X-Y, scapulothoracic, SC and AC Y-X-Z), ``isb_columns`` their names; None
+      for a model without the ISB landmarks;
     - ``sites``: frames x Sites x 3, every model Site (landmarks, joint centres), metres, in the
       trial's lab axes; ``site_names``;
     - ``summary``: the dict summary.json holds (statistics, settings, convergence, truth, realism);
@@ -313,6 +316,8 @@ class Solution:
         self.residual_names = list(d["residual_names"])
         self.converged = d["converged"]
         self.quality = list(d["quality"])
+        self.isb_angles = d["isb_angles"]
+        self.isb_columns = list(d["isb_columns"])
         self.sites = d["sites"]
         self.site_names = list(d["site_names"])
         self.summary = _json.loads(d["summary_json"])

@@ -28,6 +28,7 @@
 #include "rameno/pipeline/solve.hpp"
 #include "rameno/io/truth.hpp"
 #include "rameno/report/export.hpp"
+#include "rameno/report/isb_angles.hpp"
 
 namespace py = pybind11;
 
@@ -333,6 +334,18 @@ py::dict solve(const py::object& trial, const std::vector<std::string>& args) {
   d["residual_names"] = marker_names;
   d["converged"] = converged;
   d["quality"] = o.report.quality.flags;
+  // angles-isb.csv's values, degrees; none for a model without the ISB shoulder landmarks.
+  if (const auto isb = report::isb_angle_table(rec)) {
+    Array table({nf, isb->columns.size()});
+    auto tb = table.mutable_unchecked<2>();
+    for (std::size_t f = 0; f < nf; ++f)
+      for (std::size_t c = 0; c < isb->columns.size(); ++c) tb(f, c) = isb->values[f * isb->columns.size() + c] * kDegPerRad;
+    d["isb_angles"] = table;
+    d["isb_columns"] = isb->columns;
+  } else {
+    d["isb_angles"] = py::none();
+    d["isb_columns"] = std::vector<std::string>{};
+  }
   d["sites"] = sites;
   d["site_names"] = site_names;
   d["summary_json"] = pipeline::summary_json(o);

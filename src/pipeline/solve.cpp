@@ -129,8 +129,10 @@ Result<void> write_outputs(const SolveJob& job, SolveOutcome& o, std::vector<std
   if (auto e = report::write_exports(job.outdir, rec, job.exports, inputs, &o.exports); !e) return e;
   if (wants(job.exports, report::ExportFormat::csv)) {
     if (auto e = report::write_solve_outputs(job.outdir, rec, o.report, o.settings, inputs); !e) return e;
-    for (const char* f : {"angles.csv", "residuals.csv", "summary.json"})
-      o.written.push_back((std::filesystem::path(job.outdir) / f).string());
+    // summary.json last: it is where the CLI says every warning is kept.
+    for (const char* f : {"angles.csv", "angles-isb.csv", "residuals.csv", "summary.json"})
+      if (std::string(f) != "angles-isb.csv" || std::filesystem::exists(std::filesystem::path(job.outdir) / f))
+        o.written.push_back((std::filesystem::path(job.outdir) / f).string());
   }
   return {};
 }
@@ -358,7 +360,11 @@ std::string format_outcome(const SolveOutcome& o, bool every_frame) {
   if (o.settings.smoothing) s += report::format_smoothing_line(*o.settings.smoothing);
   s += report::format_solve_summary(o.report) + report::format_chains_line(o.problem.plan) +
        report::format_truth_line(o.report) + report::format_realism_line(o.report) + o.exports.summary();
-  if (!o.written.empty()) s += fmt::format("wrote {}, {}, {}\n", o.written[0], o.written[1], o.written[2]);
+  if (!o.written.empty()) {
+    s += "wrote " + o.written[0];
+    for (std::size_t i = 1; i < o.written.size(); ++i) s += ", " + o.written[i];
+    s += "\n";
+  }
   return s;
 }
 

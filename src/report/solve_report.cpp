@@ -1,5 +1,7 @@
 #include "rameno/report/solve_report.hpp"
 
+#include "rameno/report/isb_angles.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -381,6 +383,17 @@ Result<void> write_solve_outputs(const std::string& outdir, const SolveRecord& r
     return e;
   if (auto e = io::write_file_atomic((dir / "residuals.csv").string(), format_residuals_csv(r, report), inputs); !e)
     return e;
+  // The ISB shoulder angles, when the model has the landmarks they are built from (isb_angles.hpp).
+  // A model without them writes none, and an earlier solve's in the folder is removed.
+  if (const auto isb = isb_angle_table(r)) {
+    if (auto e = io::write_file_atomic((dir / "angles-isb.csv").string(),
+                                       format_isb_angles_csv(r, *isb, settings.angle_decimals), inputs);
+        !e)
+      return e;
+  } else {
+    std::error_code ec;
+    std::filesystem::remove(dir / "angles-isb.csv", ec);
+  }
   return io::write_file_atomic((dir / "summary.json").string(), format_summary_json(r, report, settings), inputs);
 }
 

@@ -113,7 +113,7 @@ struct LongTrial {
 TEST(KillTest, AKilledSolveLeavesEachOutputAbsentOrComplete) {
   kill_test::LongTrial fx;
   ASSERT_FALSE(HasFailure());
-  const std::vector<std::string> outputs = {"angles.csv", "residuals.csv", "summary.json", "motion.mot"};
+  const std::vector<std::string> outputs = {"angles.csv", "angles-isb.csv", "residuals.csv", "summary.json", "motion.mot"};
   auto args = [&](const fs::path& out) {
     return std::vector<std::string>{"solve", fx.trial.string(), "--model", (fx.tmp.path / "long.subject.x3d").string(),
                                     "--protocol", "thesis", "--start", "rest", "--format", "csv,mot", "--quiet",

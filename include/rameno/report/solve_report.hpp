@@ -145,7 +145,8 @@ struct SolveReport {
 [[nodiscard]] std::string format_summary_json(const SolveRecord& r, const SolveReport& report,
                                               const SolveSettings& settings);
 
-/// Writes angles.csv, residuals.csv and summary.json into `outdir` (created when missing), never
+/// Writes angles.csv, residuals.csv, angles-isb.csv (when the model has the ISB shoulder
+/// landmarks, report/isb_angles.hpp) and summary.json into `outdir` (created when missing), never
 /// over a path in `inputs`.
 Result<void> write_solve_outputs(const std::string& outdir, const SolveRecord& r, const SolveReport& report,
                                  const SolveSettings& settings, const std::vector<std::string>& inputs);
