@@ -53,7 +53,7 @@ void add_solve_options(CLI::App& sub, SolveArgs& a) {
   sub.add_option("--start", a.start, "Each frame from the previous solution (previous: continuous curves) or from the rest pose (rest: the thesis, §9.1; frames independent, parallel with --threads)")
       ->capture_default_str();
   sub.add_option("--chunk-frames", a.chunk_frames,
-                 "--start previous: the trial in chunks of this many frames, each warm within itself from 50 frames "
+                 "--start previous: the trial in chunks of this many frames, each warm within itself from 25 frames "
                  "before it, solved in parallel with --threads and stitched where the paths meet; the answer does not "
                  "depend on --threads (0: one path through the whole trial)")
       ->capture_default_str();

@@ -23,7 +23,7 @@ struct SolveArgs {
   double max_angular_velocity = 2000.0;  ///< deg/s: faster is a `jump` in angles.csv
   int max_iterations = 1000;
   int threads = 1;
-  std::size_t chunk_frames = 2000;   // --chunk-frames: the warm start in chunks (ik::TrialSolveOptions)
+  std::size_t chunk_frames = 1000;   // --chunk-frames: the warm start in chunks (ik::TrialSolveOptions)
   int decimals = 4;                  // --decimals: of angles.csv
   bool strip_prefix = false, keep_zero = false, quiet = false, verbose = false, strict = false;
   bool no_clean = false;  ///< --no-clean

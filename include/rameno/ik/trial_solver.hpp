@@ -66,8 +66,8 @@ struct TrialSolveOptions {
   /// The warm start (StartPose::previous) in chunks of this many frames, each warm within itself
   /// from `chunk_overlap` frames before it, solved in parallel and stitched in order (solve_trial);
   /// 0: one path through the whole trial. The answer does not depend on `threads`.
-  std::size_t chunk_frames = 2000;
-  std::size_t chunk_overlap = 50;
+  std::size_t chunk_frames = 1000;
+  std::size_t chunk_overlap = 25;
 };
 
 /// The names of the choices above and of plan.hpp's, as `rameno solve` and summary.json spell them:
