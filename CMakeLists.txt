@@ -30,6 +30,26 @@ if(RAMENO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
+# libFuzzer targets for every reader (tests/fuzz, docs/RELIABILITY.md "Fuzzing"); clang only.
+# `make fuzz` builds build-fuzz/ with it. The library is instrumented for coverage-guided fuzzing
+# and checked by AddressSanitizer and UndefinedBehaviorSanitizer (any finding stops the input);
+# the targets add libFuzzer's main (-fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
+option(RAMENO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; make fuzz)" OFF)
+if(RAMENO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RAMENO_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # RAMENO_FUZZ_COVERAGE: the same targets for a source-coverage report of their corpora (make
+  # fuzz-coverage): clang's -fprofile-instr-generate instead of the sanitizers.
+  option(RAMENO_FUZZ_COVERAGE "Build the fuzz targets with -fprofile-instr-generate -fcoverage-mapping" OFF)
+  if(RAMENO_FUZZ_COVERAGE)
+    add_compile_options(-fprofile-instr-generate -fcoverage-mapping)
+    add_link_options(-fprofile-instr-generate)
+  else()
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  endif()
+endif()
 option(RAMENO_BUILD_APPS "Build the rameno command-line tool" ON)
 
 include(GNUInstallDirs)
@@ -143,6 +163,10 @@ if(RAMENO_BUILD_TESTS)
   else()
     message(STATUS "rameno: GoogleTest not found, the test suite is not built (make test installs it)")
   endif()
+endif()
+
+if(RAMENO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # The web viewer's page template (npm ci + esbuild; skipped without Node.js), for rameno view.

@@ -3,13 +3,15 @@
 #   make test    the same set-up, then the whole test suite
 #   make bench   the same set-up, then the Google Benchmark suite (Release build)
 #   make sanitize the same set-up, then the math, model, anatomy, mocap, sim, ik and io tests under ASan and UBSan (build-sanitize/)
+#   make fuzz    the same set-up, then every reader's libFuzzer target for FUZZ_SECONDS each (clang, build-fuzz/)
+#   make fuzz-coverage  line coverage of each reader by its fuzz corpus (build-fuzz-cov/)
 #   make trials  regenerate the bundled synthetic trials data/trials/synthetic (docs/SIMULATOR.md)
 BUILD   ?= build
 JOBS    ?= 2
 # Ninja when it is there, looked for when the recipe runs (bootstrap may just have installed it).
 GEN      = $$(command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize bench trials clean
+.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize fuzz fuzz-coverage bench trials clean
 
 all: build
 
@@ -57,6 +59,31 @@ sanitize: bootstrap
 	ctest --test-dir $(BUILD)-sanitize -j$(JOBS) --output-on-failure \
 	  -L '^($(subst $(SPACE),|,$(strip $(SANITIZE_TESTS))))$$' --no-tests=error
 
+# libFuzzer targets of every reader (tests/fuzz) built with clang, -fsanitize=fuzzer-no-link,address,
+# undefined on the library; each runs FUZZ_SECONDS under nice with its seed corpus and dictionary,
+# new inputs going to build-fuzz/fuzz-work/ (scripts/fuzz.sh). Fails when any target finds a crash,
+# leak, timeout (10 s an input) or memory use over 2 GiB. FUZZ_TARGETS picks some of them.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+fuzz: bootstrap
+	@if [ ! -f $(BUILD)-fuzz/CMakeCache.txt ]; then cmake -S . -B $(BUILD)-fuzz $(GEN) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DRAMENO_FUZZ=ON \
+	  -DRAMENO_BUILD_TESTS=OFF -DRAMENO_BUILD_APPS=OFF -DRAMENO_BUILD_BENCH=OFF > /dev/null; \
+	  else cmake -S . -B $(BUILD)-fuzz > /dev/null; fi
+	cmake --build $(BUILD)-fuzz -j$(JOBS) --target rameno_fuzzers
+	ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	bash scripts/fuzz.sh $(BUILD)-fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+# Line coverage of each reader by its fuzz corpus (clang source-based coverage, build-fuzz-cov/),
+# the figures of docs/RELIABILITY.md; the scratch corpora of build-fuzz/fuzz-work are included.
+fuzz-coverage: bootstrap
+	@if [ ! -f $(BUILD)-fuzz-cov/CMakeCache.txt ]; then cmake -S . -B $(BUILD)-fuzz-cov $(GEN) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DRAMENO_FUZZ=ON -DRAMENO_FUZZ_COVERAGE=ON \
+	  -DRAMENO_BUILD_TESTS=OFF -DRAMENO_BUILD_APPS=OFF -DRAMENO_BUILD_BENCH=OFF > /dev/null; \
+	  else cmake -S . -B $(BUILD)-fuzz-cov > /dev/null; fi
+	cmake --build $(BUILD)-fuzz-cov -j$(JOBS) --target rameno_fuzzers
+	bash scripts/fuzz_coverage.sh $(BUILD)-fuzz-cov $(BUILD)-fuzz/fuzz-work
+
 bench: bootstrap
 	cmake -S . -B $(BUILD)-bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DRAMENO_BUILD_TESTS=OFF
 	cmake --build $(BUILD)-bench -j$(JOBS) --target rameno_bench
@@ -72,4 +99,4 @@ trials: bootstrap-demo
 	@for m in $(TRIALS); do $(BUILD)/bin/rameno simulate $$m -o data/trials/synthetic/$$m.tsv || exit 1; done
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-sanitize
+	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-sanitize $(BUILD)-fuzz $(BUILD)-fuzz-cov

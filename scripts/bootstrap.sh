@@ -24,6 +24,9 @@ TEST_PACKAGES=(
   libgmock-dev      # GoogleMock matchers
   libbenchmark-dev  # Google Benchmark (make bench)
   chromium          # headless browser for the viewer and X3D (X_ITE) tests; tests skip without it
+  clang             # make fuzz: clang++ 14 with -fsanitize=fuzzer (tests/fuzz)
+  libclang-rt-14-dev # libFuzzer and the sanitizer runtimes for clang 14
+  llvm              # llvm-profdata and llvm-cov: the fuzz corpora's coverage (docs/RELIABILITY.md)
 )
 
 # Debian's nodejs comes without npm (its own package); NodeSource's nodejs carries npm and conflicts

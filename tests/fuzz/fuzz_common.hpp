@@ -1,0 +1,101 @@
+#pragma once
+/// \file
+/// What the libFuzzer targets of tests/fuzz share: the input as a string_view, a sink the
+/// optimiser cannot remove, and functions that touch every value a reader returned, so that a
+/// reader which hands back a vector shorter than it claims, an uninitialised number or a dangling
+/// name shows under AddressSanitizer / UndefinedBehaviorSanitizer instead of going unnoticed.
+/// A failed parse must carry a message: an empty one aborts (a reader bug, docs/ARCHITECTURE.md
+/// "Errors").
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rameno/io/result.hpp"
+#include "rameno/mocap/marker_trial.hpp"
+#include "rameno/model/skeleton.hpp"
+
+namespace rameno::fuzz {
+
+inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
+}
+
+/// Where the touched values go; volatile so that the sums are computed.
+inline volatile double g_sink = 0.0;
+
+inline void sink(double v) { g_sink = g_sink + (v == v ? v : 1.0); }
+inline void sink(const std::string& s) {
+  std::size_t h = s.size();
+  for (const char c : s) h = h * 31 + static_cast<unsigned char>(c);
+  sink(static_cast<double>(h % 1000003));
+}
+
+template <class T>
+inline void check_failure(const Result<T>& r) {
+  if (r.ok()) return;
+  const std::string text = r.error().to_string();
+  sink(text);
+  if (r.error().message.empty()) {
+    std::fprintf(stderr, "reader failed without a message: %s\n", text.c_str());
+    std::abort();
+  }
+}
+
+inline void touch(const std::vector<Warning>& warnings) {
+  for (const Warning& w : warnings) {
+    sink(w.to_string());
+    sink(static_cast<double>(w.line));
+  }
+}
+
+inline void touch(const mocap::MarkerTrial& t) {
+  sink(t.format);
+  sink(t.rate_hz);
+  sink(t.source_units);
+  for (const auto& n : t.marker_names) sink(n);
+  for (const auto f : t.frame_numbers) sink(static_cast<double>(f));
+  for (const double v : t.times) sink(v);
+  for (const auto& p : t.positions) sink(p.x() + p.y() + p.z());
+  for (const auto f : t.filled) sink(f);
+  for (const auto& [k, v] : t.metadata) {
+    sink(k);
+    sink(v);
+  }
+  // The accessors the rest of rameno uses, over the whole trial: at() reads frame * markers +
+  // marker, so positions shorter than the counts claim shows here.
+  for (std::size_t f = 0; f < t.frame_count(); ++f)
+    for (std::size_t m = 0; m < t.marker_count(); ++m) sink(t.is_gap(f, m) ? 1.0 : t.at(f, m).norm());
+  for (std::size_t m = 0; m < t.marker_count(); ++m) sink(static_cast<double>(mocap::gap_stats(t, m).gap_frames));
+  sink(t.duration_s());
+}
+
+inline void touch(const model::Skeleton& s) {
+  for (const auto& j : s.joints()) {
+    sink(j.name);
+    sink(j.center.sum());
+    for (const double v : j.llimit) sink(v);
+    for (const double v : j.ulimit) sink(v);
+    sink(j.limit_orientation.coeffs().sum());
+    sink(j.stiffness[0] + j.stiffness[1] + j.stiffness[2]);
+    if (j.parent) sink(s.joints().at(static_cast<std::size_t>(j.parent->value)).center.x());
+    for (const auto c : j.children) sink(s.joints().at(static_cast<std::size_t>(c.value)).center.y());
+  }
+  for (const auto& g : s.segments()) {
+    sink(g.name);
+    sink(g.mass + g.center_of_mass.sum());
+    sink(s.joints().at(static_cast<std::size_t>(g.joint.value)).center.z());
+  }
+  for (const auto& site : s.sites()) {
+    sink(site.name);
+    sink(site.position.sum());
+    sink(s.joints().at(static_cast<std::size_t>(site.joint.value)).center.z());
+    if (site.segment) sink(s.segments().at(static_cast<std::size_t>(site.segment->value)).mass);
+  }
+}
+
+}  // namespace rameno::fuzz

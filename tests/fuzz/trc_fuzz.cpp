@@ -1,0 +1,17 @@
+// libFuzzer target: OpenSim TRC (io/trc.hpp). On success the trial is touched and written back
+// (format_trc) when it can be.
+#include "fuzz_common.hpp"
+#include "rameno/io/trc.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace rameno;
+  std::vector<Warning> warnings;
+  const auto r = io::parse_trc(fuzz::as_text(data, size), "fuzz.trc", {}, &warnings);
+  fuzz::check_failure(r);
+  fuzz::touch(warnings);
+  if (r.ok()) {
+    fuzz::touch(*r);
+    if (!io::trc_unwritable_reason(*r)) fuzz::sink(static_cast<double>(io::format_trc(*r).size()));
+  }
+  return 0;
+}
