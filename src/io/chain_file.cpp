@@ -47,6 +47,9 @@ Result<ChainFile> parse_chain_file(std::string_view text, const std::string& fil
         const std::string where = "chain " + std::to_string(i + 1);
         if (!c.is_object()) return err(file, where + ": expected an object with \"joints\" and \"effectors\"");
         model::ChainSpec spec;
+        // A name that is not a string is an error, not nlohmann's type_error (json::value() throws).
+        if (const auto n = c.find("name"); n != c.end() && !n->is_string())
+          return err(file, where + ": \"name\" must be a string");
         spec.name = c.value("name", std::string("chain") + std::to_string(i + 1));
         if (!c.contains("joints") || !string_list(c["joints"], spec.joints) || spec.joints.empty())
           return err(file, where + ": \"joints\" must be a non-empty list of joint names");
