@@ -11,7 +11,7 @@ set(RAMENO_TESTS_OUTSIDE_UNITY
   apps/experiment_test.cpp apps/labfiles_test.cpp apps/simulate_test.cpp apps/solve_limits_test.cpp
   apps/solve_solver_test.cpp apps/view_test.cpp
   ik/dls_test.cpp ik/jacobian_test.cpp
-  io/hanim_errors_test.cpp io/hanim_test.cpp io/joint_description_test.cpp io/qualisys_tsv_test.cpp io/trc_test.cpp
+  io/bounded_resources_test.cpp io/fuzz_corpus_test.cpp io/hanim_errors_test.cpp io/hanim_test.cpp io/joint_description_test.cpp io/qualisys_tsv_test.cpp io/trc_test.cpp
   mocap/outliers_test.cpp mocap/probe_test.cpp model/skeleton_test.cpp report/bvh_export_test.cpp report/motion_x3d_test.cpp)
 foreach(f ${RAMENO_TESTS_OUTSIDE_UNITY})
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${f} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
