@@ -172,6 +172,11 @@ Result<sim::GroundTruth> parse_truth_csv(std::string_view data, const std::strin
       return text::error_at(file, line, body, "expected \"# key=value\" in the truth header, found " + text::quote(body));
     const std::string key(text::trim(body.substr(0, eq)));
     const std::string value(text::trim(body.substr(eq + 1)));
+    // What format_truth_csv can write back: a file read is a file that can be rewritten.
+    if (!key_is_writable(key))
+      return text::error_at(file, line, body, "a truth header key is [A-Za-z0-9_.-]+, found " + text::quote(key));
+    if (value.find('\r') != std::string::npos)
+      return text::error_at(file, line, body, "the value of \"" + key + "\" holds a carriage return");
     if (key == "lab_axes") {
       std::string why;
       auto ax = mocap::LabAxes::parse(value, &why);

@@ -98,6 +98,9 @@ TEST(TruthFile, ErrorsNameTheLineAndColumn) {
   expect_error(with_line(good, 3, "# lab_axes=x,x,z"), 3, "lab_axes");
   expect_error(with_line(good, 4, "# rate_hz=-3"), 4, "rate_hz");
   expect_error(with_line(good, 5, "# no equals sign"), 5, "key=value");
+  // Keys the writer could not write back (found by the fuzz target: a data row glued into a key).
+  expect_error(with_line(good, 5, "# bad key,1.5=2"), 5, "[A-Za-z0-9_.-]+");
+  expect_error(with_line(good, 5, "# note=a\rb"), 5, "carriage return");
   std::string header = line_at(good, h);
   expect_error(with_line(good, h, header.replace(header.find("root_qw"), 7, "root_qq")), h, "root_qw");
   std::string row = line_at(good, h + 2);
