@@ -2,6 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+#include <string_view>
+#include <utility>
+
 namespace rameno::io {
 
 namespace {
@@ -15,25 +19,60 @@ bool string_list(const nlohmann::json& j, std::vector<std::string>& out) {
   }
   return true;
 }
+/// Offset of the first bracket that opens more than `limit` levels, outside strings; nullopt when
+/// none does. A chain file needs four ({ "chains": [ { "joints": [ … ] } ] }); checked before
+/// nlohmann builds the document, which costs tens of bytes a level.
+std::optional<std::size_t> chain_too_deep(std::string_view s, std::size_t limit) {
+  std::size_t depth = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '"') {
+      for (++i; i < s.size() && s[i] != '"'; ++i)
+        if (s[i] == '\\') ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::nullopt;
+}
+
+/// 1-based line and column of byte `pos`.
+std::pair<std::size_t, std::size_t> chain_line_col(std::string_view text, std::size_t pos) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < pos && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {line, col};
+}
+
+constexpr std::size_t kChainMaxDepth = 16;
 }  // namespace
 
 Result<ChainFile> parse_chain_file(std::string_view text, const std::string& file) {
+  if (const auto at = chain_too_deep(text, kChainMaxDepth)) {
+    const auto [line, col] = chain_line_col(text, *at);
+    return ParseError{file, line, col, {},
+                      "nesting deeper than " + std::to_string(kChainMaxDepth) + " levels: a chain file needs four"};
+  }
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann reports a byte position; turn it into line and column.
+    // nlohmann reports a byte position (1-based: the byte it stopped at); turn it into line and column.
     const std::size_t pos = std::min<std::size_t>(e.byte, text.size());
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i + 1 < pos; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
+    const auto [line, col] = chain_line_col(text, pos > 0 ? pos - 1 : 0);
     return ParseError{file, line, col, {}, "not valid JSON: " + std::string(e.what())};
+  } catch (const nlohmann::json::exception& e) {
+    // Not a syntax error but a value nlohmann cannot hold (a number beyond double's range, found
+    // by chain_file_fuzz); it gives no position.
+    return ParseError{file, 0, 0, {}, "not valid JSON: " + std::string(e.what())};
   }
   if (!j.is_object()) return err(file, "expected a JSON object with \"chains\" or \"primary_bases\"");
   ChainFile cf;

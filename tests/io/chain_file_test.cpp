@@ -27,5 +27,17 @@ TEST(ChainFile, WrongTypesAreErrorsNotExceptions) {
   EXPECT_EQ(unnamed->chains[0].name, "chain1");
 }
 
+TEST(ChainFile, NumbersBeyondDoubleAndDeepNestingAreErrors) {
+  // Found by the fuzz target (crash_number_overflow.json): nlohmann's out_of_range escaped.
+  const auto big = parse_chain_file(R"({ "primary_bases": [1.5e99999] })", "c.json");
+  ASSERT_FALSE(big.ok());
+  EXPECT_NE(big.error().message.find("number overflow"), std::string::npos) << big.error().to_string();
+  const auto deep = parse_chain_file(std::string(100000, '[') + std::string(100000, ']'), "deep.json");
+  ASSERT_FALSE(deep.ok());
+  EXPECT_EQ(deep.error().line, 1u);
+  EXPECT_EQ(deep.error().column, 17u) << deep.error().to_string();
+  EXPECT_NE(deep.error().message.find("deeper than 16"), std::string::npos) << deep.error().to_string();
+}
+
 }  // namespace
 }  // namespace rameno::io
