@@ -21,7 +21,10 @@ for t in tsv trc c3d x3d vrml bvh joint_legacy joint_xml marker_set chain_file t
   dirs=("$root/tests/fuzz/corpus/$t")
   [ -n "$extra" ] && [ -d "$extra/$t/corpus" ] && dirs+=("$extra/$t/corpus")
   files=$(find "${dirs[@]}" -type f | wc -l)
-  LLVM_PROFILE_FILE="$out/%p.profraw" "$build/fuzz/${t}_fuzz" -runs=0 "${dirs[@]}" > "$out/log" 2>&1
+  # An input that still crashes the target ends the run early (its profile is then partial): say so.
+  if ! LLVM_PROFILE_FILE="$out/%p.profraw" "$build/fuzz/${t}_fuzz" -runs=0 "${dirs[@]}" > "$out/log" 2>&1; then
+    echo "$t: the target stopped on an input (see $out/log); coverage up to it" >&2
+  fi
   "$profdata" merge -sparse "$out"/*.profraw -o "$out/merged.profdata"
   srcs=(); for s in ${sources[$t]}; do srcs+=("$root/src/io/$s"); done
   "$cov" report "$build/fuzz/${t}_fuzz" -instr-profile="$out/merged.profdata" "${srcs[@]}" > "$out/report.txt"
