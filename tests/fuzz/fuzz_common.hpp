@@ -7,6 +7,8 @@
 /// A failed parse must carry a message: an empty one aborts (a reader bug, docs/ARCHITECTURE.md
 /// "Errors").
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -96,6 +98,58 @@ inline void touch(const model::Skeleton& s) {
     sink(s.joints().at(static_cast<std::size_t>(site.joint.value)).center.z());
     if (site.segment) sink(s.segments().at(static_cast<std::size_t>(site.segment->value)).mass);
   }
+}
+
+/// a and b within a relative 1e-9 (NaN equal to NaN).
+inline bool near(double a, double b) {
+  if (a != a || b != b) return (a != a) == (b != b);
+  if (a == b) return true;
+  return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
+}
+template <class V>
+inline bool near_all(const V& a, const V& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(a.size()); ++i)
+    if (!near(a[i], b[i])) return false;
+  return true;
+}
+inline bool near(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return std::abs(std::abs(a.coeffs().dot(b.coeffs())) - a.coeffs().norm() * b.coeffs().norm()) <= 1e-9;
+}
+
+/// The same skeleton up to floating-point rounding: names, hierarchy, attachments and H-Anim
+/// information exactly, numbers within a relative 1e-9. A model written as X3D stores rotations
+/// as axis and angle, whose conversion from a quaternion and back is not exact to the last bit
+/// (a folded rest rotation of 5.7e15 rad came back 6e-17 away: found by vrml_fuzz).
+inline bool same_skeleton(const model::Skeleton& a, const model::Skeleton& b) {
+  if (a.joints().size() != b.joints().size() || a.segments().size() != b.segments().size() ||
+      a.sites().size() != b.sites().size())
+    return false;
+  const auto& ia = a.info();
+  const auto& ib = b.info();
+  if (ia.name != ib.name || ia.version != ib.version || ia.loa != ib.loa || ia.info != ib.info ||
+      !near_all(ia.translation, ib.translation) || !near(ia.rotation, ib.rotation))
+    return false;
+  for (std::size_t i = 0; i < a.joints().size(); ++i) {
+    const auto& x = a.joints()[i];
+    const auto& y = b.joints()[i];
+    if (x.name != y.name || x.parent != y.parent || x.children != y.children || !near_all(x.center, y.center) ||
+        !near_all(x.llimit, y.llimit) || !near_all(x.ulimit, y.ulimit) || !near(x.limit_orientation, y.limit_orientation) ||
+        !near_all(x.stiffness, y.stiffness))
+      return false;
+  }
+  for (std::size_t i = 0; i < a.segments().size(); ++i) {
+    const auto& x = a.segments()[i];
+    const auto& y = b.segments()[i];
+    if (x.name != y.name || x.joint != y.joint || !near(x.mass, y.mass) || !near_all(x.center_of_mass, y.center_of_mass))
+      return false;
+  }
+  for (std::size_t i = 0; i < a.sites().size(); ++i) {
+    const auto& x = a.sites()[i];
+    const auto& y = b.sites()[i];
+    if (x.name != y.name || x.joint != y.joint || x.segment != y.segment || !near_all(x.position, y.position)) return false;
+  }
+  return true;
 }
 
 }  // namespace rameno::fuzz
