@@ -870,12 +870,17 @@ std::string parameter_records(const mocap::MarkerTrial& trial, const C3dWriteOpt
   w.group(2, "ANALOG", "Analog data parameters");
   w.ints(2, "USED", {0}, true);
   w.real(2, "RATE", static_cast<float>(trial.rate_hz));
-  // 32-bit first and last frame numbers as (low word, high word).
+  // 32-bit first and last frame numbers as (low word, high word). They cannot say "no frame" (an end
+  // field before the start is ignored by readers, an equal one is one frame), so a trial without
+  // frames leaves them out and POINT:FRAMES = 0 says it (found by c3d_fuzz: an empty trial read
+  // back with one frame the file did not hold).
   w.group(3, "TRIAL", "Frame range");
   const auto lo = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>(v & 0xFFFF)); };
   const auto hi = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>((v >> 16) & 0xFFFF)); };
-  w.ints(3, "ACTUAL_START_FIELD", {lo(first), hi(first)}, false);
-  w.ints(3, "ACTUAL_END_FIELD", {lo(std::max(first, last)), hi(std::max(first, last))}, false);
+  if (last >= first) {
+    w.ints(3, "ACTUAL_START_FIELD", {lo(first), hi(first)}, false);
+    w.ints(3, "ACTUAL_END_FIELD", {lo(last), hi(last)}, false);
+  }
   w.group(4, "MANUFACTURER", "Software that wrote the file");
   w.text(4, "SOFTWARE", {"rameno"}, true);
   return w.finish();

@@ -343,6 +343,13 @@ std::optional<std::string> trc_unwritable_reason(const MarkerTrial& t, const Trc
   }
   for (std::size_t f = 0; f < frames; ++f)
     if (!std::isfinite(t.times[f])) return fmt::format("the time of frame {} is not finite", f + 1);
+  // A coordinate read in metres can overflow in millimetres (found by trc_fuzz: 1e306 m).
+  const double scale = per_metre(o.units);
+  const Eigen::Matrix3d to_lab = o.axes.value_or(t.lab_axes).lab_to_model().transpose();
+  for (std::size_t i = 0; i < t.positions.size(); ++i)
+    if (t.positions[i].allFinite() && !(to_lab * t.positions[i] * scale).allFinite())
+      return fmt::format("marker {} of frame {} is too far from the origin to write in {}", i % n + 1, i / n + 1,
+                         unit_name(o.units));
   return std::nullopt;
 }
 

@@ -787,6 +787,21 @@ TEST(C3dWriter, LongTrialRoundTrips) {
   EXPECT_TRUE(r->trial == t);
 }
 
+TEST(C3dWriter, TrialWithoutFramesRoundTrips) {
+  // Found by c3d_fuzz: TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD cannot say "no frame", and the
+  // written file of an empty trial read back with one frame it did not hold.
+  MarkerTrial t;
+  t.rate_hz = 100.0;
+  t.marker_names = {"A", "B", "C"};
+  t.resize(0, 3);
+  std::string bytes;
+  ASSERT_EQ(encode_c3d(t, {}, bytes), std::nullopt);
+  auto r = parse_c3d(bytes);
+  ASSERT_TRUE(r.ok()) << r.error().to_string();
+  EXPECT_EQ(r->trial.frame_count(), 0u);
+  EXPECT_EQ(r->trial.marker_names, t.marker_names);
+}
+
 TEST(C3dWriter, RefusesWhatC3dCannotHold) {
   MarkerTrial t = synthetic_trial();
   std::string bytes;

@@ -260,6 +260,17 @@ TEST(TrcWriter, RefusesTrialsTrcCannotHold) {
   bad = t;
   bad.times.pop_back();
   EXPECT_THAT(trc_unwritable_reason(bad).value_or(""), HasSubstr("times"));
+  // Found by trc_fuzz: 1e308 m read from a file in metres is infinite in millimetres, and was
+  // written as "inf", which no TRC reader accepts. In metres it can be written.
+  bad = t;
+  bad.at(1, 0).x() = 1e306;
+  EXPECT_THAT(trc_unwritable_reason(bad).value_or(""), HasSubstr("marker 1 of frame 2 is too far"));
+  TrcWriteOptions metres;
+  metres.units = TrcUnits::m;
+  metres.decimals = 0;
+  EXPECT_FALSE(trc_unwritable_reason(bad, metres).has_value());
+  bad = t;
+  bad.times.pop_back();
   const fs::path dir = fs::temp_directory_path() / ("rameno_trc_test_" + std::to_string(std::random_device{}()));
   fs::create_directories(dir);
   const std::string out = (dir / "t.trc").string();
