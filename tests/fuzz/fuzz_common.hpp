@@ -100,6 +100,13 @@ inline void touch(const model::Skeleton& s) {
   }
 }
 
+/// Aborts, naming `what`, when something written from a parsed result does not read back.
+inline void require(bool ok, const char* what) {
+  if (ok) return;
+  std::fprintf(stderr, "%s\n", what);
+  std::abort();
+}
+
 /// a and b within a relative 1e-9 (NaN equal to NaN).
 inline bool near(double a, double b) {
   if (a != a || b != b) return (a != a) == (b != b);

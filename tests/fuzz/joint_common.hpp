@@ -27,8 +27,14 @@ inline void touch(const anatomy::JointModelSet& set) {
       }
     }
   }
-  sink(static_cast<double>(io::format_joint_description_xml(set).size()));
-  if (!io::legacy_unwritable_reason(set)) sink(static_cast<double>(io::format_joint_description_legacy(set).size()));
+  // Written back in both syntaxes, the set must read again with the same joints (the numbers pass
+  // through degrees in text, so they are not compared).
+  const auto xml = io::parse_joint_description_xml(io::format_joint_description_xml(set), "again.xml");
+  require(xml.ok() && xml->joints.size() == set.joints.size(), "format_joint_description_xml gave XML that does not read back");
+  if (!io::legacy_unwritable_reason(set)) {
+    const auto legacy = io::parse_joint_description_legacy(io::format_joint_description_legacy(set), "again.txt");
+    require(legacy.ok(), "format_joint_description_legacy gave text that does not read back");
+  }
 }
 
 }  // namespace rameno::fuzz

@@ -1,5 +1,6 @@
 // libFuzzer target: marker-set JSON (io/marker_set.hpp). On success every entry, scaling rule and
-// probe is touched, the look-ups run for every name, and the set is written back.
+// probe is touched, the look-ups run for every name, and the set is written back, which must read
+// back equal.
 #include "fuzz_common.hpp"
 #include "rameno/io/marker_set.hpp"
 
@@ -27,6 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& p : s.pairs) fuzz::sink(p.a + p.b);
   }
   fuzz::sink(static_cast<double>(set.probes.size()));
-  if (!set.validate()) fuzz::sink(static_cast<double>(io::format_marker_set(set).size()));
+  if (!set.validate()) {
+    const auto again = io::parse_marker_set(io::format_marker_set(set), "again.json");
+    fuzz::require(again.ok() && *again == set, "format_marker_set gave JSON that does not read back equal");
+  }
   return 0;
 }

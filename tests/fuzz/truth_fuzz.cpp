@@ -1,5 +1,6 @@
 // libFuzzer target: ground-truth CSV of synthetic trials (io/truth.hpp). On success every frame,
-// angle and metadata entry is touched, and the truth written back when it is consistent.
+// angle and metadata entry is touched, and the truth written back when it is consistent, which must
+// read back with the same frames and columns.
 #include "fuzz_common.hpp"
 #include "rameno/io/truth.hpp"
 
@@ -20,6 +21,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& q : f.joint_rotations) fuzz::sink(q.coeffs().sum());
     for (const auto& p : f.points) fuzz::sink(p.sum());
   }
-  if (!t.inconsistency()) fuzz::sink(static_cast<double>(io::format_truth_csv(t).size()));
+  if (!t.inconsistency()) {
+    const auto again = io::parse_truth_csv(io::format_truth_csv(t), "again.truth.csv");
+    fuzz::require(again.ok() && again->frames.size() == t.frames.size() && again->dof_labels == t.dof_labels,
+                  "format_truth_csv gave text that does not read back with the same frames and columns");
+  }
   return 0;
 }

@@ -1,5 +1,5 @@
 // libFuzzer target: Qualisys TSV (io/qualisys_tsv.hpp). On success the trial is touched and
-// written back (format_qualisys_tsv), which reads every position again.
+// written back (format_qualisys_tsv), which must read back with the same frames and markers.
 #include "fuzz_common.hpp"
 #include "rameno/io/qualisys_tsv.hpp"
 
@@ -11,7 +11,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::touch(warnings);
   if (r.ok()) {
     fuzz::touch(*r);
-    if (!io::tsv_unwritable_reason(*r)) fuzz::sink(static_cast<double>(io::format_qualisys_tsv(*r).size()));
+    if (!io::tsv_unwritable_reason(*r)) {
+      const auto again = io::parse_qualisys_tsv(io::format_qualisys_tsv(*r), "again.tsv");
+      fuzz::require(again.ok() && again->frame_count() == r->frame_count() && again->marker_names == r->marker_names,
+                    "format_qualisys_tsv gave text that does not read back with the same frames and markers");
+    }
   }
   return 0;
 }
