@@ -239,10 +239,13 @@ Result<sim::GroundTruth> parse_truth_csv(std::string_view data, const std::strin
     std::optional<ParseError> bad;
     auto quat = [&]() {
       const Eigen::Vector4d wxyz(v[c], v[c + 1], v[c + 2], v[c + 3]);
-      if (std::abs(wxyz.norm() - 1.0) > 1e-3 && !bad)
+      // Not `> 1e-3` but `!(<= 1e-3)`: a norm that overflows to infinity (components ~1e200) is not
+      // unit either, and normalising it threw (found by truth_fuzz).
+      const bool unit = std::abs(wxyz.norm() - 1.0) <= 1e-3;
+      if (!unit && !bad)
         bad = text::error_at(file, line, fields[c], fmt::format("columns {}..{} are not a unit quaternion (norm {:.6f})", cols[c], cols[c + 3], wxyz.norm()));
       c += 4;
-      return wxyz.norm() > 0 ? math::quat_from_wxyz(wxyz) : Eigen::Quaterniond::Identity();
+      return unit ? math::quat_from_wxyz(wxyz) : Eigen::Quaterniond::Identity();
     };
     sim::TruthFrame tf;
     tf.root_translation = to_model * vec() / 1000.0;

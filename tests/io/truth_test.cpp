@@ -115,6 +115,10 @@ TEST(TruthFile, ErrorsNameTheLineAndColumn) {
   for (int i = 0; i < 5; ++i) at = q.find(',', at) + 1;
   q.replace(at, q.find(',', at) - at, "3");
   expect_error(with_line(good, h + 2, q), h + 2, "unit quaternion");
+  // Components whose squares overflow (norm infinite) are not unit either; this threw (truth_fuzz).
+  q = row;
+  q.replace(at, q.find(',', at) - at, "1e200");
+  expect_error(with_line(good, h + 2, q), h + 2, "unit quaternion");
   expect_error(good.substr(0, good.find('\n', good.find("\nframe") + 1) + 1), h, "no data line");
   EXPECT_FALSE(parse_truth_csv(std::string("\0\0", 2), "bin").ok());
 }
