@@ -1019,6 +1019,9 @@ std::string format_joint_description_xml(const JointModelSet& set) {
 }
 
 std::optional<std::string> legacy_unwritable_reason(const JointModelSet& set) {
+  // The legacy reader takes a file without a <joint_coords> block for a mistake (found by
+  // joint_xml_fuzz: an XML set without joints was written as legacy text that did not read back).
+  if (set.expanded().empty()) return "the set describes no joint, and the legacy syntax needs at least one <joint_coords> block";
   for (const auto& j : set.expanded()) {
     if (!legacy_name_ok(j.joint)) return "joint name \"" + j.joint + "\" cannot be written in the legacy syntax (spaces or '<')";
     auto check_expr = [&](const auto& self, const AxisExpr& e) -> std::optional<std::string> {

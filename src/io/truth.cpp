@@ -205,7 +205,10 @@ Result<sim::GroundTruth> parse_truth_csv(std::string_view data, const std::strin
       return text::error_at(file, line, fields[i], fmt::format("expected column {} to be \"{}\", found {}", i + 1, cols[i], text::quote(fields[i])));
   for (std::size_t i = cols.size(); i < fields.size(); ++i) {
     const std::string label(text::trim(fields[i]));
-    if (label.empty() || label.front() == '"') return text::error_at(file, line, fields[i], "expected a DOF label such as r_shoulder.x");
+    // The writer's rule (format_truth_csv): no quote or carriage return in a column name; a quote
+    // inside one was read and could not be written back (found by truth_fuzz).
+    if (label.empty() || label.find_first_of("\"\r") != std::string::npos)
+      return text::error_at(file, line, fields[i], "expected a DOF label such as r_shoulder.x, found " + text::quote(label));
     if (std::find(t.dof_labels.begin(), t.dof_labels.end(), label) != t.dof_labels.end())
       return text::error_at(file, line, fields[i], "DOF column " + text::quote(label) + " appears twice");
     t.dof_labels.push_back(label);

@@ -260,6 +260,11 @@ TEST(ShippedFiles, WriteRefusesToOverwriteAnInput) {
   odd.joints[0].joint = "r sternoclavicular";
   EXPECT_TRUE(legacy_unwritable_reason(odd).has_value());
   EXPECT_THROW((void)format_joint_description_legacy(odd), std::invalid_argument);
+  // A set without joints reads from XML but has no legacy form (found by joint_xml_fuzz).
+  const auto empty = parse_joint_description_xml("<rameno-joints version=\"1\" name=\"m\"/>", "e.xml");
+  ASSERT_TRUE(empty.ok()) << empty.error().to_string();
+  EXPECT_THAT(legacy_unwritable_reason(*empty).value_or(""), ::testing::HasSubstr("no joint"));
+  EXPECT_FALSE(parse_joint_description_legacy("<limits> on </limits>\n", "e.txt").ok());
   fs::remove_all(dir);
 }
 

@@ -103,6 +103,9 @@ TEST(TruthFile, ErrorsNameTheLineAndColumn) {
   expect_error(with_line(good, 5, "# note=a\rb"), 5, "carriage return");
   std::string header = line_at(good, h);
   expect_error(with_line(good, h, header.replace(header.find("root_qw"), 7, "root_qq")), h, "root_qw");
+  // A quote inside a DOF label: read, but not writable (found by truth_fuzz).
+  std::string quoted = line_at(good, h);
+  expect_error(with_line(good, h, quoted.insert(quoted.rfind(',') + 3, "\"")), h, "DOF label");
   std::string row = line_at(good, h + 2);
   expect_error(with_line(good, h + 2, row + ",1"), h + 2, "fields");
   std::string nan_row = row;
