@@ -920,6 +920,10 @@ std::optional<std::string> encode_c3d(const mocap::MarkerTrial& trial, const C3d
     if (trial.frame_numbers[f] != trial.frame_numbers[f - 1] + 1)
       return fmt::format("frame numbers {} and {} are not consecutive; C3D stores a continuous range",
                          trial.frame_numbers[f - 1], trial.frame_numbers[f]);
+  // Frames without points take no bytes, and a reader cannot tell them from none (rameno's keeps
+  // none: a header's frame count unbacked by data is not allocated). Found by c3d_fuzz: 5 frames
+  // of 0 markers read back as 0 frames.
+  if (nf > 0 && m == 0) return fmt::format("the trial has {} frames but no marker; C3D stores frames as point data", nf);
   const std::int64_t first = nf ? trial.frame_numbers.front() : 1;
   const std::int64_t last = nf ? trial.frame_numbers.back() : 0;
   if (first < 0 || last > std::int64_t{0xFFFFFFFF})

@@ -800,6 +800,13 @@ TEST(C3dWriter, TrialWithoutFramesRoundTrips) {
   ASSERT_TRUE(r.ok()) << r.error().to_string();
   EXPECT_EQ(r->trial.frame_count(), 0u);
   EXPECT_EQ(r->trial.marker_names, t.marker_names);
+  // Frames without markers would read back as none (c3d_fuzz): refused.
+  MarkerTrial frames_only;
+  frames_only.rate_hz = 100.0;
+  frames_only.resize(5, 0);
+  const auto why = encode_c3d(frames_only, {}, bytes);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_THAT(*why, ::testing::HasSubstr("5 frames but no marker"));
 }
 
 TEST(C3dWriter, RefusesWhatC3dCannotHold) {
