@@ -110,8 +110,8 @@ struct C3dWriteOptions {
 /// precision (relative 6e-8 of the coordinate in the written unit).
 ///
 /// Fails (returns the reason) when the trial cannot be encoded: frame numbers not consecutive,
-/// rate not positive, a label longer than 255 bytes, more than 32767 markers, or non-finite
-/// coordinates other than gaps.
+/// rate not positive, a label longer than 255 bytes, more than 32767 markers, frames without any
+/// marker (they would read back as none), or non-finite coordinates other than gaps.
 std::optional<std::string> encode_c3d(const mocap::MarkerTrial& trial, const C3dWriteOptions& options,
                                       std::string& out);
 

@@ -83,7 +83,7 @@ Result<anatomy::JointModelSet> read_joint_description(const std::string& path, s
 /// rameno's XML form of `set` (mirror kept as a flag).
 [[nodiscard]] std::string format_joint_description_xml(const anatomy::JointModelSet& set);
 
-/// Why `set` cannot be written in the legacy syntax (a name with spaces or '<'), or nullopt.
+/// Why `set` cannot be written in the legacy syntax (a name with spaces or '<', no joint at all), or nullopt.
 [[nodiscard]] std::optional<std::string> legacy_unwritable_reason(const anatomy::JointModelSet& set);
 /// The legacy form of `set`: mirrored joints written out (the syntax has no mirror flag); names,
 /// descriptions, meanings and sources as comments (not read back). Throws std::invalid_argument

@@ -62,7 +62,8 @@ struct TrcWriteOptions {
 };
 
 /// Why `trial` cannot be written as TRC (inconsistent sizes, rate not a positive number, a name
-/// that is empty or holds a tab or line break, decimals out of 0–12), or nullopt when it can.
+/// that is empty or holds a tab or line break, decimals out of 0–12, a coordinate that is not finite
+/// in the written unit), or nullopt when it can.
 std::optional<std::string> trc_unwritable_reason(const mocap::MarkerTrial& trial, const TrcWriteOptions& options = {});
 
 /// The TRC text (tab-delimited, OpenSim layout with the blank line 6). Gaps are empty fields; times

@@ -23,7 +23,8 @@
 /// positions in lab axes); then one column per moving DOF, named as in angles.csv, in degrees
 /// (every other DOF of the model is 0).
 ///
-/// The reader checks the format line, every key=value line, the fixed columns, that every row has
+/// The reader checks the format line, every key=value line (keys [A-Za-z0-9_.-]+, as the writer
+/// needs), the fixed columns, the DOF labels (no quote), that every row has
 /// every field as a finite number, that frame numbers increase and quaternions are unit (within
 /// 1e-3; they are normalised). Errors are ParseErrors with file, line and column.
 
