@@ -30,6 +30,9 @@ TEST_PACKAGES=(
   python3-pytest    #   its tests,
   python3-matplotlib #  the worked example's plots,
   python3-distributed # and Dask's distributed scheduler (the cluster example and its test)
+  clang             # make fuzz: clang++ 14 with -fsanitize=fuzzer (tests/fuzz)
+  libclang-rt-14-dev # libFuzzer and the sanitizer runtimes for clang 14
+  llvm              # llvm-profdata and llvm-cov: the fuzz corpora's coverage (docs/RELIABILITY.md)
 )
 
 # Debian's nodejs comes without npm (its own package); NodeSource's nodejs carries npm and conflicts

@@ -870,12 +870,17 @@ std::string parameter_records(const mocap::MarkerTrial& trial, const C3dWriteOpt
   w.group(2, "ANALOG", "Analog data parameters");
   w.ints(2, "USED", {0}, true);
   w.real(2, "RATE", static_cast<float>(trial.rate_hz));
-  // 32-bit first and last frame numbers as (low word, high word).
+  // 32-bit first and last frame numbers as (low word, high word). They cannot say "no frame" (an end
+  // field before the start is ignored by readers, an equal one is one frame), so a trial without
+  // frames leaves them out and POINT:FRAMES = 0 says it (found by c3d_fuzz: an empty trial read
+  // back with one frame the file did not hold).
   w.group(3, "TRIAL", "Frame range");
   const auto lo = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>(v & 0xFFFF)); };
   const auto hi = [](std::int64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>((v >> 16) & 0xFFFF)); };
-  w.ints(3, "ACTUAL_START_FIELD", {lo(first), hi(first)}, false);
-  w.ints(3, "ACTUAL_END_FIELD", {lo(std::max(first, last)), hi(std::max(first, last))}, false);
+  if (last >= first) {
+    w.ints(3, "ACTUAL_START_FIELD", {lo(first), hi(first)}, false);
+    w.ints(3, "ACTUAL_END_FIELD", {lo(last), hi(last)}, false);
+  }
   w.group(4, "MANUFACTURER", "Software that wrote the file");
   w.text(4, "SOFTWARE", {"rameno"}, true);
   return w.finish();
@@ -915,6 +920,10 @@ std::optional<std::string> encode_c3d(const mocap::MarkerTrial& trial, const C3d
     if (trial.frame_numbers[f] != trial.frame_numbers[f - 1] + 1)
       return fmt::format("frame numbers {} and {} are not consecutive; C3D stores a continuous range",
                          trial.frame_numbers[f - 1], trial.frame_numbers[f]);
+  // Frames without points take no bytes, and a reader cannot tell them from none (rameno's keeps
+  // none: a header's frame count unbacked by data is not allocated). Found by c3d_fuzz: 5 frames
+  // of 0 markers read back as 0 frames.
+  if (nf > 0 && m == 0) return fmt::format("the trial has {} frames but no marker; C3D stores frames as point data", nf);
   const std::int64_t first = nf ? trial.frame_numbers.front() : 1;
   const std::int64_t last = nf ? trial.frame_numbers.back() : 0;
   if (first < 0 || last > std::int64_t{0xFFFFFFFF})

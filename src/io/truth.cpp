@@ -172,6 +172,11 @@ Result<sim::GroundTruth> parse_truth_csv(std::string_view data, const std::strin
       return text::error_at(file, line, body, "expected \"# key=value\" in the truth header, found " + text::quote(body));
     const std::string key(text::trim(body.substr(0, eq)));
     const std::string value(text::trim(body.substr(eq + 1)));
+    // What format_truth_csv can write back: a file read is a file that can be rewritten.
+    if (!key_is_writable(key))
+      return text::error_at(file, line, body, "a truth header key is [A-Za-z0-9_.-]+, found " + text::quote(key));
+    if (value.find('\r') != std::string::npos)
+      return text::error_at(file, line, body, "the value of \"" + key + "\" holds a carriage return");
     if (key == "lab_axes") {
       std::string why;
       auto ax = mocap::LabAxes::parse(value, &why);
@@ -200,7 +205,10 @@ Result<sim::GroundTruth> parse_truth_csv(std::string_view data, const std::strin
       return text::error_at(file, line, fields[i], fmt::format("expected column {} to be \"{}\", found {}", i + 1, cols[i], text::quote(fields[i])));
   for (std::size_t i = cols.size(); i < fields.size(); ++i) {
     const std::string label(text::trim(fields[i]));
-    if (label.empty() || label.front() == '"') return text::error_at(file, line, fields[i], "expected a DOF label such as r_shoulder.x");
+    // The writer's rule (format_truth_csv): no quote or carriage return in a column name; a quote
+    // inside one was read and could not be written back (found by truth_fuzz).
+    if (label.empty() || label.find_first_of("\"\r") != std::string::npos)
+      return text::error_at(file, line, fields[i], "expected a DOF label such as r_shoulder.x, found " + text::quote(label));
     if (std::find(t.dof_labels.begin(), t.dof_labels.end(), label) != t.dof_labels.end())
       return text::error_at(file, line, fields[i], "DOF column " + text::quote(label) + " appears twice");
     t.dof_labels.push_back(label);
@@ -234,10 +242,13 @@ Result<sim::GroundTruth> parse_truth_csv(std::string_view data, const std::strin
     std::optional<ParseError> bad;
     auto quat = [&]() {
       const Eigen::Vector4d wxyz(v[c], v[c + 1], v[c + 2], v[c + 3]);
-      if (std::abs(wxyz.norm() - 1.0) > 1e-3 && !bad)
+      // Not `> 1e-3` but `!(<= 1e-3)`: a norm that overflows to infinity (components ~1e200) is not
+      // unit either, and normalising it threw (found by truth_fuzz).
+      const bool unit = std::abs(wxyz.norm() - 1.0) <= 1e-3;
+      if (!unit && !bad)
         bad = text::error_at(file, line, fields[c], fmt::format("columns {}..{} are not a unit quaternion (norm {:.6f})", cols[c], cols[c + 3], wxyz.norm()));
       c += 4;
-      return wxyz.norm() > 0 ? math::quat_from_wxyz(wxyz) : Eigen::Quaterniond::Identity();
+      return unit ? math::quat_from_wxyz(wxyz) : Eigen::Quaterniond::Identity();
     };
     sim::TruthFrame tf;
     tf.root_translation = to_model * vec() / 1000.0;

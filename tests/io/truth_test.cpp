@@ -98,8 +98,14 @@ TEST(TruthFile, ErrorsNameTheLineAndColumn) {
   expect_error(with_line(good, 3, "# lab_axes=x,x,z"), 3, "lab_axes");
   expect_error(with_line(good, 4, "# rate_hz=-3"), 4, "rate_hz");
   expect_error(with_line(good, 5, "# no equals sign"), 5, "key=value");
+  // Keys the writer could not write back (found by the fuzz target: a data row glued into a key).
+  expect_error(with_line(good, 5, "# bad key,1.5=2"), 5, "[A-Za-z0-9_.-]+");
+  expect_error(with_line(good, 5, "# note=a\rb"), 5, "carriage return");
   std::string header = line_at(good, h);
   expect_error(with_line(good, h, header.replace(header.find("root_qw"), 7, "root_qq")), h, "root_qw");
+  // A quote inside a DOF label: read, but not writable (found by truth_fuzz).
+  std::string quoted = line_at(good, h);
+  expect_error(with_line(good, h, quoted.insert(quoted.rfind(',') + 3, "\"")), h, "DOF label");
   std::string row = line_at(good, h + 2);
   expect_error(with_line(good, h + 2, row + ",1"), h + 2, "fields");
   std::string nan_row = row;
@@ -111,6 +117,10 @@ TEST(TruthFile, ErrorsNameTheLineAndColumn) {
   std::size_t at = 0;
   for (int i = 0; i < 5; ++i) at = q.find(',', at) + 1;
   q.replace(at, q.find(',', at) - at, "3");
+  expect_error(with_line(good, h + 2, q), h + 2, "unit quaternion");
+  // Components whose squares overflow (norm infinite) are not unit either; this threw (truth_fuzz).
+  q = row;
+  q.replace(at, q.find(',', at) - at, "1e200");
   expect_error(with_line(good, h + 2, q), h + 2, "unit quaternion");
   expect_error(good.substr(0, good.find('\n', good.find("\nframe") + 1) + 1), h, "no data line");
   EXPECT_FALSE(parse_truth_csv(std::string("\0\0", 2), "bin").ok());
