@@ -37,7 +37,8 @@ install(FILES ${py_srcs} ${PROJECT_BINARY_DIR}/python-install/_paths.py DESTINAT
 # The Python tests (pytest) run from ctest, with the package from the build tree.
 if(RAMENO_BUILD_TESTS AND GTest_FOUND)
   add_test(NAME python.pytest
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/tests
+            --confcutdir=${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAMENO_CLI=$<TARGET_FILE:rameno_cli>;RAMENO_BUILD_DIR=${PROJECT_BINARY_DIR};MPLBACKEND=Agg")
