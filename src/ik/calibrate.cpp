@@ -31,25 +31,26 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Scales the base: the root about the model origin, every segment about its joint's centre by its
 // factor; each child's centre keeps its offset from the parent scaled by the parent's factor.
-model::SkeletonGeometry scaled_geometry(const model::Skeleton& base, const std::vector<double>& f) {
+// Per joint, one factor per model axis (x, y, z at rest): a segment is scaled along each axis.
+model::SkeletonGeometry scaled_geometry(const model::Skeleton& base, const std::vector<Eigen::Vector3d>& f) {
   model::SkeletonGeometry g = model::geometry_of(base);
   const auto& joints = base.joints();
   for (std::size_t j = 0; j < joints.size(); ++j) {
     if (!joints[j].parent) {
-      g.centers[j] = f[j] * joints[j].center;
+      g.centers[j] = f[j].cwiseProduct(joints[j].center);
     } else {
       const auto p = static_cast<std::size_t>(joints[j].parent->value);
-      g.centers[j] = g.centers[p] + f[p] * (joints[j].center - joints[p].center);
+      g.centers[j] = g.centers[p] + f[p].cwiseProduct(joints[j].center - joints[p].center);
     }
   }
   for (std::size_t i = 0; i < base.sites().size(); ++i) {
     const auto j = static_cast<std::size_t>(base.sites()[i].joint.value);
-    g.site_positions[i] = g.centers[j] + f[j] * (base.sites()[i].position - joints[j].center);
+    g.site_positions[i] = g.centers[j] + f[j].cwiseProduct(base.sites()[i].position - joints[j].center);
   }
   for (std::size_t i = 0; i < base.segments().size(); ++i) {
     const auto j = static_cast<std::size_t>(base.segments()[i].joint.value);
-    g.centers_of_mass[i] = g.centers[j] + f[j] * (base.segments()[i].center_of_mass - joints[j].center);
-    g.masses[i] = base.segments()[i].mass * f[j] * f[j] * f[j];
+    g.centers_of_mass[i] = g.centers[j] + f[j].cwiseProduct(base.segments()[i].center_of_mass - joints[j].center);
+    g.masses[i] = base.segments()[i].mass * f[j].prod();
   }
   return g;
 }
@@ -67,6 +68,7 @@ struct CalibrationMarker {
   model::JointId joint;         // carrying joint (base skeleton ids)
   bool in_base = false;         // the base model has the Site
   bool place = false;           // calibration moves or creates the Site
+  bool landmark = false;        // placed as an anatomical landmark (after the functional fits)
 };
 
 std::optional<std::size_t> trial_column(const mocap::MarkerSet& set, std::size_t e, const mocap::MarkerTrial& t) {
@@ -79,7 +81,8 @@ std::optional<model::JointId> segment_joint(const model::Skeleton& s, const std:
 }
 
 std::vector<CalibrationMarker> bind(const model::Skeleton& base, const mocap::MarkerSet& set,
-                                    const mocap::MarkerTrial& trial, std::vector<std::string>& warnings) {
+                                    const mocap::MarkerTrial& trial, std::vector<std::string>& warnings,
+                                    bool place_landmarks) {
   std::vector<CalibrationMarker> out;
   std::string absent;  // set entries the trial lacks, reported in one warning
   for (std::size_t e = 0; e < set.markers.size(); ++e) {
@@ -103,7 +106,8 @@ std::vector<CalibrationMarker> bind(const model::Skeleton& base, const mocap::Ma
           warnings.push_back("marker \"" + spec.name + "\": the model's Site " + spec.site + " is carried by " +
                              base.joint(b.joint).name + ", not by \"" + *spec.segment + "\"; the model's is used");
       }
-      b.place = spec.place.value_or(!spec.landmark.value_or(false));
+      b.place = spec.place.value_or(place_landmarks || !spec.landmark.value_or(false));
+      b.landmark = b.place && !spec.place && spec.landmark.value_or(false);
     } else if (spec.segment) {
       const auto j = segment_joint(base, *spec.segment);
       if (!j)
@@ -266,10 +270,11 @@ struct Calibration {
   model::SkeletonGeometry geo;      // as calibrated so far
   model::Skeleton current;          // built from geo
   model::SkeletonGeometry scaled;   // geo as scaling (1-2) left it
+  bool landmarks = false;           // place_sites places the anatomical landmarks too
 
   Calibration(const model::Skeleton& b, const mocap::MarkerSet& s, const mocap::MarkerTrial& t,
               const CalibrationOptions& opt, CalibrationResult& r)
-      : base(b), set(s), trial(t), o(opt), res(r), bound(bind(b, s, t, r.warnings)),
+      : base(b), set(s), trial(t), o(opt), res(r), bound(bind(b, s, t, r.warnings, opt.place_landmarks)),
         frames(sample(select_frames(t, opt.frames), opt.max_static_frames)), info(b.info()), geo(model::geometry_of(b)),
         current(b) {
     if (frames.empty())
@@ -291,17 +296,21 @@ struct End {
 
 // The set's scaling rules as the static trial measures them.
 struct Scaling {
-  std::vector<int> rule_of;  // per joint: the rule that scales it, -1 = none
-  int default_rule = -1;     // the "*" rule
+  std::vector<std::array<int, 3>> rule_of;  // per joint and axis: the rule that scales it, -1 = none
+  std::array<int, 3> default_rule{-1, -1, -1};  // per axis: the "*" rule
   std::vector<std::vector<std::pair<End, End>>> pairs;  // per rule: the pairs the trial measures
   std::vector<std::vector<std::size_t>> pair_index;     // per rule: those pairs' index in the rule
   std::vector<double> factor;                           // per rule
+  /// Per rule: the axes along which it scales some joint (those of its "axes" that a later rule
+  /// does not take over for all of its joints); its factor is measured along these.
+  std::vector<std::string> effective_axes;
   std::vector<ScaleReport> reports;                     // per rule
 
-  [[nodiscard]] std::vector<double> joint_factors() const {
-    std::vector<double> f(rule_of.size(), 1.0);
+  [[nodiscard]] std::vector<Eigen::Vector3d> joint_factors() const {
+    std::vector<Eigen::Vector3d> f(rule_of.size(), Eigen::Vector3d::Ones());
     for (std::size_t j = 0; j < rule_of.size(); ++j)
-      if (rule_of[j] >= 0) f[j] = factor[static_cast<std::size_t>(rule_of[j])];
+      for (int a = 0; a < 3; ++a)
+        if (const int r = rule_of[j][static_cast<std::size_t>(a)]; r >= 0) f[j][a] = factor[static_cast<std::size_t>(r)];
     return f;
   }
 };
@@ -309,23 +318,24 @@ struct Scaling {
 // Scaling rules -> per-joint rule index.
 void assign_rules(const Calibration& c, Scaling& sc) {
   const auto& rules = c.set.scaling;
-  sc.rule_of.assign(c.base.joint_count(), -1);
+  sc.rule_of.assign(c.base.joint_count(), {-1, -1, -1});
   for (std::size_t r = 0; r < rules.size(); ++r) {
     for (const auto& name : rules[r].joints) {
       if (name == "*") {
-        sc.default_rule = static_cast<int>(r);
+        for (const char a : rules[r].axes) sc.default_rule[static_cast<std::size_t>(a - 'x')] = static_cast<int>(r);
         continue;
       }
       const auto j = c.base.find_joint(name);
       if (!j)
         throw std::invalid_argument("calibrate: scaling rule \"" + rules[r].name + "\" of " + c.set.source_path +
                                     " names joint \"" + name + "\", which the model lacks");
-      sc.rule_of[static_cast<std::size_t>(j->value)] = static_cast<int>(r);
+      for (const char a : rules[r].axes)
+        sc.rule_of[static_cast<std::size_t>(j->value)][static_cast<std::size_t>(a - 'x')] = static_cast<int>(r);
     }
   }
-  if (sc.default_rule >= 0)
-    for (auto& r : sc.rule_of)
-      if (r < 0) r = sc.default_rule;
+  for (auto& axes : sc.rule_of)
+    for (std::size_t a = 0; a < 3; ++a)
+      if (axes[a] < 0) axes[a] = sc.default_rule[a];
 }
 
 // The end `name` of a pair of rule r; none for a marker the static trial lacks.
@@ -365,14 +375,15 @@ void find_pairs(Calibration& c, Scaling& sc) {
       sc.pair_index[r].push_back(pi);
     }
     if (sc.pairs[r].empty() && c.o.scale) {
-      const int d = sc.default_rule;
+      const int d = sc.default_rule[static_cast<std::size_t>(rules[r].axes[0] - 'x')];
       std::string instead = "its joints are not scaled";
       if (d >= 0 && static_cast<int>(r) != d)
         instead = "its joints take the factor of rule \"" + rules[static_cast<std::size_t>(d)].name + "\"";
       c.res.warnings.push_back("scaling rule \"" + rules[r].name + "\": the static trial lacks its markers; " +
                                instead);
-      for (auto& ro : sc.rule_of)
-        if (ro == static_cast<int>(r)) ro = static_cast<int>(r) == d ? -1 : d;
+      for (auto& axes : sc.rule_of)
+        for (std::size_t a = 0; a < 3; ++a)
+          if (axes[a] == static_cast<int>(r)) axes[a] = static_cast<int>(r) == sc.default_rule[a] ? -1 : sc.default_rule[a];
     }
   }
 }
@@ -386,6 +397,13 @@ Scaling scaling_rules(Calibration& c) {
                              " has no \"scaling\" rules; the model is not scaled");
   sc.factor.assign(c.set.scaling.size(), 1.0);
   sc.reports.resize(c.set.scaling.size());
+  sc.effective_axes.assign(c.set.scaling.size(), std::string());
+  for (std::size_t r = 0; r < c.set.scaling.size(); ++r) {
+    for (std::size_t a = 0; a < 3; ++a)
+      if (std::any_of(sc.rule_of.begin(), sc.rule_of.end(), [&](const auto& axes) { return axes[a] == static_cast<int>(r); }))
+        sc.effective_axes[r] += static_cast<char>('x' + a);
+    if (sc.effective_axes[r].empty()) sc.effective_axes[r] = c.set.scaling[r].axes;  // scales nothing; measured as declared
+  }
   return sc;
 }
 
@@ -430,7 +448,7 @@ double update_factors(const Calibration& c, Scaling& sc, const PairLengths& len)
   };
   double change = 0.0;
   for (std::size_t r = 0; r < sc.pairs.size(); ++r) {
-    double ratio = 0.0;
+    double ratio = 0.0, weight = 0.0;
     std::size_t used = 0;
     sc.reports[r].pairs.clear();
     for (std::size_t p = 0; p < sc.pairs[r].size(); ++p) {
@@ -440,11 +458,22 @@ double update_factors(const Calibration& c, Scaling& sc, const PairLengths& len)
       pr.b = c.set.scaling[r].pairs[sc.pair_index[r][p]].b;
       pr.frames = len.count[r][p];
       pr.model_m = (model_pos(c.base, ea) - model_pos(c.base, eb)).norm();
-      const double now = (model_pos(c.current, ea) - model_pos(c.current, eb)).norm();
-      if (len.count[r][p] > 0 && now > 1e-6) {
+      const Eigen::Vector3d d = model_pos(c.current, ea) - model_pos(c.current, eb);
+      // The part of the pair's model distance along the rule's axes and the part across them: the
+      // factor k on the former that makes the distance the measured one, sqrt(L² − across²) / along.
+      double along2 = 0.0;
+      for (const char a : sc.effective_axes[r]) along2 += d[a - 'x'] * d[a - 'x'];
+      const double across2 = d.squaredNorm() - along2;
+      // Each pair weighs by the share of its length along the axes; a pair mostly across them says
+      // little about the factor (and would divide by a small number), so below a quarter it is left out.
+      const double share = d.squaredNorm() > 1e-12 ? along2 / d.squaredNorm() : 0.0;
+      if (len.count[r][p] > 0 && share >= 0.25) {
         pr.measured_m = len.sum[r][p] / static_cast<double>(len.count[r][p]);
-        ratio += pr.measured_m / now;
+        ratio += share * std::sqrt(std::max(pr.measured_m * pr.measured_m - across2, 0.25 * along2)) / std::sqrt(along2);
+        weight += share;
         ++used;
+      } else if (len.count[r][p] > 0) {
+        pr.measured_m = len.sum[r][p] / static_cast<double>(len.count[r][p]);
       } else {
         pr.measured_m = kNaN;
       }
@@ -453,8 +482,11 @@ double update_factors(const Calibration& c, Scaling& sc, const PairLengths& len)
     if (sc.pairs[r].empty()) continue;
     if (used == 0)
       throw std::invalid_argument("calibrate: scaling rule \"" + c.set.scaling[r].name +
-                                  "\": no pair was measured in any static frame");
-    ratio /= static_cast<double>(used);
+                                  "\": no pair was measured in any static frame" +
+                                  (c.set.scaling[r].axes == "xyz"
+                                       ? std::string()
+                                       : ", or none lies at least half along its axes (" + c.set.scaling[r].axes + ")"));
+    ratio /= weight;
     change = std::max(change, std::abs(ratio - 1.0));
     sc.factor[r] *= ratio;
   }
@@ -478,7 +510,10 @@ std::vector<ScaleReport> scale_reports(const Calibration& c, const Scaling& sc) 
     reports[r].rule = c.set.scaling[r].name;
     reports[r].joints = c.set.scaling[r].joints;
     reports[r].factor = sc.factor[r];
-    reports[r].covers = static_cast<std::size_t>(std::count(sc.rule_of.begin(), sc.rule_of.end(), static_cast<int>(r)));
+    reports[r].axes = c.set.scaling[r].axes;
+    reports[r].covers = static_cast<std::size_t>(std::count_if(sc.rule_of.begin(), sc.rule_of.end(), [&](const auto& axes) {
+      return std::find(axes.begin(), axes.end(), static_cast<int>(r)) != axes.end();
+    }));
   }
   return reports;
 }
@@ -492,7 +527,7 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
   std::vector<std::vector<Eigen::Vector3d>> samples(bound.size());
   solver.run(c.trial, c.frames, c.o, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
     for (std::size_t b = 0; b < bound.size(); ++b) {
-      if (!bound[b].place) continue;
+      if (!bound[b].place || (bound[b].landmark && !c.landmarks)) continue;
       const Eigen::Vector3d& m = c.trial.at(f, bound[b].binding.marker);
       if (!m.allFinite()) continue;
       const auto j = static_cast<std::size_t>(bound[b].joint.value);
@@ -502,7 +537,7 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
   });
   std::vector<model::Site> extra;
   for (std::size_t b = 0; b < bound.size(); ++b) {
-    if (!bound[b].place) continue;
+    if (!bound[b].place || (bound[b].landmark && !c.landmarks)) continue;
     if (samples[b].empty()) {
       if (!all_markers)  // said once, on the first placement
         c.res.warnings.push_back("marker \"" + bound[b].binding.entry_name +
@@ -545,9 +580,11 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
 // Placed Sites change the posture the IK finds once they are tracked too (a technical root
 // marker changes the root placement): place again on the posture every marker gives, until the
 // Sites settle.
-void place_markers(Calibration& c) {
+// first: the posture from the markers of the base model only, then from every placed marker until
+// the Sites settle; else (again, after the rest girdle) the second part only.
+void place_markers(Calibration& c, bool first = true) {
   auto& sites = c.res.sites;
-  place_sites(c, &sites, false);
+  if (first) place_sites(c, &sites, false);
   for (int it = 0; it < 4; ++it) {
     std::vector<SitePlacement> again;
     place_sites(c, &again, true);
@@ -563,6 +600,77 @@ void place_markers(Calibration& c) {
 
 // A functional trial's joint, the proximal joint whose rest frame the centre is fitted in, and the
 // markers of the trial that pose them.
+// ---- the subject's own rest girdle ----------------------------------------------------------
+
+// The shoulders of the skeleton: per side the *_sternoclavicular joint, its child
+// *_acromioclavicular and that one's child *_shoulder (when the skeleton has it).
+std::vector<std::vector<model::JointId>> shoulders(const model::Skeleton& s) {
+  std::vector<std::vector<model::JointId>> out;
+  for (const char* side : {"r_", "l_"}) {
+    const auto sc = s.find_joint(std::string(side) + "sternoclavicular");
+    const auto ac = s.find_joint(std::string(side) + "acromioclavicular");
+    if (!sc || !ac || s.joint(*ac).parent != *sc || !s.joint(*sc).parent) continue;
+    std::vector<model::JointId> chain{*sc, *ac};
+    if (const auto gh = s.find_joint(std::string(side) + "shoulder"); gh && s.joint(*gh).parent == *ac) chain.push_back(*gh);
+    out.push_back(chain);
+  }
+  return out;
+}
+
+// The subject's own rest shoulder: the static posture of the sternoclavicular, acromioclavicular
+// and glenohumeral joints — the mean over the static frames of each one's rotation in its parent —
+// recorded in the subject model's Humanoid info (kRestPostureInfo + joint name = "x y z angle",
+// axis and radians as an SFRotation). The geometry keeps the model's anatomical zero; the rhythm
+// counts its changes from this posture (ik::RhythmTask::for_skeleton), so that the subject's
+// clavicle, scapula and arm as the static trial had them are the girdle's rest.
+// Only a scapula that the static trial poses by itself — three or more of its markers measured —
+// has a static posture to record: with fewer, the calibration's IK leaves the girdle wherever the
+// least-squares fit of the arm markers happens to turn it, and the model's zero stays the rest.
+void rest_girdle(Calibration& c) {
+  auto chains = shoulders(c.current);
+  std::erase_if(chains, [&](const std::vector<model::JointId>& chain) {
+    std::size_t on_scapula = 0;
+    for (const auto& b : c.bound) {
+      if (b.joint != chain[1] || b.binding.weight <= 0.0) continue;
+      const bool seen = std::any_of(c.frames.begin(), c.frames.end(),
+                                    [&](std::size_t f) { return c.trial.at(f, b.binding.marker).allFinite(); });
+      on_scapula += seen ? 1 : 0;
+    }
+    return on_scapula < 3;
+  });
+  if (chains.empty()) return;
+  CalibrationSolver solver(c.current, c.dofs(c.current), c.bound, c.trial, true, nullptr);
+  const std::size_t n = c.base.joint_count();
+  std::vector<Eigen::Vector4d> sum(n, Eigen::Vector4d::Zero());
+  std::vector<bool> rest(n, false);
+  for (const auto& chain : chains)
+    for (const auto j : chain) rest[static_cast<std::size_t>(j.value)] = true;
+  std::size_t frames = 0;
+  solver.run(c.trial, c.frames, c.o, [&](std::size_t, const model::KinematicsWorkspace& fk) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!rest[j]) continue;
+      const auto p = static_cast<std::size_t>(c.current.joints()[j].parent->value);
+      Eigen::Vector4d q = Eigen::Quaterniond(fk.joint_rotation[p].transpose() * fk.joint_rotation[j]).normalized().coeffs();
+      if (q.dot(sum[j]) < 0.0) q = -q;
+      sum[j] += q;
+    }
+    ++frames;
+  });
+  if (frames == 0) return;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!rest[j]) continue;
+    Eigen::Quaterniond q;
+    q.coeffs() = sum[j].normalized();
+    const Eigen::AngleAxisd aa(q);
+    const std::string& name = c.base.joints()[j].name;
+    c.res.rest_girdle.push_back({name, aa.angle() * aa.axis(), frames});
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g %.9g", aa.axis().x(), aa.axis().y(), aa.axis().z(), aa.angle());
+    c.info.info[std::string(kRestPostureInfo) + name] = buf;
+  }
+  c.rebuild();
+}
+
 struct FunctionalSetup {
   model::JointId joint, frame_joint;
   std::vector<CalibrationMarker> bound;  // the set bound to the functional trial
@@ -591,7 +699,7 @@ FunctionalSetup functional_setup(Calibration& c, const FunctionalTrial& ft) {
     fs.frame_joint = *fj;
   }
   std::vector<std::string> w;
-  fs.bound = bind(base, c.set, tr, w);
+  fs.bound = bind(base, c.set, tr, w, c.o.place_landmarks);
   const auto& fbound = fs.bound;
   // The proximal frame is posed by the markers outside the joint's subtree only, so that the
   // centre being fitted does not bias it; it needs markers of its own (or of a segment between).
@@ -758,9 +866,9 @@ void describe_subject(Calibration& c, bool functional, const Scaling& sc) {
   const auto& base_info = c.base.info().info;
   c.info.info["description"] = "rameno calibrate: " + c.base.info().name + " scaled and its markers placed from " +
                                c.trial.source_path + (functional ? ", functional joint centres" : "");
-  if (base_info.count("height") && sc.rule_of[0] >= 0) {
+  if (base_info.count("height") && sc.rule_of[0][1] >= 0) {
     char buf[32];
-    const double f = sc.factor[static_cast<std::size_t>(sc.rule_of[0])];
+    const double f = sc.factor[static_cast<std::size_t>(sc.rule_of[0][1])];
     std::snprintf(buf, sizeof buf, "%.4f", std::stod(base_info.at("height")) * f);
     c.info.info["height"] = buf;
   }
@@ -868,25 +976,126 @@ void measure_static_motion(const mocap::MarkerTrial& trial, const std::vector<st
                          "); calibrate on frames where the subject stands still (--frames START:STOP)");
 }
 
+// ---- landmark sanity ------------------------------------------------------------------------
+
+Eigen::Vector3d median_point(std::vector<Eigen::Vector3d> v) {
+  Eigen::Vector3d m;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> x;
+    x.reserve(v.size());
+    for (const auto& p : v) x.push_back(p[k]);
+    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
+    m[k] = x[x.size() / 2];
+  }
+  return m;
+}
+
+std::string mm(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f mm", m * 1e3);
+  return buf;
+}
+
+// Implausible landmark geometry in the static trial (docs/CALIBRATION.md, "Landmark sanity"): each
+// measured landmark in the rest frame of the root segment, as the placement of the root on its
+// markers puts it in the static frames (model axes: +Y up, +X the subject's left). (The root's
+// frame, not the thorax's: the root's markers place it rigidly, where the IK's thorax posture
+// may lean to absorb a mismatch of the generic model.)
+void check_landmarks(const Calibration& c, CalibrationSolver& solver, CalibrationResult& res) {
+  const auto ij_site = c.base.find_site("incisura_jugularis");
+  const auto t = static_cast<std::size_t>(c.base.root().value);
+  std::vector<std::vector<Eigen::Vector3d>> samples(c.bound.size());
+  solver.run(c.trial, c.frames, c.o, [&](std::size_t f, const model::KinematicsWorkspace& fk) {
+    for (std::size_t b = 0; b < c.bound.size(); ++b) {
+      const Eigen::Vector3d& m = c.trial.at(f, c.bound[b].binding.marker);
+      if (m.allFinite())
+        samples[b].push_back(c.base.joints()[t].center + fk.joint_rotation[t].transpose() * (m - fk.joint_position[t]));
+    }
+  });
+  std::map<std::string, std::pair<std::string, Eigen::Vector3d>> at;  // Site -> marker, median position
+  for (std::size_t b = 0; b < c.bound.size(); ++b)
+    if (!samples[b].empty() && !at.count(c.bound[b].site))
+      at[c.bound[b].site] = {c.bound[b].binding.entry_name, median_point(samples[b])};
+  auto named = [&](const std::string& site) { return "\"" + at.at(site).first + "\" (" + site + ")"; };
+  auto distance = [&](const std::string& a, const std::string& b, double lo, double hi, const char* what) {
+    if (!at.count(a) || !at.count(b)) return;
+    const double d = (at[a].second - at[b].second).norm();
+    if (d >= lo && d <= hi) return;
+    res.warnings.push_back("landmarks " + named(a) + " and " + named(b) + " are " + mm(d) + " apart in the static trial, "
+                           "outside the anatomical range of the " + what + " (" + mm(lo) + "–" + mm(hi) +
+                           "): check that these markers are labelled as the set names them");
+  };
+  distance("incisura_jugularis", "processus_xiphoideus", 0.10, 0.28, "sternum (IJ–PX)");
+  for (const std::string side : {"r_", "l_"}) {
+    const std::string aa = side + "angulus_acromialis", ts = side + "trigonum_spinae", ai = side + "angulus_inferior";
+    if (at.count(ts) && at.count(ai) && at[ts].second.y() < at[ai].second.y())
+      res.warnings.push_back("landmark " + named(ts) + " lies " + mm(at[ai].second.y() - at[ts].second.y()) +
+                             " below " + named(ai) + " in the trunk's frame, where the trigonum spinae is above the "
+                             "inferior angle: their labels look swapped (swap the two markers' names in the trial, "
+                             "or their entries in the marker set)");
+    distance(aa, ai, 0.12, 0.24, "scapula (AA–AI)");
+    distance(ts, ai, 0.07, 0.17, "scapula's medial border (TS–AI)");
+    distance(aa, ts, 0.07, 0.17, "scapular spine (AA–TS)");
+  }
+  // Left and right: a landmark of one side measured well over on the other.
+  const double midline_model = ij_site ? c.base.site(*ij_site).position.x() : c.base.joints()[t].center.x();
+  const double midline = at.count("incisura_jugularis") ? at["incisura_jugularis"].second.x() : midline_model;
+  std::string mixed;
+  for (const auto& [site, mp] : at) {
+    const auto id = c.base.find_site(site);
+    if (!id || !(site.starts_with("r_") || site.starts_with("l_"))) continue;
+    const double model_side = c.base.site(*id).position.x() - midline_model;
+    const double measured_side = mp.second.x() - midline;
+    if (std::abs(model_side) < 0.04 || model_side * measured_side > 0.0 || std::abs(measured_side) < 0.02) continue;
+    mixed += (mixed.empty() ? "" : ", ") + named(site) + " " + mm(std::abs(measured_side)) + " on the " +
+             (measured_side > 0.0 ? "left" : "right");
+  }
+  if (!mixed.empty())
+    res.warnings.push_back("landmarks on the wrong side of the body in the static trial: " + mixed +
+                           " — a left/right mix-up of the labels (or of the marker set's sides)");
+}
+
 }  // namespace
 
-CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& trial,
+CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet& set, const mocap::MarkerTrial& measured,
                             const std::vector<FunctionalTrial>& functional, const CalibrationOptions& o) {
   if (auto why = set.validate()) throw std::invalid_argument("calibrate: marker set " + set.source_path + ": " + *why);
   CalibrationResult res;
+  // Robust statics: ghosts and swaps made gaps in a copy before anything reads the trial.
+  mocap::MarkerTrial trial = measured;
+  if (o.reject) {
+    std::vector<std::size_t> columns(trial.marker_count());
+    for (std::size_t i = 0; i < columns.size(); ++i) columns[i] = i;
+    res.rejected = reject_static_outliers(trial, select_frames(trial, o.frames), columns, *o.reject);
+    if (!res.rejected.empty()) {
+      std::map<std::string, std::pair<std::size_t, double>> per;  // marker -> samples, farthest
+      for (const auto& r : res.rejected) {
+        auto& [n, far] = per[r.marker];
+        ++n;
+        far = std::max(far, r.distance_m);
+      }
+      std::string list;
+      for (const auto& [name, nf] : per)
+        list += (list.empty() ? "" : ", ") + name + " " + std::to_string(nf.first) + " (up to " + mm(nf.second) + ")";
+      res.warnings.push_back(std::to_string(res.rejected.size()) + " sample(s) of the static trial " + trial.source_path +
+                             " left out as ghosts or swapped labels, far from their marker's median position: " + list +
+                             "; the calibration report lists their frames");
+    }
+  }
   Calibration c(base, set, trial, o, res);
   Scaling scaling = scaling_rules(c);
 
-  // Residuals of the base model (only the markers it has Sites for).
   std::vector<std::string> solver_warnings;
   CalibrationSolver base_solver(base, c.dofs(base), c.bound, trial, false, &solver_warnings);
   const Residuals before = residuals(base_solver, c.bound, trial, c.frames, o);
+  check_landmarks(c, base_solver, res);
 
-  // 1-2. Scaling; 3. marker placement; 4. functional joint centres (the Sites placed again on the
-  // posture the moved centres give).
   if (o.scale && !set.scaling.empty()) scale(c, scaling);
   res.scales = scale_reports(c, scaling);
   c.scaled = c.geo;
+  // Technical and soft-tissue markers first; the functional fits on that model (its landmarks
+  // where scaling put them); then the anatomical landmarks onto the subject's, and the static
+  // posture of the shoulders recorded as the subject's rest.
   if (o.place_markers) place_markers(c);
   for (const FunctionalTrial& ft : functional) res.functional.push_back(fit_functional(c, ft));
   if (!functional.empty() && o.place_markers) {
@@ -894,8 +1103,13 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
     place_sites(c, &again, true);
     for (std::size_t i = 0; i < again.size() && i < res.sites.size(); ++i) res.sites[i].placed = again[i].placed;
   }
+  if (o.place_markers && std::any_of(c.bound.begin(), c.bound.end(), [](const CalibrationMarker& b) { return b.landmark; })) {
+    c.landmarks = true;
+    res.sites.clear();
+    place_markers(c, true);
+  }
+  if (o.place_markers && o.rest_girdle) rest_girdle(c);
 
-  // 5. Report.
   res.joints = joint_moves(c);
   describe_subject(c, !functional.empty(), scaling);
   res.subject = model::with_geometry(base, c.geo, c.info);
@@ -906,11 +1120,27 @@ CalibrationResult calibrate(const model::Skeleton& base, const mocap::MarkerSet&
   if (res.before_rms_m > 0.0 && res.after_rms_m > res.before_rms_m + kCalibrationWorseWarning_m) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "%.1f mm RMS before, %.1f mm after", res.before_rms_m * 1e3, res.after_rms_m * 1e3);
-    res.warnings.push_back(std::string("calibration made the static fit worse (") + buf +
-                           ", over the markers the base model has Sites for): the subject model written fits the "
-                           "static trial less well than the model it started from" +
-                           (res.static_motion_m > kStaticMotionWarning_m ? " — the static trial moves (see above)"
-                                                                         : "; check the marker set and the static trial"));
+    const std::string why = res.static_motion_m > kStaticMotionWarning_m ? " — the static trial moves (see above)"
+                                                                          : "; check the marker set and the static trial";
+    if (o.never_worse) {
+      // Never worse: the base model is what gets written, and the figures say so.
+      res.kept_base = true;
+      res.rejected_after_rms_m = res.after_rms_m;
+      res.subject = base;
+      res.residuals.clear();
+      res.before_max_m = res.after_max_m = res.after_all_max_m = 0.0;
+      report_residuals(c.bound, before, before, res);
+      res.sites.clear();
+      res.joints.clear();
+      res.rest_girdle.clear();
+      res.warnings.push_back(std::string("calibration would have made the static fit worse (") + buf +
+                             ", over the markers the base model has Sites for), so the subject model written is the "
+                             "base model unchanged" + why);
+    } else {
+      res.warnings.push_back(std::string("calibration made the static fit worse (") + buf +
+                             ", over the markers the base model has Sites for): the subject model written fits the "
+                             "static trial less well than the model it started from" + why);
+    }
   }
   return res;
 }

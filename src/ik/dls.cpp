@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <sstream>
 
 namespace rameno::ik {
 
@@ -44,11 +45,44 @@ anatomy::ShoulderRhythm make_rhythm(const anatomy::IsbShoulderFrames& f, anatomy
 RhythmTask::RhythmTask(const anatomy::IsbShoulderFrames& frames, anatomy::RhythmModel model)
     : frames_(frames), rhythm_(make_rhythm(frames, model)) {}
 
+RhythmTask::RhythmTask(const anatomy::IsbShoulderFrames& frames, const anatomy::IsbShoulderFrames& rest,
+                       anatomy::RhythmModel model)
+    : frames_(frames), rhythm_(make_rhythm(rest, model)) {}
+
+namespace {
+
+// The recorded rest rotation of `joint` in its parent (identity when the model records none).
+Eigen::Matrix3d recorded_rest(const model::Skeleton& s, model::JointId joint) {
+  const std::string key = std::string(kRestPostureInfo) + s.joint(joint).name;
+  const auto it = s.info().info.find(key);
+  if (it == s.info().info.end()) return Eigen::Matrix3d::Identity();
+  std::istringstream in(it->second);
+  Eigen::Vector3d axis;
+  double angle = 0.0;
+  std::string rest;
+  if (!(in >> axis.x() >> axis.y() >> axis.z() >> angle) || (in >> rest) || !axis.allFinite() || !std::isfinite(angle) ||
+      axis.norm() < 1e-9)
+    throw std::invalid_argument("model " + s.info().name + ": Humanoid info " + key + "=\"" + it->second +
+                                "\" is not a rotation (expected \"x y z angle\": an axis and radians)");
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+}  // namespace
+
 RhythmTask RhythmTask::for_skeleton(const model::Skeleton& s, anatomy::RhythmModel model) {
   std::string why;
   const auto f = anatomy::isb_shoulder_frames(s, &why);
   if (!f) throw std::invalid_argument("the shoulder-rhythm task needs the model's ISB shoulder frames: " + why);
-  return RhythmTask(*f, model);
+  // The segments' orientations in the recorded posture, relative to the thorax: each joint's rest
+  // rotation composed down the chain thorax -> SC -> AC -> GH.
+  const Eigen::Matrix3d sc = recorded_rest(s, f->clavicle);
+  const Eigen::Matrix3d ac = sc * recorded_rest(s, f->scapula);
+  const Eigen::Matrix3d gh = ac * recorded_rest(s, f->humerus);
+  anatomy::IsbShoulderFrames rest = *f;
+  rest.clavicle_rest = sc * f->clavicle_rest;
+  rest.scapula_rest = ac * f->scapula_rest;
+  rest.humerus_rest = gh * f->humerus_rest;
+  return RhythmTask(*f, rest, model);
 }
 
 void RhythmTask::desired(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& humerus_world,

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <iterator>
@@ -424,16 +425,44 @@ std::optional<ParseError> SetReader::scaling(const json& arr, MarkerSet& set) {
     if (!obj.is_object())
       return error(path, std::string("each scaling rule must be an object, found ") + type_name(obj));
     for (const auto& [key, value] : obj.items()) {
-      static constexpr std::string_view known[] = {"name", "joints", "pairs", "description"};
+      static constexpr std::string_view known[] = {"name", "joints", "pairs", "axes", "description"};
       if (std::find(std::begin(known), std::end(known), key) == std::end(known))
         warn(path + "/" + pointer_escape(key),
-             "unknown key \"" + key + "\" in a scaling rule is ignored (known: name, joints, pairs, description)");
+             "unknown key \"" + key + "\" in a scaling rule is ignored (known: name, joints, pairs, axes, description)");
       (void)value;
     }
     mocap::ScalingRule r;
     if (auto e = string_member(obj, path, "name", r.name, false)) return e;
     std::string description;
     if (auto e = string_member(obj, path, "description", description, false)) return e;
+    if (const auto axes = obj.find("axes"); axes != obj.end()) {
+      const std::string why = "\"axes\" must be \"xyz\" or a subset of x, y, z, or \"width\", \"height\", \"depth\" "
+                              "(or an array of these)";
+      std::array<bool, 3> on{false, false, false};
+      auto add = [&](const std::string& v) {
+        if (v == "width") return on[0] = true;
+        if (v == "height") return on[1] = true;
+        if (v == "depth") return on[2] = true;
+        if (v.empty()) return false;
+        for (const char ch : v) {
+          if (ch < 'x' || ch > 'z' || on[static_cast<std::size_t>(ch - 'x')]) return false;
+          on[static_cast<std::size_t>(ch - 'x')] = true;
+        }
+        return true;
+      };
+      bool ok = true;
+      if (axes->is_string()) {
+        ok = add(axes->get<std::string>());
+      } else if (axes->is_array() && !axes->empty()) {
+        for (const json& a : *axes) ok = ok && a.is_string() && add(a.get<std::string>());
+      } else {
+        ok = false;
+      }
+      if (!ok) return error(path + "/axes", why + ", found " + axes->dump());
+      r.axes.clear();
+      for (std::size_t k = 0; k < 3; ++k)
+        if (on[k]) r.axes += static_cast<char>('x' + k);
+    }
     const auto joints = obj.find("joints");
     if (joints == obj.end() || !joints->is_array() || joints->empty())
       return error(joints == obj.end() ? path : path + "/joints",
@@ -631,6 +660,7 @@ std::string format_marker_set(const MarkerSet& set) {
       nlohmann::ordered_json e;
       if (!r.name.empty()) e["name"] = r.name;
       e["joints"] = r.joints;
+      if (r.axes != "xyz") e["axes"] = r.axes;
       e["pairs"] = nlohmann::ordered_json::array();
       for (const auto& p : r.pairs) e["pairs"].push_back({p.a, p.b});
       root["scaling"].push_back(std::move(e));

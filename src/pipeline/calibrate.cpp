@@ -190,12 +190,20 @@ Result<ik::CalibrationResult> calibrate(const CalibrationJob& job, const Inputs&
 void add_job_warnings(const CalibrationJob& job, CalibrationOutcome& o) {
   // A probed landmark far from its Site even after calibration was most likely probed in another
   // trial than the one named (the pointer touched a different landmark).
-  for (const auto& p : o.probed)
+  // Landmarks are placed onto the measured ones, so the distance that tells is the one from where
+  // the scaled model had the Site.
+  for (const auto& p : o.probed) {
     for (const auto& m : o.calibration.residuals)
       if (m.marker == p.landmark && m.frames > 0 && m.after_rms_m > 0.05)
         o.calibration.warnings.push_back(fmt::format(
             "probed landmark {} is {:.0f} mm from its Site {} after calibration: check that {} probes {}", p.landmark,
             m.after_rms_m * 1e3, m.site, p.trial, p.landmark));
+    for (const auto& s : o.calibration.sites)
+      if (s.marker == p.landmark && !s.created && (s.placed - s.scaled).norm() > 0.05)
+        o.calibration.warnings.push_back(fmt::format(
+            "probed landmark {} is {:.0f} mm from where the scaled model has its Site {}: check that {} probes {}",
+            p.landmark, (s.placed - s.scaled).norm() * 1e3, s.site, p.trial, p.landmark));
+  }
   if (!job.options.scale && !job.options.place_markers && job.functional.empty())
     o.calibration.warnings.push_back("--no-scale --no-place and no functional trial: the subject model is the input "
                                      "model; the report evaluates how it fits the static trial");

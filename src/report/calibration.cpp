@@ -41,7 +41,7 @@ json scale_factors_json(const std::vector<ik::ScaleReport>& scales) {
   json out = json::array();
   for (const auto& s : scales) {
     json e{{"rule", s.rule}, {"joints", s.joints}, {"joints_scaled", s.covers}, {"measured", !s.pairs.empty()},
-           {"factor", s.pairs.empty() ? json() : json(s.factor)}};
+           {"factor", s.pairs.empty() ? json() : json(s.factor)}, {"axes", s.axes}};
     e["pairs"] = json::array();
     for (const auto& p : s.pairs)
       e["pairs"].push_back({{"a", p.a}, {"b", p.b}, {"frames", p.frames}, {"model_m", p.model_m},
@@ -128,7 +128,8 @@ std::string scales_text(const std::vector<ik::ScaleReport>& scales, bool scaled)
       t += fmt::format("  {:<18} not measured (the static trial lacks its markers; see the warnings)\n", s.rule);
       continue;
     }
-    t += fmt::format("  {:<18} {:.4f}  ({} joint(s))\n", s.rule, s.factor, s.covers);
+    t += fmt::format("  {:<18} {:.4f}  ({} joint(s){})\n", s.rule, s.factor, s.covers,
+                     s.axes == "xyz" ? std::string() : ", along " + s.axes);
     for (const auto& p : s.pairs)
       t += fmt::format("      {} - {}: model {:.1f} mm, measured {:.1f} mm\n", p.a, p.b, p.model_m * 1e3,
                        p.measured_m * 1e3);
@@ -143,6 +144,10 @@ std::string marker_errors_text(const ik::CalibrationResult& r) {
       "after RMS {:.1f} mm, max {:.1f} mm\nevery marker after calibration: RMS {:.1f} mm, max {:.1f} mm\n",
       r.before_rms_m * 1e3, r.before_max_m * 1e3, r.after_rms_m * 1e3, r.after_max_m * 1e3, r.after_all_rms_m * 1e3,
       r.after_all_max_m * 1e3);
+  if (r.kept_base)
+    t += fmt::format("the calibrated model would have fitted worse (RMS {:.1f} mm): the base model is kept, and the "
+                     "figures after are its own\n",
+                     r.rejected_after_rms_m * 1e3);
   t += "  marker                 before rms/max (mm)   after rms/max (mm)\n";
   for (const auto& m : r.residuals)
     t += fmt::format(
@@ -207,6 +212,48 @@ std::string joints_text(const std::vector<ik::JointMove>& joints) {
   return t;
 }
 
+json rejected_json(const std::vector<ik::RejectedSample>& rejected) {
+  json a = json::array();
+  for (const auto& r : rejected) a.push_back({{"marker", r.marker}, {"frame", r.frame}, {"distance_m", r.distance_m}});
+  return a;
+}
+
+json rest_posture_json(const std::vector<ik::RestGirdle>& rest) {
+  json a = json::array();
+  for (const auto& g : rest)
+    a.push_back({{"joint", g.joint},
+                 {"rotation_deg", g.rotation.norm() * 180.0 / 3.14159265358979323846},
+                 {"axis", g.rotation.norm() > 0.0 ? std::vector<double>{g.rotation.x() / g.rotation.norm(),
+                                                                        g.rotation.y() / g.rotation.norm(),
+                                                                        g.rotation.z() / g.rotation.norm()}
+                                                  : std::vector<double>{1.0, 0.0, 0.0}},
+                 {"frames", g.frames}});
+  return a;
+}
+
+std::string rejected_text(const std::vector<ik::RejectedSample>& rejected) {
+  if (rejected.empty()) return {};
+  std::string t = "\nstatic samples left out (far from their marker's median position; ghosts or swapped labels):\n";
+  std::size_t shown = 0;
+  for (const auto& r : rejected) {
+    if (++shown > 40) {
+      t += fmt::format("  and {} more (listed in the JSON report)\n", rejected.size() - 40);
+      break;
+    }
+    t += fmt::format("  {:<22} frame {:>6}  {:>7.1f} mm away\n", r.marker, r.frame, r.distance_m * 1e3);
+  }
+  return t;
+}
+
+std::string rest_posture_text(const std::vector<ik::RestGirdle>& rest) {
+  if (rest.empty()) return {};
+  std::string t = "\nthe subject's rest shoulder (static posture recorded in the model; the rhythm counts from it):\n";
+  for (const auto& g : rest)
+    t += fmt::format("  {:<22} {:>6.1f} deg from the model's zero ({} frames)\n", g.joint,
+                     g.rotation.norm() * 180.0 / 3.14159265358979323846, g.frames);
+  return t;
+}
+
 }  // namespace
 
 CalibrationReportPaths calibration_report_paths(const std::string& subject_path) {
@@ -233,6 +280,10 @@ std::string format_calibration_json(const CalibrationRecord& record) {
   j["joints_moved"] = joints_moved_json(r.joints);
   j["sites_placed"] = sites_placed_json(r.sites);
   j["functional"] = functional_json(r.functional);
+  j["rejected_samples"] = rejected_json(r.rejected);
+  j["rest_posture"] = rest_posture_json(r.rest_girdle);
+  j["kept_base_model"] = r.kept_base;
+  if (r.kept_base) j["rejected_calibration_rms_m"] = r.rejected_after_rms_m;
   j["warnings"] = r.warnings;
   return j.dump(2) + "\n";
 }
@@ -247,6 +298,8 @@ std::string format_calibration_text(const CalibrationRecord& record, bool with_w
   t += sites_text(r.sites);
   t += functional_text(r.functional);
   t += joints_text(r.joints);
+  t += rejected_text(r.rejected);
+  t += rest_posture_text(r.rest_girdle);
   if (with_warnings)
     for (const auto& w : r.warnings) t += "warning: " + w + "\n";
   return t;

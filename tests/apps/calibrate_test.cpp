@@ -242,10 +242,18 @@ TEST(Calibrate, TechnicalMarkersGetSitesWhereTheStaticTrialMeasuredThem) {
   EXPECT_EQ(res.subject.joint(res.subject.site(*site).joint).name, "r_elbow");
   // Where the subject has that point, within the noise and the model's remaining mismatch.
   EXPECT_LT((res.subject.site(*site).position - subject.site(subject.site_id("r_wrist_rad")).position).norm(), 0.006);
-  // Anatomical landmarks stay where scaling put them.
+  // Anatomical landmarks move onto the subject's as well: r_wrist_rad, measured as itself, lands
+  // where the subject has it.
   bool moved_landmark = false;
   for (const auto& s : res.sites) moved_landmark = moved_landmark || s.site == "r_wrist_rad";
-  EXPECT_FALSE(moved_landmark);
+  EXPECT_TRUE(moved_landmark);
+  const auto wrist = subject.site_id("r_wrist_rad");
+  EXPECT_LT((res.subject.site(res.subject.site_id("r_wrist_rad")).position - subject.site(wrist).position).norm(), 0.006);
+  // Unless asked to keep them where scaling put them.
+  ik::CalibrationOptions keep;
+  keep.place_landmarks = false;
+  const ik::CalibrationResult kept = ik::calibrate(base, set, simulated.markers, {}, keep);
+  for (const auto& s : kept.sites) EXPECT_NE(s.site, "r_wrist_rad");
 }
 
 TEST(Calibrate, BadInputsAreNamed) {

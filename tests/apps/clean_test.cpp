@@ -257,7 +257,17 @@ TEST(CleanCli, CalibrateWithCleanIsNotMisledByGhostsInTheStaticTrial) {
   const double cleaned = after_rms(ghosts, "cleaned", " --clean", &out);
   EXPECT_NE(out.find("ghosts.tsv: outliers: 15 of"), std::string::npos) << out;
   EXPECT_NEAR(cleaned, truth, 0.001);
-  EXPECT_GT(raw, truth + 0.005);
+  // Without --clean the calibration's own robust statics leave the fifteen ghosts out, named in
+  // the report (docs/CALIBRATION.md, "Ghosts and swaps in a static trial").
+  EXPECT_NEAR(raw, truth, 0.001);
+  std::ifstream rep(dir.path / "raw.calibration.json");
+  const auto rejected = nlohmann::json::parse(rep)["rejected_samples"];
+  ASSERT_EQ(rejected.size(), 15u);
+  for (const auto& r : rejected) {
+    const std::string m = r["marker"];
+    EXPECT_TRUE(m == "r_elbow_lat" || m == "r_wrist_rad") << m;
+    EXPECT_GT(r["distance_m"].get<double>(), 0.3);
+  }
 }
 
 }  // namespace

@@ -356,10 +356,11 @@ TEST(Quality, CalibrationOnAMovingStaticTrialWarnsNamingTheMarkers) {
   bool kept = false;
   for (const auto& w : jm["warnings"]) kept = kept || has(w.get<std::string>(), " moves: ");
   EXPECT_TRUE(kept);
-  // Worse after than before: said so, on the console and in the report.
+  // Never worse: what is written fits the static trial at least as well as the base model, and
+  // when the calibrated model would not have, the report says the base was kept.
   const double before = jm["marker_error_m"]["before"]["rms"], after = jm["marker_error_m"]["after"]["rms"];
-  EXPECT_EQ(after > before + 0.0005, has(m.err, "calibration made the static fit worse")) << m.err;
-  EXPECT_GT(after, before) << "the abduction as a static trial: the fit gets worse";
+  EXPECT_LE(after, before + 0.0005);
+  EXPECT_EQ(jm["kept_base_model"].get<bool>(), has(m.err, "would have made the static fit worse")) << m.err;
   // A trial that stands still: neither warning.
   const CliResult s = cli(dir.path, "calibrate " + still + " -o " + (dir.path / "s.x3d").string());
   ASSERT_EQ(s.code, 0) << s.err;

@@ -38,6 +38,36 @@ TEST(MarkerSetScaling, ReadsRulesAndCalibrationKeysAndWritesThemBack) {
   EXPECT_EQ(*again, *set);
 }
 
+TEST(MarkerSetScaling, AxesAreReadByLetterOrAnatomicalNameAndWrittenBack) {
+  constexpr const char* text = R"({
+    "markers": [{ "name": "A" }, { "name": "B" }],
+    "scaling": [
+      { "name": "all", "joints": ["*"], "pairs": [["A", "B"]] },
+      { "name": "depth", "joints": ["*"], "axes": "depth", "pairs": [["A", "B"]] },
+      { "name": "front", "joints": ["*"], "axes": ["height", "width"], "pairs": [["A", "B"]] },
+      { "name": "zx", "joints": ["*"], "axes": "zx", "pairs": [["A", "B"]] }
+    ]
+  })";
+  auto set = parse_marker_set(text, "axes.json");
+  ASSERT_TRUE(set.ok()) << set.error().to_string();
+  ASSERT_EQ(set->scaling.size(), 4u);
+  EXPECT_EQ(set->scaling[0].axes, "xyz");
+  EXPECT_EQ(set->scaling[1].axes, "z");
+  EXPECT_EQ(set->scaling[2].axes, "xy");
+  EXPECT_EQ(set->scaling[3].axes, "xz");
+  auto again = parse_marker_set(format_marker_set(*set), "again.json");
+  ASSERT_TRUE(again.ok()) << again.error().to_string();
+  EXPECT_EQ(*again, *set);
+  for (const char* bad : {"\"w\"", "\"xx\"", "\"\"", "[]", "3", "[\"depth\", 1]", "\"breadth\""}) {
+    const std::string json = std::string("{\"markers\":[{\"name\":\"A\"},{\"name\":\"B\"}],\n\"scaling\":[{\"joints\":[\"*\"],\n\"axes\": ") +
+                             bad + ", \"pairs\":[[\"A\",\"B\"]]}]}";
+    auto r = parse_marker_set(json, "bad.json");
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error().message.find("\"axes\" must be"), std::string::npos) << r.error().to_string();
+    EXPECT_EQ(r.error().line, 3u) << bad;
+  }
+}
+
 TEST(MarkerSetScaling, MalformedRulesAreErrorsWithTheirLine) {
   struct Case {
     const char* json;

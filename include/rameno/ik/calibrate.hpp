@@ -33,6 +33,7 @@
 #include "rameno/anatomy/dof_model.hpp"
 #include "rameno/ik/ccd.hpp"
 #include "rameno/ik/solver_options.hpp"
+#include "rameno/ik/static_checks.hpp"
 #include "rameno/ik/trial_solver.hpp"
 #include "rameno/mocap/marker_set.hpp"
 #include "rameno/mocap/marker_trial.hpp"
@@ -78,6 +79,20 @@ struct CalibrationOptions {
   int functional_iterations = 4;          ///< re-solve and re-fit with the moved centre
   bool scale = true;
   bool place_markers = true;
+  /// Anatomical landmarks (a set entry with "landmark": true) move onto the subject's like every
+  /// other marker, unless their entry says "place": false. false: they stay where scaling put them.
+  bool place_landmarks = true;
+  /// The static posture of each shoulder (sternoclavicular, acromioclavicular and glenohumeral
+  /// rotations) is recorded in the subject model as its rest posture (kRestPostureInfo): the
+  /// rhythm counts its changes from the subject's own clavicle, scapula and arm at rest
+  /// (docs/CALIBRATION.md, "The subject's own rest shoulder"). The geometry is not changed.
+  bool rest_girdle = true;
+  /// Samples of the static trial far from their marker's median position are left out
+  /// (ik/static_checks.hpp); nullopt: every sample is used.
+  std::optional<StaticRejection> reject = StaticRejection{};
+  /// A calibration that fits the static trial worse than the model it started from is not kept:
+  /// the result's subject is then the base model, with a warning.
+  bool never_worse = true;
   /// The solve of every static and functional frame, CCD from the previous frame's solution: held
   /// to 0.1 mm within 300 iterations (the tolerance test), by the least-squares effectors (they
   /// never diverge).
@@ -97,6 +112,7 @@ struct ScaleReport {
   std::string rule;
   std::vector<std::string> joints;  ///< as the rule names them ("*" expanded to a count in `covers`)
   std::size_t covers = 0;           ///< joints scaled by this factor
+  std::string axes = "xyz";         ///< the model axes it scales along (mocap::ScalingRule::axes)
   double factor = 1.0;
   std::vector<ScalePairReport> pairs;
 };
@@ -137,6 +153,13 @@ struct FunctionalReport {
   std::vector<std::pair<std::string, double>> radii;   ///< marker, radius
 };
 
+/// A shoulder joint's static posture recorded as the subject's rest (CalibrationOptions::rest_girdle).
+struct RestGirdle {
+  std::string joint;              ///< the sternoclavicular or acromioclavicular joint
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();  ///< its static rotation, axis × angle (model space, rad)
+  std::size_t frames = 0;
+};
+
 struct CalibrationResult {
   model::Skeleton subject;
   std::vector<ScaleReport> scales;
@@ -154,6 +177,12 @@ struct CalibrationResult {
   double static_motion_m = 0.0;
   std::string static_motion_marker;
   int scaling_iterations = 0;
+  std::vector<RejectedSample> rejected;            ///< static samples left out (robust statics)
+  std::vector<RestGirdle> rest_girdle;             ///< the shoulder postures recorded as the rest
+  /// Calibration would have fitted the static trial worse than the base model, so `subject` is the
+  /// base model (CalibrationOptions::never_worse); the "after" figures are then the base's.
+  bool kept_base = false;
+  double rejected_after_rms_m = 0.0;               ///< kept_base: the RMS the calibrated model had
   std::vector<std::string> warnings;
 };
 

@@ -91,14 +91,27 @@ struct DlsOptions {
   double secondary_slack_m = 0.0005;
 };
 
+/// Humanoid info key prefix of a joint's recorded rest posture (+ the joint's name; the value
+/// "x y z angle" is an SFRotation: the joint's rotation in its parent, unit axis, radians).
+inline constexpr std::string_view kRestPostureInfo = "rameno.rest.";
+
 /// The shoulder rhythm as a secondary task: the clavicle and scapula orientations (ISB frames,
 /// relative to the thorax) that a published regression predicts for the current humerothoracic
 /// plane of elevation and elevation (anatomy/rhythm.hpp), counted from the subject's own rest
 /// girdle as the simulator does. Immutable; built once per model.
+///
+/// A subject model from `rameno calibrate` records the subject's static posture of the shoulder in
+/// its Humanoid info (kRestPostureInfo + joint name); the rhythm's rest girdle and rest arm
+/// direction are then the ones of that posture instead of the model's zero pose.
 class RhythmTask {
  public:
   RhythmTask(const anatomy::IsbShoulderFrames& frames, anatomy::RhythmModel model);
-  /// From the skeleton's ISB landmarks; throws std::invalid_argument saying what is missing.
+  /// `frames`: the ISB frames of the segments at the model's zero pose; `rest`: the same segments'
+  /// ISB frames (thorax coordinates of the zero pose) in the posture the rhythm counts from.
+  RhythmTask(const anatomy::IsbShoulderFrames& frames, const anatomy::IsbShoulderFrames& rest,
+             anatomy::RhythmModel model);
+  /// From the skeleton's ISB landmarks and its recorded rest posture, if any; throws
+  /// std::invalid_argument saying what is missing or which info entry is malformed.
   static RhythmTask for_skeleton(const model::Skeleton& s, anatomy::RhythmModel model);
 
   [[nodiscard]] const anatomy::IsbShoulderFrames& frames() const { return frames_; }

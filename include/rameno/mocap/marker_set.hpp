@@ -46,7 +46,8 @@ struct MarkerSpec {
   /// exist in the model.
   std::optional<std::string> segment;
   /// For subject calibration: true moves the Site to where the static trial measured the marker,
-  /// false keeps it; nullopt = move it unless `landmark` is true (anatomical landmarks stay).
+  /// false keeps it; nullopt = move it (anatomical landmarks too, after the functional fits:
+  /// ik::CalibrationOptions::place_landmarks).
   std::optional<bool> place;
   /// Other names labs use for the same marker ("RAC", "R.AC"); matched when `name` is absent.
   std::vector<std::string> aliases;
@@ -80,6 +81,12 @@ struct ScalingRule {
   std::string name;
   std::vector<std::string> joints;
   std::vector<ScalingPair> pairs;
+  /// The model axes (at rest) the rule's factor scales its joints' segments along: "xyz" (uniform,
+  /// the default) or a subset, as OpenSim's Scale tool scales per axis. In the H-Anim frame x is
+  /// the subject's width (to the left), y the height, z the depth (forward); the marker-set file
+  /// may say "width", "height", "depth". A joint takes, per axis, the factor of the rule that
+  /// scales it along that axis.
+  std::string axes = "xyz";
   bool operator==(const ScalingRule&) const = default;
 };
 
