@@ -34,6 +34,10 @@ void add_export_options(CLI::App& sub, ExportArgs& a) {
       ->capture_default_str();
   sub.add_option("--bvh-order", a.bvh_order, "BVH rotation channel order of every joint (e.g. zxy), or auto")
       ->capture_default_str();
+  sub.add_option("--mot-names", a.mot_names,
+                 "motion.mot's column names: rameno (DOF labels), or mobl-arms (the coordinates of OpenSim's MoBL-ARMS "
+                 "upper-limb model where an angle is one: elv_angle, shoulder_elv, shoulder_rot, elbow_flexion)")
+      ->capture_default_str();
 }
 
 report::ExportOptions export_options(const ExportArgs& a, const std::string& title) {
@@ -61,6 +65,16 @@ report::ExportOptions export_options(const ExportArgs& a, const std::string& tit
     if (!seq || seq->is_proper()) throw UsageError("--bvh-order must be three different axes such as zxy, or auto");
     o.bvh.order = *seq;
   }
+  const auto mot_names = io::parse_mot_names(a.mot_names);
+  if (!mot_names) throw UsageError("--mot-names must be rameno or mobl-arms, not \"" + a.mot_names + "\"");
+  o.mot_names = *mot_names;
+  // The humerothoracic coordinates are angles-isb.csv's, of the solved motion: beside smoothed DOF
+  // columns they would not be of the same motion.
+  if (o.mot_names != io::MotNames::rameno && o.smooth_hz &&
+      std::find(o.formats.begin(), o.formats.end(), report::ExportFormat::mot) != o.formats.end())
+    throw UsageError("--mot-names " + a.mot_names +
+                     " cannot be used with --smooth: its shoulder coordinates are the ISB angles of the solved motion "
+                     "(angles-isb.csv), which --smooth does not filter");
   o.title = title;
   return o;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The animation-output options of `rameno solve` (docs/EXPORT.md), kept apart from solve.cpp so
 // that the solve command stays about solving: --format, --reduce-position, --reduce-rotation,
-// --smooth, --show-sites, --x3d-motion, --bvh-order.
+// --smooth, --show-sites, --x3d-motion, --bvh-order, --mot-names.
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
@@ -19,6 +19,7 @@ struct ExportArgs {
   std::string show_sites = "markers";
   std::string x3d_motion = "interpolators";
   std::string bvh_order = "zxy";
+  std::string mot_names = "rameno";
 };
 
 void add_export_options(CLI::App& sub, ExportArgs& a);

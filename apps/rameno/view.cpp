@@ -1,4 +1,4 @@
-// rameno view OUTDIR [--serve]: the motion of a solve as one self-contained web page (viewer/).
+// rameno view OUTDIR [--compare OUTDIR_B] [--serve]: the motion of a solve as one self-contained web page (viewer/).
 #include <arpa/inet.h>
 #include <fmt/format.h>
 #include <netinet/in.h>
@@ -25,6 +25,7 @@ constexpr const char* kTemplate = "view.template.html";
 
 struct ViewArgs {
   std::string outdir;
+  std::string compare;
   bool serve = false;
   int port = 8765;
 };
@@ -112,10 +113,12 @@ bool send_all(int fd, const std::string& s) {
 
 void run(const ViewArgs& a) {
   if (a.port < 0 || a.port > 65535) throw UsageError("--port must be between 0 and 65535");
-  auto page = pipeline::make_viewer_page(a.outdir, find_template());
+  auto page = pipeline::make_viewer_page(a.outdir, find_template(), a.compare);
   if (!page.ok()) throw_error(page.error());
   const std::string out = (fs::path(a.outdir) / "view.html").string();
-  if (auto e = io::write_file_atomic(out, *page, {pipeline::viewer_motion_path(a.outdir)}); !e) throw_error(e.error());
+  std::vector<std::string> inputs{pipeline::viewer_motion_path(a.outdir)};
+  if (!a.compare.empty()) inputs.push_back(pipeline::viewer_motion_path(a.compare));
+  if (auto e = io::write_file_atomic(out, *page, inputs); !e) throw_error(e.error());
   std::cout << fmt::format("wrote {} ({:.0f} KiB): open it in a web browser; it works offline\n", out,
                            static_cast<double>(page->size()) / 1024.0);
   std::cout.flush();
@@ -127,6 +130,9 @@ const bool view_registered = register_command(Command{
     [](CLI::App& sub) -> std::function<void()> {
       auto a = std::make_shared<ViewArgs>();
       sub.add_option("OUTDIR", a->outdir, "Output folder of rameno solve … --format …,json (holds motion.json)")->required();
+      sub.add_option("--compare", a->compare,
+                     "Another solve's output folder (with motion.json) to overlay: its curves dashed, its skeleton "
+                     "ghosted, frames matched by number");
       sub.add_flag("--serve", a->serve, "Also serve the page on http://127.0.0.1:PORT/ until stopped (Ctrl-C)");
       sub.add_option("--port", a->port, "Port for --serve on the loopback interface; 0 picks a free one")->capture_default_str();
       return [a] { run(*a); };

@@ -126,7 +126,10 @@ Result<void> write_outputs(const SolveJob& job, SolveOutcome& o, std::vector<std
   const report::SolveRecord rec = o.record();
   // The exports first: a smoothing they refuse (report::ExportOptions::smooth_max_change_rad)
   // leaves nothing written.
-  if (auto e = report::write_exports(job.outdir, rec, job.exports, inputs, &o.exports); !e) return e;
+  report::ExportOptions exports = job.exports;
+  exports.viewer_settings = {std::string(ik::solver_kind_name(o.settings.options.solver)), o.settings.protocol,
+                             o.settings.model, o.settings.markers};
+  if (auto e = report::write_exports(job.outdir, rec, exports, inputs, &o.exports); !e) return e;
   if (wants(job.exports, report::ExportFormat::csv)) {
     if (auto e = report::write_solve_outputs(job.outdir, rec, o.report, o.settings, inputs); !e) return e;
     // summary.json last: it is where the CLI says every warning is kept.

@@ -17,6 +17,7 @@
 #include "rameno/io/result.hpp"
 #include "rameno/io/sites_csv.hpp"
 #include "rameno/math/angle.hpp"
+#include "rameno/report/isb_angles.hpp"
 #include "rameno/report/motion_json.hpp"
 
 namespace rameno::report {
@@ -61,6 +62,30 @@ model::Motion motion_from_solve(const SolveRecord& r) {
     for (std::size_t k = 0; k < nm; ++k) m.markers[f * nm + k] = r.trial.at(it->second, r.plan.markers[k].marker);
   }
   return m;
+}
+
+std::optional<io::MotLayout> mot_layout(const SolveRecord& r, io::MotNames names, std::string* why) {
+  io::MotLayout layout;
+  if (names == io::MotNames::rameno) return layout;
+  const std::vector<anatomy::DofIndex> columns = solved_dofs(r);
+  layout.dof_names.assign(columns.size(), {});
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    if (r.dofs.label(r.skeleton, columns[k]) == "r_elbow.z") layout.dof_names[k] = "elbow_flexion";
+  const auto isb = isb_angle_table(r, why);
+  if (!isb) {
+    if (why) *why = "the humerothoracic coordinates need the ISB shoulder landmarks, and " + *why;
+    return std::nullopt;
+  }
+  const std::pair<const char*, const char*> coordinates[] = {
+      {"elv_angle", "ht.plane_of_elevation"}, {"shoulder_elv", "ht.elevation"}, {"shoulder_rot", "ht.axial_rotation"}};
+  const std::size_t nc = isb->columns.size(), nf = r.solution.frames.size();
+  for (const auto& [name, column] : coordinates) {
+    const auto c = static_cast<std::size_t>(std::find(isb->columns.begin(), isb->columns.end(), column) - isb->columns.begin());
+    io::MotColumn col{name, std::vector<double>(nf)};
+    for (std::size_t f = 0; f < nf; ++f) col.radians[f] = isb->values[f * nc + c];
+    layout.extra.push_back(std::move(col));
+  }
+  return layout;
 }
 
 std::string_view export_format_name(ExportFormat f) {
@@ -197,8 +222,12 @@ Result<void> write_exports(const std::string& outdir, const SolveRecord& r, cons
     for (const auto& site : r.skeleton.sites()) scene.site_spheres.push_back(site.name);
 
   try {
-    if (wants(ExportFormat::mot))
-      if (auto e = write(ExportFormat::mot, format_mot(r.skeleton, r.dofs, solved_dofs(r), motion, q)); !e) return e;
+    if (wants(ExportFormat::mot)) {
+      std::string why;
+      const auto layout = mot_layout(r, o.mot_names, &why);
+      if (!layout) return ParseError{{}, 0, 0, {}, "--mot-names " + std::string(io::mot_names_name(o.mot_names)) + ": " + why};
+      if (auto e = write(ExportFormat::mot, format_mot(r.skeleton, r.dofs, solved_dofs(r), motion, q, *layout)); !e) return e;
+    }
     if (wants(ExportFormat::x3d)) {
       MotionSceneReport sr;
       if (auto e = write(ExportFormat::x3d, format_motion_x3d(r.skeleton, motion, scene, &sr)); !e) return e;
@@ -214,6 +243,7 @@ Result<void> write_exports(const std::string& outdir, const SolveRecord& r, cons
     if (wants(ExportFormat::json)) {
       MotionJsonOptions jo;
       jo.title = o.title;
+      jo.settings = o.viewer_settings;
       if (report.smoothing && report.smoothing->applied) jo.smoothing_hz = report.smoothing->cutoff_hz;
       jo.scapula = scapula;
       if (auto e = write(ExportFormat::json, format_motion_json(r, motion, q, jo)); !e) return e;

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
 
 #include "rameno/math/slerp.hpp"
+#include "rameno/mocap/name_match.hpp"
+#include "rameno/report/isb_angles.hpp"
 
 namespace rameno::report {
 
@@ -134,6 +137,67 @@ nlohmann::json motion_json(const SolveRecord& r, const model::Motion& m, std::sp
     curves.push_back(curve);
   }
   j["angles"] = {{"labels", alabels}, {"degrees", curves}};
+
+  // angles.csv's flags, frame by frame: the timeline marks failed and gap-filled frames from them.
+  const AngleQuality quality = angle_quality(r);
+  j["quality"] = quality.flags;
+
+  // angles-isb.csv's columns, from the same table.
+  if (const auto isb = isb_angle_table(r)) {
+    json icurves = json::array();
+    const std::size_t nc = isb->columns.size();
+    for (std::size_t col = 0; col < nc; ++col) {
+      json curve = json::array();
+      for (std::size_t f = 0; f < nf; ++f) {
+        const double v = isb->values[f * nc + col];
+        curve.push_back(std::isfinite(v) ? json(std::round(v * kDeg * 1e4) / 1e4) : json(nullptr));
+      }
+      icurves.push_back(curve);
+    }
+    j["isb"] = {{"labels", isb->columns}, {"degrees", icurves}};
+  }
+
+  // The trial's markers the solve did not use, with the model Site of the same name if any.
+  std::vector<bool> used(r.trial.marker_count(), false);
+  for (const auto& b : r.plan.markers) used[b.marker] = true;
+  json un_names = json::array(), un_sites = json::array(), un_pos = json::array();
+  std::vector<std::size_t> untracked;
+  for (std::size_t k = 0; k < r.trial.marker_count(); ++k) {
+    if (used[k]) continue;
+    untracked.push_back(k);
+    const std::string& name = r.trial.marker_names[k];
+    auto site = s.find_site(name);
+    if (!site) site = s.find_site(std::string(mocap::without_subject_prefix(name)));
+    un_names.push_back(name);
+    un_sites.push_back(site ? site->value : -1);
+  }
+  const std::vector<std::size_t> rows = trial_rows(r);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (const auto k : untracked) {
+      const Eigen::Vector3d p = rows[f] < r.trial.frame_count() ? r.trial.at(rows[f], k) : mocap::MarkerTrial::gap();
+      if (p.allFinite())
+        un_pos.insert(un_pos.end(), {round6(p.x()), round6(p.y()), round6(p.z())});
+      else
+        un_pos.insert(un_pos.end(), {nullptr, nullptr, nullptr});
+    }
+  j["untracked"] = {{"names", un_names}, {"sites", un_sites}, {"positions", un_pos}};
+
+  // The summary header.
+  const SolveStats st = solve_stats(r);
+  const std::string stem = std::filesystem::path(r.trial.source_path).stem().string();
+  j["summary"] = {{"trial", stem},
+                  {"solver", o.settings.solver},
+                  {"protocol", o.settings.protocol},
+                  {"model", o.settings.model.empty() ? s.info().name : o.settings.model},
+                  {"marker_set", o.settings.marker_set},
+                  {"frames", st.frames},
+                  {"converged", st.converged},
+                  {"failed", st.failed},
+                  {"marker_rms_mm", std::round(st.marker_rms_m * 1e6) / 1e3},
+                  {"marker_max_mm", std::round(st.marker_max_m * 1e6) / 1e3},
+                  {"worst_marker", st.worst_marker},
+                  {"worst_marker_rms_mm", std::round(st.worst_marker_rms_m * 1e6) / 1e3},
+                  {"filled_frames", quality.filled}};
   return j;
 }
 

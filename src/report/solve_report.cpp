@@ -42,18 +42,6 @@ std::string num(double v, int decimals) {
   return fmt::format("{:.{}f}", v, decimals);
 }
 
-// The trial row of each solved frame (the solution holds frame numbers).
-std::vector<std::size_t> trial_rows(const SolveRecord& r) {
-  const auto& fn = r.trial.frame_numbers;
-  const bool sorted = std::is_sorted(fn.begin(), fn.end());
-  std::vector<std::size_t> rows;
-  rows.reserve(r.solution.frames.size());
-  for (const auto& fr : r.solution.frames) {
-    const auto it = sorted ? std::lower_bound(fn.begin(), fn.end(), fr.frame) : std::find(fn.begin(), fn.end(), fr.frame);
-    rows.push_back(static_cast<std::size_t>(it - fn.begin()));
-  }
-  return rows;
-}
 
 // Plan marker b's position in trial row `row` was gap-filled (mocap/gaps).
 bool is_filled(const SolveRecord& r, std::size_t row, std::size_t b) {
@@ -68,6 +56,18 @@ std::size_t filled_in_frame(const SolveRecord& r, std::size_t row) {
   return n;
 }
 }  // namespace
+
+std::vector<std::size_t> trial_rows(const SolveRecord& r) {
+  const auto& fn = r.trial.frame_numbers;
+  const bool sorted = std::is_sorted(fn.begin(), fn.end());
+  std::vector<std::size_t> rows;
+  rows.reserve(r.solution.frames.size());
+  for (const auto& fr : r.solution.frames) {
+    const auto it = sorted ? std::lower_bound(fn.begin(), fn.end(), fr.frame) : std::find(fn.begin(), fn.end(), fr.frame);
+    rows.push_back(static_cast<std::size_t>(it - fn.begin()));
+  }
+  return rows;
+}
 
 std::vector<anatomy::DofIndex> solved_dofs(const SolveRecord& r) {
   std::vector<anatomy::DofIndex> out;

@@ -1,6 +1,7 @@
 #include "rameno/report/viewer_page.hpp"
 
 #include <cstring>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 namespace rameno::report {
@@ -21,17 +22,26 @@ std::string script_safe(const std::string& json) {
   return safe;
 }
 
+// Nothing, or why `text` is not a rameno motion.
+std::optional<ParseError> not_a_motion(const std::string& text, const std::string& path) {
+  try {
+    const auto j = nlohmann::json::parse(text);
+    if (!j.is_object() || j.value("format", "") != "rameno-motion")
+      return failure(path + ": not a rameno motion file (its \"format\" is not \"rameno-motion\")");
+  } catch (const nlohmann::json::parse_error& e) {
+    return failure(path + ": not valid JSON (" + e.what() + ")");
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Result<std::string> viewer_page(const std::string& motion_json, const std::string& motion_path,
-                                const std::string& template_html, const std::string& template_path) {
-  try {
-    const auto j = nlohmann::json::parse(motion_json);
-    if (!j.is_object() || j.value("format", "") != "rameno-motion")
-      return failure(motion_path + ": not a rameno motion file (its \"format\" is not \"rameno-motion\")");
-  } catch (const nlohmann::json::parse_error& e) {
-    return failure(motion_path + ": not valid JSON (" + e.what() + ")");
-  }
+                                const std::string& template_html, const std::string& template_path,
+                                const std::string* compare_json, const std::string& compare_path) {
+  if (auto e = not_a_motion(motion_json, motion_path)) return *e;
+  if (compare_json)
+    if (auto e = not_a_motion(*compare_json, compare_path)) return *e;
   const std::size_t at = template_html.find(kViewerMotionSlot);
   if (at == std::string::npos)
     return failure(template_path + " is not a rameno viewer template (no " + kViewerMotionSlot +
@@ -40,6 +50,11 @@ Result<std::string> viewer_page(const std::string& motion_json, const std::strin
   page += "<script type=\"application/json\" id=\"rameno-motion\">";
   page += script_safe(motion_json);
   page += "</script>";
+  if (compare_json) {
+    page += "<script type=\"application/json\" id=\"rameno-motion-compare\">";
+    page += script_safe(*compare_json);
+    page += "</script>";
+  }
   page += template_html.substr(at + std::strlen(kViewerMotionSlot));
   return page;
 }

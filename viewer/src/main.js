@@ -1,13 +1,20 @@
-// The page `rameno view` writes: the solved skeleton animated, the measured markers with the
-// residual to their model Sites, the scapula (TS, AI, AA) highlighted, a timeline, and plots of
-// joint angles, marker error and iterations. Everything comes from the motion.json embedded in
-// the page (script#rameno-motion); nothing is fetched, so the page works offline.
+// The page `rameno view` writes: a summary of the solve, the solved skeleton animated, the
+// measured markers with the residual to their model Sites (held-out and untracked markers in their
+// own colours), the scapula (TS, AI, AA) highlighted, a timeline marking failed and gap-filled
+// frames, and plots of the ISB and DOF angles, the marker error, each marker's residual and the
+// iterations, each exportable as PNG and CSV. A second solve (`rameno view A --compare B`) is
+// overlaid: its curves dashed, its skeleton ghosted. Everything comes from the motion.json files
+// embedded in the page (script#rameno-motion, script#rameno-motion-compare); nothing is fetched,
+// so the page works offline.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
-import { checkMotion, worldPose, markerAt, frameAtTime, defaultAngles } from './motion.js';
+import {
+  checkMotion, worldPose, markerAt, frameAtTime, angleSeries, defaultSeries, timelineMarks, alignFrames, alignedValues,
+  markerErrorCurve, worstMarkers, plotCsv,
+} from './motion.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -18,11 +25,65 @@ function fail(message) {
   window.ramenoViewer = { ready: false, error: message };
 }
 
+function readMotion(id) {
+  const el = $(id);
+  if (!el) return null;
+  const d = JSON.parse(el.textContent);
+  checkMotion(d);
+  return d;
+}
+
+const fmt = (v, digits = 1) => (v === null || v === undefined || Number.isNaN(v) ? '—' : Number(v).toFixed(digits));
+
+// The summary header: what was solved, how, and how well.
+function summaryItems(d) {
+  const s = d.summary || {};
+  const conv = s.frames !== undefined ? `${s.converged} of ${s.frames}` : `${d.converged.filter(Boolean).length} of ${d.frames.length}`;
+  const failed = s.failed !== undefined ? s.failed : d.converged.filter((c) => !c).length;
+  return [
+    ['trial', s.trial || d.source || '—'],
+    ['solver', s.solver ? `${s.solver}${s.protocol ? ` (${s.protocol} protocol)` : ''}` : '—'],
+    ['model', s.model || d.skeleton.name || '—'],
+    ['marker set', s.marker_set || '—'],
+    ['marker RMS', s.marker_rms_mm !== undefined ? `${fmt(s.marker_rms_mm)} mm (max ${fmt(s.marker_max_mm)} mm)` : '—'],
+    ['worst marker', s.worst_marker ? `${s.worst_marker} ${fmt(s.worst_marker_rms_mm)} mm RMS` : '—'],
+    ['converged', conv],
+    ['failed frames', String(failed)],
+    ['gap-filled frames', s.filled_frames !== undefined ? String(s.filled_frames) : '—'],
+  ];
+}
+
+function fillSummary(el, d, which) {
+  el.textContent = '';
+  const h = document.createElement('h2');
+  h.textContent = which;
+  el.appendChild(h);
+  const dl = document.createElement('dl');
+  for (const [k, v] of summaryItems(d)) {
+    const dt = document.createElement('dt');
+    dt.textContent = k;
+    const dd = document.createElement('dd');
+    dd.textContent = v;
+    dd.dataset.field = k;
+    dl.append(dt, dd);
+  }
+  el.appendChild(dl);
+}
+
+function download(filename, url) {
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = filename;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+}
+
 function main() {
-  let data;
+  let data, cmp;
   try {
-    data = JSON.parse($('rameno-motion').textContent);
-    checkMotion(data);
+    data = readMotion('rameno-motion');
+    cmp = readMotion('rameno-motion-compare');
   } catch (e) {
     fail(`This page holds no readable motion: ${e.message}`);
     return;
@@ -32,7 +93,14 @@ function main() {
   $('title').textContent = data.title || data.source || 'rameno';
   $('subtitle').textContent =
     `${joints.length} joints · ${n} frames · ${data.markers.names.length} markers` +
-    (data.smoothing_hz ? ` · smoothed at ${data.smoothing_hz} Hz` : '');
+    (data.smoothing_hz ? ` · smoothed at ${data.smoothing_hz} Hz` : '') +
+    (cmp ? ` · compared with ${cmp.title || cmp.source}` : '');
+  fillSummary($('summary-a'), data, cmp ? 'A (solid)' : 'solve');
+  if (cmp) {
+    $('summary-b').hidden = false;
+    fillSummary($('summary-b'), cmp, 'B (dashed, ghosted)');
+  }
+  const align = cmp ? alignFrames(data, cmp) : null;
 
   // --- 3-D scene -------------------------------------------------------------------------------
   const canvas = $('scene');
@@ -71,7 +139,10 @@ function main() {
 
   const material = (color, opts = {}) => new THREE.MeshStandardMaterial({ color, roughness: 0.6, metalness: 0.0, ...opts });
   const boneMat = material(0xd9d2bd), jointMat = material(0x5a5f6b), siteMat = material(0x2f6ff2),
-    scapMat = material(0xe31b0f), markerMat = material(0xffc400), otherSiteMat = material(0x9aa0aa);
+    scapMat = material(0xe31b0f), markerMat = material(0xffc400), otherSiteMat = material(0x9aa0aa),
+    heldOutMat = material(0x00a6a6), untrackedMat = material(0x8e44ad);
+  const ghostOpts = { transparent: true, opacity: 0.3, depthWrite: false };
+  const ghostBoneMat = material(0x6f8fb0, ghostOpts), ghostJointMat = material(0x6f8fb0, ghostOpts);
   const sphereGeo = new THREE.SphereGeometry(1, 20, 14);
   const ball = (r, mat) => {
     const m = new THREE.Mesh(sphereGeo, mat);
@@ -80,40 +151,60 @@ function main() {
   };
 
   // One group per joint, at its centre, in its parent's group: the H-Anim hierarchy.
-  const groups = joints.map(() => new THREE.Group());
-  joints.forEach((j, k) => {
-    if (j.parent < 0) scene.add(groups[k]);
-    else {
-      const p = joints[j.parent];
-      groups[k].position.set(j.center[0] - p.center[0], j.center[1] - p.center[1], j.center[2] - p.center[2]);
-      groups[j.parent].add(groups[k]);
-      // The bone from the parent's centre to this one, carried by the parent.
-      const d = groups[k].position.clone(), len = d.length();
-      if (len > 1e-3) {
-        const bone = new THREE.Mesh(new THREE.CylinderGeometry(0.007, 0.007, len, 10), boneMat);
-        bone.position.copy(d).multiplyScalar(0.5);
-        bone.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), d.clone().normalize());
-        groups[j.parent].add(bone);
+  const buildSkeleton = (d, bones, balls) => {
+    const js = d.skeleton.joints;
+    const gs = js.map(() => new THREE.Group());
+    js.forEach((j, k) => {
+      if (j.parent < 0) scene.add(gs[k]);
+      else {
+        const p = js[j.parent];
+        gs[k].position.set(j.center[0] - p.center[0], j.center[1] - p.center[1], j.center[2] - p.center[2]);
+        gs[j.parent].add(gs[k]);
+        // The bone from the parent's centre to this one, carried by the parent.
+        const dv = gs[k].position.clone(), len = dv.length();
+        if (len > 1e-3) {
+          const bone = new THREE.Mesh(new THREE.CylinderGeometry(0.007, 0.007, len, 10), bones);
+          bone.position.copy(dv).multiplyScalar(0.5);
+          bone.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), dv.clone().normalize());
+          gs[j.parent].add(bone);
+        }
       }
+      gs[k].add(ball(0.011, balls));
+    });
+    return gs;
+  };
+  const tmpQ = new THREE.Quaternion();
+  const poseSkeleton = (d, gs, f) => {
+    const t = d.root.translation, r = d.root.rotation;
+    gs[0].position.set(t[3 * f], t[3 * f + 1], t[3 * f + 2]);
+    gs[0].quaternion.set(r[4 * f + 1], r[4 * f + 2], r[4 * f + 3], r[4 * f]);
+    const mv = d.rotations.joints, v = d.rotations.values, m = mv.length;
+    for (let k = 0; k < m; ++k) {
+      const o = 4 * (f * m + k);
+      gs[mv[k]].quaternion.copy(tmpQ.set(v[o + 1], v[o + 2], v[o + 3], v[o]));
     }
-    groups[k].add(ball(0.011, jointMat));
-  });
+  };
+  const groups = buildSkeleton(data, boneMat, jointMat);
+  const ghost = cmp ? buildSkeleton(cmp, ghostBoneMat, ghostJointMat) : null;
+
   const otherSites = [];
-  sites.forEach((s) => {
-    const j = joints[s.joint];
-    const kind = s.kind;
+  sites.forEach((st) => {
+    const j = joints[st.joint];
+    const kind = st.kind;
     const mesh = ball(kind === 'scapula' ? 0.016 : kind === 'marker' ? 0.01 : 0.006,
       kind === 'scapula' ? scapMat : kind === 'marker' ? siteMat : otherSiteMat);
-    mesh.position.set(s.position[0] - j.center[0], s.position[1] - j.center[1], s.position[2] - j.center[2]);
-    groups[s.joint].add(mesh);
+    mesh.position.set(st.position[0] - j.center[0], st.position[1] - j.center[1], st.position[2] - j.center[2]);
+    groups[st.joint].add(mesh);
     if (kind === 'site') otherSites.push(mesh);
   });
   otherSites.forEach((m) => { m.visible = false; });
 
-  // Measured markers and the residual lines to their Sites.
+  // Measured markers and the residual lines to their Sites; the held-out markers (left out of the
+  // solve: --exclude-markers, rameno validate) in their own colour, as the model's prediction test.
   const nm = data.markers.names.length;
-  const markerMeshes = data.markers.names.map(() => {
-    const m = ball(0.012, markerMat);
+  const heldOut = new Set(data.markers.excluded || []);
+  const markerMeshes = data.markers.names.map((_, k) => {
+    const m = ball(heldOut.has(k) ? 0.014 : 0.012, heldOut.has(k) ? heldOutMat : markerMat);
     scene.add(m);
     return m;
   });
@@ -121,10 +212,29 @@ function main() {
   residualGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(nm * 6), 3));
   const residuals = new THREE.LineSegments(residualGeo, new THREE.LineBasicMaterial({ color: 0xd0006f }));
   scene.add(residuals);
+  // The trial's markers the solve did not use, and the line to the model Site of the same name.
+  const un = data.untracked || { names: [], sites: [], positions: [] };
+  const nu = un.names.length;
+  const untrackedMeshes = un.names.map(() => {
+    const m = ball(0.012, untrackedMat);
+    scene.add(m);
+    return m;
+  });
+  const untrackedGeo = new THREE.BufferGeometry();
+  untrackedGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(Math.max(nu, 1) * 6), 3));
+  const untrackedLines = new THREE.LineSegments(untrackedGeo, new THREE.LineBasicMaterial({ color: 0x8e44ad }));
+  scene.add(untrackedLines);
+  const untrackedAt = (f, k) => {
+    const i = 3 * (f * nu + k), p = un.positions;
+    return p[i] === null ? null : [p[i], p[i + 1], p[i + 2]];
+  };
+  if (!nu) $('legend-untracked').hidden = true;
+  if (!heldOut.size) $('legend-held-out').hidden = true;
+  if (!cmp) $('legend-ghost').hidden = true;
 
   // The scapula as a triangle TS–AI–AA (right side when present).
   const scapIdx = ['r_trigonum_spinae', 'r_angulus_inferior', 'r_angulus_acromialis']
-    .map((name) => sites.findIndex((s) => s.name === name));
+    .map((name) => sites.findIndex((st) => st.name === name));
   let scapula = null;
   if (scapIdx.every((i) => i >= 0)) {
     const g = new THREE.BufferGeometry();
@@ -142,19 +252,33 @@ function main() {
     }
   };
 
+  // --- timeline marks -------------------------------------------------------------------------------
+  const marks = timelineMarks(data);
+  const marksEl = $('marks');
+  const addRuns = (runs, cls, what) => {
+    for (const [a, b] of runs) {
+      const el = document.createElement('div');
+      el.className = `mark ${cls}`;
+      const span = Math.max(n - 1, 1);
+      el.style.left = `${(100 * a) / span}%`;
+      el.style.width = `max(2px, ${(100 * (b - a)) / span}%)`;
+      el.dataset.first = String(a);
+      el.dataset.last = String(b);
+      el.title = a === b ? `${what}: frame ${data.frames[a]}` : `${what}: frames ${data.frames[a]}–${data.frames[b]}`;
+      el.addEventListener('click', () => { pause(); setFrame(a); });
+      marksEl.appendChild(el);
+    }
+  };
+  addRuns(marks.filledRuns, 'filled', 'gap-filled');
+  addRuns(marks.failedRuns, 'failed', 'not converged');
+  $('marks-legend').textContent =
+    `${marks.failed.length} failed frame${marks.failed.length === 1 ? '' : 's'} (red), ` +
+    `${marks.filled.length} gap-filled (amber)`;
+
   // --- plots ------------------------------------------------------------------------------------
   const x = data.times.map((t) => t - data.times[0]);
-  const labels = data.angles.labels;
-  const chosen = new Set(defaultAngles(labels));
-  const picker = $('angle-picker');
-  labels.forEach((l, i) => {
-    const o = document.createElement('option');
-    o.value = String(i);
-    o.textContent = l;
-    o.selected = chosen.has(i);
-    picker.appendChild(o);
-  });
   const palette = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22'];
+  const dashB = [6, 4];
   let current = 0;
   const cursorPlugin = () => ({
     hooks: {
@@ -172,14 +296,32 @@ function main() {
       },
     },
   });
-  const plots = [];
-  const makePlot = (el, title, yLabel, series, values) => {
+  // Each plot: its uPlot, and what its CSV holds (the curves as plotted, B's at A's frames).
+  const plots = new Map();
+  // The legend shows the values of the current frame, always: at load, after a jump, and when the
+  // mouse leaves a plot (uPlot would otherwise show the hovered or the last frame).
+  const syncPlot = (u) => {
+    u.setCursor({ left: u.valToPos(x[current], 'x'), top: 4 }, false);
+    u.setLegend({ idx: current }, false);
+  };
+  const valueOf = (_, v) => (v === null || v === undefined ? '–' : v.toFixed(2));
+  const makePlot = (id, title, yLabel, series, values) => {
+    const box = $(id);
+    const el = box.querySelector('.plot');
+    if (plots.has(id)) plots.get(id).u.destroy();
+    el.textContent = '';
+    box.hidden = !series.length;
+    if (!series.length) {
+      plots.delete(id);
+      return null;
+    }
     const width = Math.max(280, el.clientWidth || 420);
     const opts = {
       title, width, height: 170, plugins: [cursorPlugin()],
       scales: { x: { time: false } },
       axes: [{ label: 'time (s)' }, { label: yLabel }],
-      series: [{ label: 'time (s)', value: (_, v) => (v === null || v === undefined ? '–' : v.toFixed(3)) }, ...series],
+      series: [{ label: 'time (s)', value: (_, v) => (v === null || v === undefined ? '–' : v.toFixed(3)) },
+        ...series.map((sr) => ({ value: valueOf, width: 1.5, ...sr }))],
       cursor: { y: false, drag: { x: false, y: false } },
     };
     const u = new uPlot(opts, [x, ...values], el);
@@ -187,22 +329,88 @@ function main() {
       const idx = u.cursor.idx;
       if (idx !== null && idx !== undefined) setFrame(idx);
     });
-    plots.push(u);
+    u.over.addEventListener('mouseleave', () => syncPlot(u));
+    plots.set(id, { u, title, yLabel, names: series.map((sr) => sr.label), values });
+    syncPlot(u);
     return u;
   };
-  let anglePlot = null;
-  const buildAnglePlot = () => {
-    if (anglePlot) {
-      anglePlot.destroy();
-      plots.splice(plots.indexOf(anglePlot), 1);
+  // PNG: the plot's canvas (curves and axes) under its title, over a legend of its curves.
+  const plotPng = (id) => {
+    const { u, title, names } = plots.get(id);
+    const src = u.ctx.canvas, ratio = src.width / Math.max(u.width, 1);
+    const c = document.createElement('canvas');
+    const lineH = 16 * ratio;
+    c.width = src.width;
+    c.height = src.height + 2 * lineH + Math.ceil(names.length / 3) * lineH;
+    const g = c.getContext('2d');
+    g.fillStyle = '#fff';
+    g.fillRect(0, 0, c.width, c.height);
+    g.fillStyle = '#111';
+    g.font = `${13 * ratio}px sans-serif`;
+    g.fillText(title, 8 * ratio, lineH);
+    g.drawImage(src, 0, 1.5 * lineH);
+    names.forEach((name, k) => {
+      const sr = u.series[k + 1];
+      const cx = (8 + (k % 3) * 200) * ratio, cy = src.height + 2.5 * lineH + Math.floor(k / 3) * lineH;
+      g.strokeStyle = sr.stroke();
+      g.lineWidth = 2 * ratio;
+      g.setLineDash(sr.dash ? sr.dash.map((v) => v * ratio) : []);
+      g.beginPath();
+      g.moveTo(cx, cy - 4 * ratio);
+      g.lineTo(cx + 18 * ratio, cy - 4 * ratio);
+      g.stroke();
+      g.fillStyle = '#111';
+      g.font = `${11 * ratio}px sans-serif`;
+      g.fillText(name, cx + 24 * ratio, cy);
+    });
+    return c.toDataURL('image/png');
+  };
+  const plotCsvText = (id) => {
+    const { names, values } = plots.get(id);
+    return plotCsv(['frame', 'time', ...names], [data.frames, data.times, ...values]);
+  };
+  const stem = (data.summary && data.summary.trial) || 'rameno';
+  document.querySelectorAll('.plot-box').forEach((box) => {
+    const id = box.id;
+    box.querySelector('.png').addEventListener('click', () => download(`${stem}-${id}.png`, plotPng(id)));
+    box.querySelector('.csv').addEventListener('click', () =>
+      download(`${stem}-${id}.csv`, URL.createObjectURL(new Blob([plotCsvText(id)], { type: 'text/csv' }))));
+  });
+
+  // The angle list: the ISB angles by their anatomical names, then the joint model's DOFs.
+  const series = angleSeries(data);
+  const cmpSeries = cmp ? new Map(angleSeries(cmp).map((sr) => [sr.key, sr])) : null;
+  const chosen = new Set(defaultSeries(series));
+  const picker = $('angle-picker');
+  const optgroups = new Map();
+  series.forEach((sr, i) => {
+    if (!optgroups.has(sr.group)) {
+      const g = document.createElement('optgroup');
+      g.label = sr.group;
+      optgroups.set(sr.group, g);
+      picker.appendChild(g);
     }
-    const picked = [...picker.selectedOptions].map((o) => Number(o.value));
-    const el = $('plot-angles');
-    el.textContent = '';
-    if (!picked.length) return;
-    anglePlot = makePlot(el, 'Joint angles', 'degrees',
-      picked.map((i, k) => ({ label: labels[i], stroke: palette[k % palette.length], width: 1.5 })),
-      picked.map((i) => data.angles.degrees[i]));
+    const o = document.createElement('option');
+    o.value = String(i);
+    o.textContent = sr.name;
+    o.selected = chosen.has(sr.key);
+    optgroups.get(sr.group).appendChild(o);
+  });
+  const buildAnglePlot = () => {
+    const picked = [...picker.selectedOptions].map((o) => series[Number(o.value)]);
+    const specs = [], values = [];
+    picked.forEach((sr, k) => {
+      specs.push({ label: `${cmp ? 'A ' : ''}${sr.label}`, stroke: palette[k % palette.length] });
+      values.push(sr.degrees);
+    });
+    if (cmp)
+      picked.forEach((sr, k) => {
+        const b = cmpSeries.get(sr.key);
+        if (!b) return;
+        specs.push({ label: `B ${sr.label}`, stroke: palette[k % palette.length], dash: dashB });
+        values.push(...alignedValues(align, [b.degrees]));
+      });
+    makePlot('plot-angles', 'Joint angles', 'degrees', specs, values);
   };
   buildAnglePlot();
   picker.addEventListener('change', () => {
@@ -211,43 +419,93 @@ function main() {
   });
   const firstPicked = [...picker.options].find((o) => o.selected);
   if (firstPicked) picker.scrollTop = firstPicked.offsetTop - picker.offsetTop;
-  makePlot($('plot-error'), 'Marker error', 'mm', [
-    { label: 'RMS', stroke: '#1f77b4', width: 1.5 },
-    { label: 'max', stroke: '#d62728', width: 1.2 },
-  ], [data.errors.rms_mm, data.errors.max_mm]);
-  makePlot($('plot-iterations'), 'Iterations per frame (all chains)', 'iterations', [
-    { label: 'iterations', stroke: '#2ca02c', width: 1.5, paths: uPlot.paths.stepped({ align: 1 }) },
-  ], [data.iterations]);
+
+  const errSpecs = [{ label: `${cmp ? 'A ' : ''}RMS`, stroke: '#1f77b4' }, { label: `${cmp ? 'A ' : ''}max`, stroke: '#d62728', width: 1.2 }];
+  const errValues = [data.errors.rms_mm, data.errors.max_mm];
+  if (cmp) {
+    errSpecs.push({ label: 'B RMS', stroke: '#1f77b4', dash: dashB }, { label: 'B max', stroke: '#d62728', width: 1.2, dash: dashB });
+    errValues.push(...alignedValues(align, [cmp.errors.rms_mm, cmp.errors.max_mm]));
+  }
+  makePlot('plot-error', 'Marker error (tracked markers)', 'mm', errSpecs, errValues);
+
+  // Per-marker residuals, mm: the markers chosen in their list (the worst three first).
+  const mpicker = $('marker-picker');
+  const worst = new Set(worstMarkers(data, 3));
+  const label = (k) => `${data.markers.labels[k]}${heldOut.has(k) ? ' (held out)' : ''}`;
+  data.markers.labels.forEach((_, k) => {
+    const o = document.createElement('option');
+    o.value = String(k);
+    o.textContent = label(k);
+    o.selected = worst.has(k);
+    mpicker.appendChild(o);
+  });
+  const cmpMarker = (k) => (cmp ? cmp.markers.names.indexOf(data.markers.names[k]) : -1);
+  const buildResidualPlot = () => {
+    const picked = [...mpicker.selectedOptions].map((o) => Number(o.value));
+    const specs = [], values = [];
+    picked.forEach((k, i) => {
+      specs.push({ label: `${cmp ? 'A ' : ''}${label(k)}`, stroke: palette[i % palette.length] });
+      values.push(markerErrorCurve(data, k));
+    });
+    if (cmp)
+      picked.forEach((k, i) => {
+        const kb = cmpMarker(k);
+        if (kb < 0) return;
+        specs.push({ label: `B ${label(k)}`, stroke: palette[i % palette.length], dash: dashB });
+        values.push(...alignedValues(align, [markerErrorCurve(cmp, kb)]));
+      });
+    makePlot('plot-residuals', 'Residual per marker', 'mm', specs, values);
+  };
+  buildResidualPlot();
+  mpicker.addEventListener('change', () => {
+    buildResidualPlot();
+    setFrame(current);
+  });
+
+  const itSpecs = [{ label: `${cmp ? 'A ' : ''}iterations`, stroke: '#2ca02c', paths: uPlot.paths.stepped({ align: 1 }) }];
+  const itValues = [data.iterations];
+  if (cmp) {
+    itSpecs.push({ label: 'B iterations', stroke: '#2ca02c', dash: dashB, paths: uPlot.paths.stepped({ align: 1 }) });
+    itValues.push(...alignedValues(align, [cmp.iterations]));
+  }
+  makePlot('plot-iterations', 'Iterations per frame (all chains)', 'iterations', itSpecs, itValues);
 
   // --- one frame ---------------------------------------------------------------------------------
   const slider = $('scrub');
   slider.max = String(n - 1);
-  const tmpQ = new THREE.Quaternion();
-  const moving = data.rotations.joints, m = moving.length;
   function setFrame(i) {
     current = Math.max(0, Math.min(n - 1, Math.round(Number(i)) || 0));
     const f = current;
-    const t = data.root.translation, r = data.root.rotation;
-    groups[0].position.set(t[3 * f], t[3 * f + 1], t[3 * f + 2]);
-    groups[0].quaternion.set(r[4 * f + 1], r[4 * f + 2], r[4 * f + 3], r[4 * f]);
-    const v = data.rotations.values;
-    for (let k = 0; k < m; ++k) {
-      const o = 4 * (f * m + k);
-      groups[moving[k]].quaternion.copy(tmpQ.set(v[o + 1], v[o + 2], v[o + 3], v[o]));
+    poseSkeleton(data, groups, f);
+    if (ghost) {
+      const fb = align[f];
+      ghost[0].visible = fb !== null;
+      if (fb !== null) poseSkeleton(cmp, ghost, fb);
     }
     const pose = worldPose(data, f);
     const lines = residualGeo.attributes.position.array;
     for (let k = 0; k < nm; ++k) {
       const p = markerAt(data, f, k);
-      const s = data.markers.sites[k];
+      const st = data.markers.sites[k];
       markerMeshes[k].visible = p !== null;
       if (p) markerMeshes[k].position.set(p[0], p[1], p[2]);
-      const q = s >= 0 ? pose.sites[s] : null;
+      const q = st >= 0 ? pose.sites[st] : null;
       const a = p || q || [0, 0, 0], b = (p && q) ? q : a;
       lines.set([a[0], a[1], a[2], b[0], b[1], b[2]], 6 * k);
     }
     residualGeo.attributes.position.needsUpdate = true;
     residualGeo.computeBoundingSphere();
+    const ulines = untrackedGeo.attributes.position.array;
+    for (let k = 0; k < nu; ++k) {
+      const p = untrackedAt(f, k);
+      untrackedMeshes[k].visible = p !== null;
+      if (p) untrackedMeshes[k].position.set(p[0], p[1], p[2]);
+      const q = un.sites[k] >= 0 ? pose.sites[un.sites[k]] : null;
+      const a = p || [0, 0, 0], b = (p && q) ? q : a;
+      ulines.set([a[0], a[1], a[2], b[0], b[1], b[2]], 6 * k);
+    }
+    untrackedGeo.attributes.position.needsUpdate = true;
+    untrackedGeo.computeBoundingSphere();
     if (scapula) {
       const arr = scapula.geometry.attributes.position.array;
       scapIdx.forEach((si, k) => arr.set(pose.sites[si], 3 * k));
@@ -261,9 +519,9 @@ function main() {
     const rms = data.errors.rms_mm[f], mx = data.errors.max_mm[f];
     $('frame-error').textContent = rms === null ? '—' : `${rms.toFixed(1)} mm RMS, ${mx.toFixed(1)} mm max`;
     $('frame-iterations').textContent = `${data.iterations[f]}${data.converged[f] ? '' : ' (not converged)'}`;
+    $('frame-quality').textContent = data.quality ? data.quality[f] : (data.converged[f] ? 'ok' : 'not_converged');
     $('frame-worst').textContent = worstMarker(f);
-    // The legends show the values of this frame.
-    for (const u of plots) u.setCursor({ left: u.valToPos(x[f], 'x'), top: 4 });
+    for (const { u } of plots.values()) syncPlot(u);
     render();
     return f;
   }
@@ -272,7 +530,7 @@ function main() {
     let best = -1, name = '—';
     for (let k = 0; k < nm; ++k) {
       const e = per[f * nm + k];
-      if (e !== null && e > best) {
+      if (e !== null && e > best && !heldOut.has(k)) {
         best = e;
         name = `${data.markers.labels[k]} ${e.toFixed(1)} mm`;
       }
@@ -286,7 +544,7 @@ function main() {
   controls.addEventListener('change', render);
   window.addEventListener('resize', () => {
     render();
-    for (const u of plots) u.setSize({ width: Math.max(280, u.root.parentElement.clientWidth), height: 170 });
+    for (const { u } of plots.values()) u.setSize({ width: Math.max(280, u.root.parentElement.clientWidth), height: 170 });
   });
 
   // --- timeline -------------------------------------------------------------------------------------
@@ -321,7 +579,7 @@ function main() {
   $('prev').addEventListener('click', () => { pause(); setFrame(current - 1); });
   $('next').addEventListener('click', () => { pause(); setFrame(current + 1); });
   $('show-sites').addEventListener('change', (e) => {
-    otherSites.forEach((s) => { s.visible = e.target.checked; });
+    otherSites.forEach((st) => { st.visible = e.target.checked; });
     render();
   });
   window.addEventListener('keydown', (e) => {
@@ -332,6 +590,38 @@ function main() {
   });
 
   setFrame(0);
+  // After the first layout the plots may have been sized again: put their legends on the frame.
+  requestAnimationFrame(() => { for (const { u } of plots.values()) syncPlot(u); });
+
+  // What the page shows, for tests and scripts.
+  const state = () => ({
+    frame: current,
+    frameNumber: data.frames[current],
+    readout: Number($('frame-number').textContent),
+    plots: [...plots.entries()].map(([id, { u, names }]) => ({
+      id,
+      names,
+      legendIdx: u.legend.idx,
+      cursorIdx: u.cursor.idx,
+      legendValues: [...u.root.querySelectorAll('.u-legend .u-series')].slice(1)
+        .map((tr) => tr.querySelector('.u-value')?.textContent ?? ''),
+    })),
+    marks: {
+      failed: [...marksEl.querySelectorAll('.mark.failed')].map((el) => [Number(el.dataset.first), Number(el.dataset.last)]),
+      filled: [...marksEl.querySelectorAll('.mark.filled')].map((el) => [Number(el.dataset.first), Number(el.dataset.last)]),
+    },
+    heldOut: [...heldOut].map((k) => ({
+      name: data.markers.names[k], visible: markerMeshes[k].visible, colour: markerMeshes[k].material.color.getHex(),
+      position: markerMeshes[k].position.toArray(),
+    })),
+    untracked: un.names.map((name, k) => ({
+      name, site: un.sites[k], visible: untrackedMeshes[k].visible, colour: untrackedMeshes[k].material.color.getHex(),
+      position: untrackedMeshes[k].position.toArray(),
+      line: Array.from(untrackedGeo.attributes.position.array.slice(6 * k, 6 * k + 6)),
+    })),
+    markerColour: nm ? markerMeshes.find((_, k) => !heldOut.has(k))?.material.color.getHex() : null,
+    ghost: ghost ? { visible: ghost[0].visible, opacity: ghostBoneMat.opacity, frame: align[current] } : null,
+  });
   window.ramenoViewer = {
     ready: true,
     frameCount: n,
@@ -340,6 +630,9 @@ function main() {
     frameNumber: () => data.frames[current],
     play,
     pause,
+    state,
+    plotPng,
+    plotCsv: plotCsvText,
   };
 }
 

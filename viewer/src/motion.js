@@ -101,3 +101,111 @@ export function defaultAngles(labels) {
   if (picked.length) return picked;
   return labels.slice(0, 3).map((_, i) => i);
 }
+
+// --- the lab's view: angle names, timeline marks, exports, comparison ---------------------------
+
+const ISB_JOINTS = {
+  ht: 'humerothoracic', gh: 'glenohumeral', st: 'scapulothoracic', sc: 'sternoclavicular', ac: 'acromioclavicular',
+};
+
+/**
+ * The anatomical name of an angles-isb.csv column ("ht.elevation" → "humerothoracic elevation";
+ * "ac.y" → "acromioclavicular Y (1st of Y–X–Z)"), or null for a label that is not one.
+ */
+export function isbAngleName(label) {
+  const [joint, angle] = label.split('.');
+  const name = ISB_JOINTS[joint];
+  if (!name || !angle) return null;
+  if (/^[xyz]$/.test(angle)) {
+    const order = { y: '1st', x: '2nd', z: '3rd' }[angle];
+    return `${name} ${angle.toUpperCase()} (${order} of Y–X–Z)`;
+  }
+  return `${name} ${angle.replaceAll('_', ' ')}`;
+}
+
+/**
+ * Every curve the angle list offers: the ISB angles first (motion.isb, angles-isb.csv's columns,
+ * with their anatomical names), then the joint model's DOFs (angles.csv's columns). Each is
+ * {key, group, label, name, degrees}; `key` is unique ("isb:ht.elevation", "dof:r_shoulder.z").
+ */
+export function angleSeries(data) {
+  const out = [];
+  if (data.isb)
+    data.isb.labels.forEach((l, i) => out.push({
+      key: `isb:${l}`, group: 'ISB (Wu et al. 2005), angles-isb.csv', label: l, name: `${isbAngleName(l) ?? l} (${l})`,
+      degrees: data.isb.degrees[i],
+    }));
+  data.angles.labels.forEach((l, i) => out.push({
+    key: `dof:${l}`, group: 'joint model DOFs, angles.csv', label: l, name: l, degrees: data.angles.degrees[i],
+  }));
+  return out;
+}
+
+/** The curves shown first: the humerothoracic and scapulothoracic angles, else defaultAngles. */
+export function defaultSeries(series) {
+  const isb = series.filter((s) => s.key.startsWith('isb:ht.') || s.key.startsWith('isb:st.')).map((s) => s.key);
+  if (isb.length) return isb;
+  const dofs = series.filter((s) => s.key.startsWith('dof:'));
+  return defaultAngles(dofs.map((s) => s.label)).map((i) => dofs[i].key);
+}
+
+/**
+ * The frames the timeline marks: `failed` (not converged or not placed: angles.csv's
+ * not_converged) and `filled` (a tracked marker gap-filled), as sorted frame indices, and the same
+ * as runs [first, last] of consecutive indices for drawing.
+ */
+export function timelineMarks(data) {
+  const n = data.frames.length, failed = [], filled = [];
+  for (let f = 0; f < n; ++f) {
+    const q = data.quality ? data.quality[f] : (data.converged[f] ? 'ok' : 'not_converged');
+    const flags = q.split('+');
+    if (flags.includes('not_converged')) failed.push(f);
+    if (flags.includes('filled')) filled.push(f);
+  }
+  const runs = (list) => {
+    const out = [];
+    for (const f of list) {
+      if (out.length && out[out.length - 1][1] === f - 1) out[out.length - 1][1] = f;
+      else out.push([f, f]);
+    }
+    return out;
+  };
+  return { failed, filled, failedRuns: runs(failed), filledRuns: runs(filled) };
+}
+
+/** For each frame of `a`, the index of the frame of `b` with the same trial frame number, or null. */
+export function alignFrames(a, b) {
+  const index = new Map(b.frames.map((fr, i) => [fr, i]));
+  return a.frames.map((fr) => (index.has(fr) ? index.get(fr) : null));
+}
+
+/** `values` (one array per series, frame-aligned with `b`) taken at the frames of `a`. */
+export function alignedValues(align, values) {
+  return values.map((v) => align.map((i) => (i === null ? null : v[i])));
+}
+
+/** Marker k's error curve (mm, null where missing) from errors.per_marker_mm (frames × markers). */
+export function markerErrorCurve(data, k) {
+  const nm = data.markers.names.length;
+  return data.frames.map((_, f) => data.errors.per_marker_mm[f * nm + k]);
+}
+
+/** The markers with the largest mean error, worst first (for the residual plot's first choice). */
+export function worstMarkers(data, count = 3) {
+  const nm = data.markers.names.length;
+  const mean = [];
+  for (let k = 0; k < nm; ++k) {
+    const c = markerErrorCurve(data, k).filter((v) => v !== null);
+    mean.push([k, c.length ? c.reduce((a, b) => a + b, 0) / c.length : -1]);
+  }
+  return mean.filter(([, m]) => m >= 0).sort((a, b) => b[1] - a[1]).slice(0, count).map(([k]) => k);
+}
+
+/** A plot's curves as CSV: a header of the names, then one row per frame (empty for null). */
+export function plotCsv(names, columns) {
+  const field = (s) => (/[",\n]/.test(s) ? `"${s.replaceAll('"', '""')}"` : s);
+  const lines = [names.map(field).join(',')];
+  const n = columns.length ? columns[0].length : 0;
+  for (let i = 0; i < n; ++i) lines.push(columns.map((c) => (c[i] === null || c[i] === undefined ? '' : String(c[i]))).join(','));
+  return `${lines.join('\n')}\n`;
+}

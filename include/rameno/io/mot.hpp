@@ -11,8 +11,14 @@
 /// frame); then one column per DOF in `columns`, labelled as angles.csv labels it
 /// (DofModel::label, e.g. "r_shoulder.z"). World is the trial's lab in model axes (+Y up, as
 /// OpenSim's ground).
+///
+/// Named columns (`rameno solve --mot-names`, docs/EXPORT.md): a DOF column may carry another name
+/// (`dof_names`), and columns that are not DOFs (the ISB angles) may follow the root's; the root
+/// and the DOFs without a counterpart keep rameno's names.
 
+#include <optional>
 #include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -22,10 +28,33 @@
 
 namespace rameno::io {
 
+/// Whose names the columns carry: rameno's (DofModel::label), or the coordinates of the OpenSim
+/// upper-limb model MoBL-ARMS (Holzbaur et al. 2005; Saul et al. 2015) where an angle truly is one
+/// of them (report::mot_layout).
+enum class MotNames { rameno, mobl_arms };
+/// "rameno", "mobl-arms"; parse returns nullopt otherwise.
+[[nodiscard]] std::string_view mot_names_name(MotNames names);
+[[nodiscard]] std::optional<MotNames> parse_mot_names(std::string_view text);
+
+/// A column that is not one of the DOFs: its name and one angle a frame (radians; NaN: none).
+struct MotColumn {
+  std::string name;
+  std::vector<double> radians;
+};
+
+/// The names and extra columns of a .mot: `dof_names` parallel to the DOF columns (empty entries,
+/// or an empty vector: DofModel::label), `extra` written after the root's columns.
+struct MotLayout {
+  std::vector<std::string> dof_names;
+  std::vector<MotColumn> extra;
+};
+
 /// The .mot text. `q` holds frames × dofs.size() angles in radians (TrialSolution::q layout) of
-/// the motion's frames. Throws std::invalid_argument for mismatched sizes.
+/// the motion's frames. Throws std::invalid_argument for mismatched sizes. A missing value (NaN)
+/// is written as NaN, as OpenSim writes it.
 [[nodiscard]] std::string format_mot(const model::Skeleton& skeleton, const anatomy::DofModel& dofs,
                                      const std::vector<anatomy::DofIndex>& columns, const model::Motion& motion,
-                                     std::span<const double> q, const std::string& name = "Coordinates");
+                                     std::span<const double> q, const MotLayout& layout = {},
+                                     const std::string& name = "Coordinates");
 
 }  // namespace rameno::io

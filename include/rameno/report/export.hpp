@@ -27,8 +27,10 @@
 
 #include "rameno/core/result.hpp"
 #include "rameno/io/bvh.hpp"
+#include "rameno/io/mot.hpp"
 #include "rameno/io/motion_x3d.hpp"
 #include "rameno/model/animation.hpp"
+#include "rameno/report/motion_json.hpp"
 #include "rameno/report/solve_report.hpp"
 
 namespace rameno::report {
@@ -37,6 +39,14 @@ namespace rameno::report {
 /// plan.markers; positions of the same frames, world, NaN for gaps).
 [[nodiscard]] model::Motion motion_from_solve(const SolveRecord& record);
 
+
+/// motion.mot's names and extra columns for `names` (docs/EXPORT.md, "motion.mot"). For
+/// io::MotNames::mobl_arms: elv_angle, shoulder_elv and shoulder_rot are angles-isb.csv's
+/// humerothoracic plane of elevation, elevation and axial rotation (the same table,
+/// isb_angle_table), and r_elbow.z (flexion, +z by docs/SHOULDER.md's default frames) is named
+/// elbow_flexion (when the solve moves it); every other column keeps rameno's name. nullopt and
+/// *why when the model lacks the ISB landmarks.
+[[nodiscard]] std::optional<io::MotLayout> mot_layout(const SolveRecord& record, io::MotNames names, std::string* why = nullptr);
 
 enum class ExportFormat { csv, mot, x3d, wrl, bvh, json, sites };
 
@@ -75,6 +85,10 @@ struct ExportOptions {
   io::X3dAnimation x3d_animation = io::X3dAnimation::interpolators;
   io::BvhWriteOptions bvh;
   std::string title;                      ///< for the X3D/VRML title and the viewer
+  /// The solve's settings that motion.json's summary names (the viewer's header).
+  MotionJsonSettings viewer_settings;
+  /// motion.mot's column names (io::MotNames): rameno's own, or an OpenSim model's coordinates.
+  io::MotNames mot_names = io::MotNames::rameno;
 };
 
 struct ExportedFile {

@@ -13,7 +13,18 @@
 ///   markers: {names, sites (index of the bound Site or -1), positions: frames × markers × 3 with
 ///             null for a gap} — the measured markers,
 ///   errors: {rms_mm, max_mm (per frame), per_marker_mm: frames × markers, null where missing},
-///   iterations, converged (per frame), angles: {labels, degrees: one curve per DOF}.
+///   iterations, converged (per frame), angles: {labels, degrees: one curve per DOF},
+///   quality: angles.csv's per-frame quality flags (report::angle_quality: "ok", "filled",
+///            "not_converged+jump", …),
+///   isb: {labels, degrees: one curve per column of angles-isb.csv (report::isb_angle_table, the
+///        same computation), null where a frame has no value} — absent when the model lacks the
+///        ISB landmarks,
+///   untracked: {names, sites (the model Site of the same name, prefix stripped, or -1),
+///               positions: frames × untracked × 3, null for a gap} — the trial's markers the
+///               solve did not use,
+///   summary: {trial, solver, protocol, model, marker_set (as the solve was told them; empty when
+///            unknown), frames, converged, failed, marker_rms_mm, marker_max_mm, worst_marker,
+///            worst_marker_rms_mm, filled_frames} (report::solve_stats).
 /// Numbers are rounded to 1e-6 (µm, µrad) to keep the file small.
 
 #include <optional>
@@ -26,8 +37,15 @@
 
 namespace rameno::report {
 
+/// What the viewer's summary header names: the solve's settings as the user gave them
+/// (report::SolveSettings), filled in by the pipeline; empty fields are shown as unknown.
+struct MotionJsonSettings {
+  std::string solver, protocol, model, marker_set;
+};
+
 struct MotionJsonOptions {
   std::string title;
+  MotionJsonSettings settings;
   std::optional<double> smoothing_hz;   ///< the cut-off the motion was smoothed with, if it was
   std::vector<std::string> scapula;     ///< Site names shown as the scapula (io::scapula_sites)
 };

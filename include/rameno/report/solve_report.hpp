@@ -133,6 +133,9 @@ struct SolveReport {
                                             const std::string& truth_path = {},
                                             double max_velocity_deg_s = kDefaultMaxAngularVelocityDegS);
 
+/// The trial row (MarkerTrial frame index) of each solved frame (the solution holds frame numbers).
+[[nodiscard]] std::vector<std::size_t> trial_rows(const SolveRecord& r);
+
 /// The DOFs that the plan's chains move, in chain order — the columns of angles.csv.
 [[nodiscard]] std::vector<anatomy::DofIndex> solved_dofs(const SolveRecord& r);
 
