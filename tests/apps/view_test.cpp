@@ -19,7 +19,10 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <pugixml.hpp>
+#include <map>
+#include <set>
 #include <sstream>
+#include <fmt/format.h>
 
 #include "rameno/anatomy/defaults.hpp"
 #include "rameno/io/hanim.hpp"
@@ -239,9 +242,294 @@ TEST_F(Export, ViewerPageShowsTheSolveInHeadlessChromium) {
   EXPECT_GT(c["nonBackground"].get<double>(), 0.01 * c["pixels"].get<double>()) << c.dump();
   EXPECT_GT(c["distinct"].get<int>(), 50) << c.dump();
   EXPECT_GT(c["differing"].get<int>(), 200) << c.dump();
-  EXPECT_EQ(j["plots"], 3);
+  EXPECT_EQ(j["plots"], 4);  // angles, marker error, per-marker residuals, iterations
   EXPECT_TRUE(j["errors"].empty()) << j["errors"].dump();
   EXPECT_TRUE(fs::exists(shot));
+}
+
+// A lab's solve, two of them, for the viewer's lab features (docs/VIEWER.md): the ABD-like trial
+// with an extra marker on the model Site r_radial_styloid that the marker set does not track, a
+// 5-frame gap in r_elbow_lat (gap-filled by the default cleaning), every root marker missing for
+// 12 frames (longer than the cleaning fills: those frames cannot be placed and fail), and
+// r_wrist_uln held out (--exclude-markers). A: the default solve; B: the thesis's protocol. The
+// page of A compared with B is loaded once in headless Chromium.
+class View : public Export {
+ protected:
+  static inline fs::path a, b, lab_trial;
+  static inline nlohmann::json page, motion_a, motion_b;
+  static inline bool skipped = false;
+  static inline std::string skip_reason;
+  static void SetUpTestSuite() {
+    dir = fs::temp_directory_path() / ("rameno-view-lab-test-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    using namespace rameno;
+    const model::Skeleton s = io::read_hanim(kModel).value();
+    const anatomy::DofModel dm = anatomy::default_dof_model(s);
+    std::vector<std::string> sites = clitest::kThesisRightArm;
+    sites.push_back("r_radial_styloid");
+    auto t = clitest::fk_trial(s, dm, sites, 60, 50,
+                               [&](double u, std::vector<double>& q, Eigen::Vector3d& root, Eigen::Quaterniond& turn) {
+                                 clitest::dof_angle(s, dm, q, "r_shoulder", "z") = -1.5 * std::sin(std::numbers::pi * u);
+                                 clitest::dof_angle(s, dm, q, "r_elbow", "z") = 0.8 * u;
+                                 root = Eigen::Vector3d(0.3 * u, 0.0, 0.5 - u);
+                                 turn = Eigen::AngleAxisd(0.6 * u, Eigen::Vector3d::UnitY());
+                               });
+    const auto col = [&](const char* name) { return *t.find_marker(name); };
+    for (std::size_t f = 20; f < 25; ++f) t.at(f, col("r_elbow_lat")) = mocap::MarkerTrial::gap();
+    for (std::size_t f = 40; f < 52; ++f)
+      for (const char* m : {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1"}) t.at(f, col(m)) = mocap::MarkerTrial::gap();
+    lab_trial = dir / "lab.tsv";
+    ASSERT_TRUE(io::write_qualisys_tsv(lab_trial.string(), t).ok());
+    a = dir / "lab-a";
+    b = dir / "lab-b";
+    const ShellRun ra = sh(kCli + " solve " + lab_trial.string() + " --exclude-markers r_wrist_uln --format csv,json,mot -o " +
+                           a.string() + " 2>&1");
+    ASSERT_EQ(ra.code, 0) << ra.out;
+    const ShellRun rb = sh(kCli + " solve " + lab_trial.string() + " --protocol thesis --format csv,json -o " + b.string() + " 2>&1");
+    ASSERT_EQ(rb.code, 0) << rb.out;
+    motion_a = nlohmann::json::parse(slurp(a / "motion.json"));
+    motion_b = nlohmann::json::parse(slurp(b / "motion.json"));
+    if (skip_reason = browser_skip_reason(); !skip_reason.empty()) return;
+    const ShellRun v = sh(kCli + " view " + a.string() + " --compare " + b.string() + " 2>&1");
+    if (v.code != 0 && v.out.find("was not built") != std::string::npos) {
+      skip_reason = v.out;
+      return;
+    }
+    ASSERT_EQ(v.code, 0) << v.out;
+    // The screenshots are kept for people to look at: <build>/viewer-shots/lab-*.png.
+    const fs::path shots = fs::current_path() / "viewer-shots";
+    page = script("shoot-view.mjs", "--page " + (a / "view.html").string() + " --frame 30 --out " +
+                                        (artefacts() / "viewer-lab-frame-30.png").string() + " --shots " + shots.string() +
+                                        " --prefix lab",
+                  &skipped);
+    if (skipped) skip_reason = page.dump();
+  }
+
+  void SetUp() override {
+    if (!skip_reason.empty()) GTEST_SKIP() << skip_reason;
+    ASSERT_FALSE(page.contains("failed")) << page.dump();
+    ASSERT_TRUE(page["errors"].empty()) << page["errors"].dump();
+  }
+
+  // A CSV file as rows of cells by column name.
+  static std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
+    std::istringstream in(slurp(p));
+    std::string line;
+    std::vector<std::string> head;
+    std::vector<std::map<std::string, std::string>> rows;
+    const auto cells = [](const std::string& l) {
+      std::vector<std::string> out;
+      std::string cell;
+      std::istringstream ls(l);
+      while (std::getline(ls, cell, ',')) out.push_back(cell);
+      if (!l.empty() && l.back() == ',') out.emplace_back();
+      return out;
+    };
+    if (std::getline(in, line)) head = cells(line);
+    while (std::getline(in, line)) {
+      const auto c = cells(line);
+      std::map<std::string, std::string> row;
+      for (std::size_t i = 0; i < head.size() && i < c.size(); ++i) row[head[i]] = c[i];
+      rows.push_back(row);
+    }
+    return rows;
+  }
+  static std::string two(double v) { return fmt::format("{:.2f}", v); }
+  // The index of a plot in a state, and of a series in it.
+  static const nlohmann::json& plot(const nlohmann::json& state, const std::string& id) {
+    for (const auto& p : state["plots"])
+      if (p["id"] == id) return p;
+    static const nlohmann::json none;
+    ADD_FAILURE() << "no plot " << id << " in " << state.dump();
+    return none;
+  }
+  static std::size_t series_index(const nlohmann::json& p, const std::string& name) {
+    const auto& names = p["names"];
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return i;
+    ADD_FAILURE() << "no series " << name << " in " << p.dump();
+    return 0;
+  }
+};
+
+TEST_F(View, ReadoutAndPlotsShowTheSameFrameAtLoadAndAlways) {
+  // At load (nothing touched), at frame 30, and after the mouse hovered the error plot elsewhere and
+  // left: every plot's legend is on the read-out's frame, and its values are that frame's.
+  for (const char* when : {"atLoad", "atFrame", "afterHover"}) {
+    const auto& st = page[when];
+    const int f = st["frame"];
+    EXPECT_EQ(f, std::string(when) == "atLoad" ? 0 : 30) << when;
+    EXPECT_EQ(st["readout"], motion_a["frames"][static_cast<std::size_t>(f)]) << when;
+    ASSERT_EQ(st["plots"].size(), 4u) << when;
+    for (const auto& p : st["plots"]) {
+      EXPECT_EQ(p["legendIdx"], f) << when << " " << p["id"];
+      EXPECT_EQ(p["cursorIdx"], f) << when << " " << p["id"];
+    }
+    const auto& err = plot(st, "plot-error");
+    const auto& rms = motion_a["errors"]["rms_mm"][static_cast<std::size_t>(f)];
+    EXPECT_EQ(err["legendValues"][series_index(err, "A RMS")], rms.is_null() ? "–" : two(rms.get<double>())) << when;
+    const auto& it = plot(st, "plot-iterations");
+    EXPECT_EQ(it["legendValues"][series_index(it, "A iterations")], two(motion_a["iterations"][static_cast<std::size_t>(f)].get<double>()))
+        << when;
+  }
+  // While the mouse is over it, the error plot follows the mouse: the check above is not empty.
+  EXPECT_NE(plot(page["hovering"], "plot-error")["legendIdx"], 30);
+}
+
+TEST_F(View, SummaryHeaderNamesTheSolveAsSummaryJsonDoes) {
+  ASSERT_EQ(page["summary"].size(), 2u);  // A and the compared B
+  for (const auto& [k, dirp] : {std::pair<std::size_t, fs::path>{0, a}, {1, b}}) {
+    const auto sj = nlohmann::json::parse(slurp(dirp / "summary.json"));
+    const auto& h = page["summary"][k];
+    EXPECT_EQ(h["trial"], "lab");
+    const std::string solver = h["solver"];
+    EXPECT_EQ(solver.rfind(k == 0 ? "lm (recommended" : "ccd (thesis", 0), 0u) << solver;
+    EXPECT_NE(h["model"].get<std::string>().find("rameno-humanoid"), std::string::npos) << h.dump();
+    EXPECT_NE(h["marker set"].get<std::string>().find("thesis.json"), std::string::npos) << h.dump();
+    const std::size_t frames = 60;
+    const auto& conv = sj["convergence"];
+    EXPECT_EQ(h["converged"], fmt::format("{} of {}", conv["converged"].get<std::size_t>(), frames)) << sj["convergence"].dump();
+    EXPECT_EQ(h["failed frames"], std::to_string(conv["failed"].get<std::size_t>()));
+    EXPECT_EQ(h["marker RMS"].get<std::string>().rfind(fmt::format("{:.1f} mm", conv["marker_rms_m"].get<double>() * 1000.0), 0), 0u)
+        << h.dump() << conv.dump();
+  }
+  // The failed frames are the 12 without any root marker (at least those).
+  EXPECT_GE(std::stoi(page["summary"][0]["failed frames"].get<std::string>()), 12);
+}
+
+TEST_F(View, TimelineMarksTheFramesAnglesCsvFlags) {
+  // The marks, expanded to frames, are exactly the frames angles.csv's quality column flags.
+  const auto rows = read_csv(a / "angles.csv");
+  ASSERT_EQ(rows.size(), 60u);
+  std::set<int> failed, filled;
+  for (std::size_t f = 0; f < rows.size(); ++f) {
+    const std::string q = rows[f].at("quality");
+    if (q.find("not_converged") != std::string::npos) failed.insert(static_cast<int>(f));
+    if (q.find("filled") != std::string::npos) filled.insert(static_cast<int>(f));
+  }
+  const auto expand = [](const nlohmann::json& runs) {
+    std::set<int> out;
+    for (const auto& r : runs)
+      for (int f = r[0]; f <= r[1].get<int>(); ++f) out.insert(f);
+    return out;
+  };
+  const auto& marks = page["atLoad"]["marks"];
+  EXPECT_EQ(expand(marks["failed"]), failed);
+  EXPECT_EQ(expand(marks["filled"]), filled);
+  for (int f = 40; f < 52; ++f) EXPECT_TRUE(failed.count(f)) << f;
+  for (int f = 20; f < 25; ++f) EXPECT_TRUE(filled.count(f)) << f;
+}
+
+TEST_F(View, AngleListNamesTheIsbAnglesAndPlotsTheHumerothoracicAndScapulothoracicOnes) {
+  const auto& list = page["angleList"];
+  std::map<std::string, bool> selected;
+  for (const auto& o : list) selected[o["text"]] = o["selected"];
+  for (const char* name : {"humerothoracic plane of elevation (ht.plane_of_elevation)", "humerothoracic elevation (ht.elevation)",
+                           "humerothoracic axial rotation (ht.axial_rotation)",
+                           "scapulothoracic internal rotation (st.internal_rotation)",
+                           "scapulothoracic upward rotation (st.upward_rotation)",
+                           "scapulothoracic posterior tilt (st.posterior_tilt)"}) {
+    ASSERT_TRUE(selected.count(name)) << name;
+    EXPECT_TRUE(selected[name]) << name;
+  }
+  for (const char* name : {"glenohumeral elevation (gh.elevation)", "sternoclavicular retraction (sc.retraction)",
+                           "acromioclavicular Y (1st of Y–X–Z) (ac.y)", "r_shoulder.z"}) {
+    ASSERT_TRUE(selected.count(name)) << name;
+    EXPECT_FALSE(selected[name]) << name;
+  }
+  // The plotted values at frame 30 are angles-isb.csv's (A) — and B's for B's dashed curves.
+  for (const auto& [prefix, dirp] : {std::pair<std::string, fs::path>{"A ", a}, {"B ", b}}) {
+    const auto isb = read_csv(dirp / "angles-isb.csv");
+    const auto& p = plot(page["atFrame"], "plot-angles");
+    for (const char* c : {"ht.elevation", "st.upward_rotation"}) {
+      const std::string cell = isb.at(30).at(c);
+      const std::string shown = p["legendValues"][series_index(p, prefix + c)];
+      if (cell.empty())
+        EXPECT_EQ(shown, "–") << prefix << c;
+      else
+        EXPECT_EQ(shown, two(std::stod(cell))) << prefix << c;
+    }
+  }
+}
+
+TEST_F(View, HeldOutAndUntrackedMarkersAreDrawnInTheirOwnColours) {
+  const auto& st = page["atFrame"];
+  ASSERT_EQ(st["heldOut"].size(), 1u);
+  EXPECT_EQ(st["heldOut"][0]["name"], "r_wrist_uln");
+  ASSERT_EQ(st["untracked"].size(), 1u);
+  const auto& u = st["untracked"][0];
+  EXPECT_EQ(u["name"], "r_radial_styloid");
+  EXPECT_TRUE(u["visible"]);
+  const std::set<int> colours{st["markerColour"].get<int>(), st["heldOut"][0]["colour"].get<int>(), u["colour"].get<int>()};
+  EXPECT_EQ(colours.size(), 3u) << st.dump();
+  // The untracked marker is drawn where it was measured, with a line from it to its model Site:
+  // the trial was made by forward kinematics, so the solved Site is within a few mm of it.
+  const auto& pos = motion_a["untracked"]["positions"];
+  const auto site = motion_a["untracked"]["sites"][0].get<int>();
+  EXPECT_EQ(motion_a["skeleton"]["sites"][static_cast<std::size_t>(site)]["name"], "r_radial_styloid");
+  double line = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(u["position"][k].get<double>(), pos[30 * 3 + k].get<double>(), 1e-6);
+    EXPECT_NEAR(u["line"][k].get<double>(), pos[30 * 3 + k].get<double>(), 1e-6);
+    line += std::pow(u["line"][k + 3].get<double>() - u["line"][k].get<double>(), 2);
+  }
+  EXPECT_LT(std::sqrt(line), 0.03);
+  // The held-out marker is where it was measured too.
+  const auto& mk = motion_a["markers"];
+  const std::size_t nm = mk["names"].size();
+  const auto k = static_cast<std::size_t>(std::find(mk["names"].begin(), mk["names"].end(), "r_wrist_uln") - mk["names"].begin());
+  for (std::size_t c = 0; c < 3; ++c)
+    EXPECT_NEAR(st["heldOut"][0]["position"][c].get<double>(), mk["positions"][(30 * nm + k) * 3 + c].get<double>(), 1e-6);
+}
+
+TEST_F(View, PlotsExportAsPngAndCsv) {
+  const auto& png = page["downloads"]["png"];
+  EXPECT_EQ(png["name"], "lab-plot-angles.png");
+  EXPECT_EQ(png["head"], nlohmann::json::parse("[137,80,78,71,13,10,26,10]"));  // the PNG signature
+  EXPECT_GT(png["bytes"].get<int>(), 2000);
+  const auto& csv = page["downloads"]["csv"];
+  EXPECT_EQ(csv["name"], "lab-plot-angles.csv");
+  const fs::path saved = dir / "angles-plot.csv";
+  std::ofstream(saved) << csv["text"].get<std::string>();
+  const auto rows = read_csv(saved);
+  const auto isb = read_csv(a / "angles-isb.csv");
+  ASSERT_EQ(rows.size(), 60u);
+  for (std::size_t f = 0; f < rows.size(); ++f) {
+    EXPECT_EQ(rows[f].at("frame"), isb[f].at("frame"));
+    const std::string want = isb[f].at("ht.elevation"), got = rows[f].at("A ht.elevation");
+    if (want.empty())
+      EXPECT_EQ(got, "") << f;
+    else
+      EXPECT_NEAR(std::stod(got), std::stod(want), 1e-4) << f;
+  }
+}
+
+TEST_F(View, ComparedSolveIsOverlaidDashedAndGhosted) {
+  const auto& st = page["atFrame"];
+  ASSERT_TRUE(st["ghost"].is_object()) << st.dump();
+  EXPECT_TRUE(st["ghost"]["visible"]);
+  EXPECT_LT(st["ghost"]["opacity"].get<double>(), 0.5);
+  EXPECT_EQ(st["ghost"]["frame"], 30);  // the same trial: frame numbers match one for one
+  for (const char* id : {"plot-angles", "plot-error", "plot-iterations"}) {
+    const auto& p = plot(st, id);
+    std::size_t as = 0, bs = 0;
+    for (const auto& n : p["names"]) {
+      const std::string name = n;
+      as += name.rfind("A ", 0) == 0;
+      bs += name.rfind("B ", 0) == 0;
+    }
+    EXPECT_GT(as, 0u) << id;
+    EXPECT_EQ(as, bs) << p.dump();
+  }
+  const auto& err = plot(st, "plot-error");
+  const auto& rms_b = motion_b["errors"]["rms_mm"][30];
+  EXPECT_EQ(err["legendValues"][series_index(err, "B RMS")], rms_b.is_null() ? "–" : two(rms_b.get<double>()));
+  // A folder to compare with that holds no motion.json is refused, naming it.
+  fs::create_directories(dir / "nojson");
+  const ShellRun r = sh(kCli + " view " + a.string() + " --compare " + (dir / "nojson").string() + " 2>&1");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find((dir / "nojson").string() + " holds no motion.json"), std::string::npos) << r.out;
 }
 
 // Interpolates the OrientationInterpolator `def` of an X3D file at fraction u, as a browser must.

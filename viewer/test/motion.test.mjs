@@ -1,7 +1,10 @@
 // node --test: the viewer's reading of motion.json (src/motion.js), against hand-computed poses.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { checkMotion, worldPose, frameAtTime, markerAt, defaultAngles, rotate, quatMul } from '../src/motion.js';
+import {
+  checkMotion, worldPose, frameAtTime, markerAt, defaultAngles, rotate, quatMul, isbAngleName, angleSeries, defaultSeries,
+  timelineMarks, alignFrames, alignedValues, markerErrorCurve, worstMarkers, plotCsv,
+} from '../src/motion.js';
 
 // Two joints: a root at (0, 1, 0) and an arm joint at (−0.2, 1.4, 0) carrying a hand Site 0.5 m
 // below it. Frame 0 at rest; frame 1 moved by (1, 0, 2), the root turned 90° about +Y, the arm
@@ -60,4 +63,54 @@ test('a wrong file is refused with a reason', () => {
   const d = motion();
   d.root.rotation.pop();
   assert.throws(() => checkMotion(d), /root.rotation has 7 values, 8 expected/);
+});
+
+test('ISB columns get their anatomical names; other labels none', () => {
+  assert.equal(isbAngleName('ht.plane_of_elevation'), 'humerothoracic plane of elevation');
+  assert.equal(isbAngleName('st.posterior_tilt'), 'scapulothoracic posterior tilt');
+  assert.equal(isbAngleName('sc.retraction'), 'sternoclavicular retraction');
+  assert.equal(isbAngleName('ac.x'), 'acromioclavicular X (2nd of Y–X–Z)');
+  assert.equal(isbAngleName('r_shoulder.z'), null);
+});
+
+test('the angle list puts the ISB angles first and picks the humerothoracic and scapulothoracic ones', () => {
+  const d = motion();
+  d.isb = { labels: ['ht.elevation', 'gh.elevation', 'st.upward_rotation'], degrees: [[1, 2], [3, 4], [5, 6]] };
+  const s = angleSeries(d);
+  assert.deepEqual(s.map((x) => x.key), ['isb:ht.elevation', 'isb:gh.elevation', 'isb:st.upward_rotation', 'dof:r_shoulder.x', 'dof:r_shoulder.z']);
+  assert.equal(s[0].name, 'humerothoracic elevation (ht.elevation)');
+  assert.deepEqual(s[2].degrees, [5, 6]);
+  assert.deepEqual(defaultSeries(s), ['isb:ht.elevation', 'isb:st.upward_rotation']);
+  // Without ISB angles: the right shoulder's DOFs, as before.
+  assert.deepEqual(defaultSeries(angleSeries(motion())), ['dof:r_shoulder.x', 'dof:r_shoulder.z']);
+});
+
+test('the timeline marks the not converged and the gap-filled frames, in runs', () => {
+  const d = motion();
+  d.frames = [1, 2, 3, 4, 5, 6];
+  d.quality = ['ok', 'not_converged', 'not_converged+filled', 'filled', 'jump', 'filled+wrapped'];
+  const m = timelineMarks(d);
+  assert.deepEqual(m.failed, [1, 2]);
+  assert.deepEqual(m.filled, [2, 3, 5]);
+  assert.deepEqual(m.failedRuns, [[1, 2]]);
+  assert.deepEqual(m.filledRuns, [[2, 3], [5, 5]]);
+  // A motion.json without quality flags: the converged flags.
+  assert.deepEqual(timelineMarks(motion()).failed, [1]);
+});
+
+test('a compared solve is matched frame by frame number', () => {
+  const a = { frames: [10, 11, 12, 13] }, b = { frames: [11, 13, 14] };
+  const al = alignFrames(a, b);
+  assert.deepEqual(al, [null, 0, null, 1]);
+  assert.deepEqual(alignedValues(al, [[7, 8, 9]]), [[null, 7, null, 8]]);
+});
+
+test('per-marker residual curves, the worst markers, and the CSV of a plot', () => {
+  const d = motion();
+  d.markers.names = ['a', 'b'];
+  d.errors.per_marker_mm = [1, 5, null, 7];
+  assert.deepEqual(markerErrorCurve(d, 1), [5, 7]);
+  assert.deepEqual(markerErrorCurve(d, 0), [1, null]);
+  assert.deepEqual(worstMarkers(d, 1), [1]);
+  assert.equal(plotCsv(['frame', 'x, y'], [[1, 2], [0.5, null]]), 'frame,"x, y"\n1,0.5\n2,\n');
 });
