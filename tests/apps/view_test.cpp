@@ -153,6 +153,53 @@ TEST_F(Export, SmoothOptionTakesAnOptionalCutOff) {
   EXPECT_EQ(r3.out.find(" converged"), std::string::npos) << r3.out;  // nothing was solved
 }
 
+TEST_F(Export, MotNamesMoblArmsNamesTheShoulderCoordinates) {
+  const fs::path trial = dir / "abd.tsv", o = dir / "mobl";
+  const ShellRun r = sh(kCli + " solve " + trial.string() + " --format csv,mot --mot-names mobl-arms -o " + o.string() + " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::istringstream in(slurp(o / "motion.mot"));
+  std::string line;
+  while (std::getline(in, line) && line != "endheader") {}
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("time\troot_tx\troot_ty\troot_tz\troot_rz\troot_rx\troot_ry\telv_angle\tshoulder_elv\tshoulder_rot\t", 0), 0u)
+      << line;
+  EXPECT_NE(line.find("\telbow_flexion"), std::string::npos) << line;
+  // angles-isb.csv's humerothoracic elevation, frame 30, is shoulder_elv's.
+  std::vector<std::string> head, row;
+  {
+    std::istringstream h(line);
+    for (std::string c; std::getline(h, c, '\t');) head.push_back(c);
+  }
+  for (int f = 0; f <= 30; ++f) std::getline(in, line);
+  std::istringstream rs(line);
+  for (std::string c; std::getline(rs, c, '\t');) row.push_back(c);
+  std::istringstream isb(slurp(o / "angles-isb.csv"));
+  std::string ih, ir;
+  std::getline(isb, ih);
+  for (int f = 0; f <= 30; ++f) std::getline(isb, ir);
+  const auto cells = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::istringstream ls(l);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(c);
+    return v;
+  };
+  const auto ihc = cells(ih), irc = cells(ir);
+  const auto at = [](const std::vector<std::string>& names, const std::string& n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  ASSERT_LT(at(ihc, "ht.elevation"), irc.size());
+  ASSERT_LT(at(head, "shoulder_elv"), row.size());
+  EXPECT_NEAR(std::stod(row[at(head, "shoulder_elv")]), std::stod(irc[at(ihc, "ht.elevation")]), 1e-4);
+  // An unknown name, and the humerothoracic coordinates beside smoothed DOFs, are refused before solving.
+  const ShellRun bad = sh(kCli + " solve " + trial.string() + " --format mot --mot-names opensim -o " + (dir / "bad").string() + " 2>&1");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--mot-names must be rameno or mobl-arms"), std::string::npos) << bad.out;
+  const ShellRun sm = sh(kCli + " solve " + trial.string() + " --format mot --mot-names mobl-arms --smooth -o " +
+                         (dir / "bad").string() + " 2>&1");
+  EXPECT_EQ(sm.code, 2) << sm.out;
+  EXPECT_NE(sm.out.find("cannot be used with --smooth"), std::string::npos) << sm.out;
+}
+
 TEST_F(Export, ViewWritesOneSelfContainedPage) {
   const ShellRun r = sh(kCli + " view " + out.string() + " 2>&1");
   if (r.code != 0 && r.out.find("was not built") != std::string::npos) GTEST_SKIP() << r.out;
