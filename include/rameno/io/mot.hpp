@@ -29,7 +29,7 @@
 namespace rameno::io {
 
 /// Whose names the columns carry: rameno's (DofModel::label), or the coordinates of the OpenSim
-/// upper-limb model MoBL-ARMS (Holzbaur et al. 2005; Saul et al. 2015) where an angle truly is one
+/// upper-limb model MoBL-ARMS (Holzbaur et al. 2005) where an angle truly is one
 /// of them (report::mot_layout).
 enum class MotNames { rameno, mobl_arms };
 /// "rameno", "mobl-arms"; parse returns nullopt otherwise.

@@ -10,7 +10,7 @@
 /// | x3d   | motion.x3d   | X3D 4 humanoid + interpolators or HAnimMotion (io/motion_x3d.hpp) |
 /// | wrl   | motion.wrl   | VRML97 H-Anim 1.1 humanoid + interpolators |
 /// | bvh   | motion.bvh   | Biovision hierarchy and motion (io/bvh.hpp) |
-/// | json  | motion.json  | what `rameno view` shows (io/motion_json.hpp) |
+/// | json  | motion.json  | what `rameno view` shows (report/motion_json.hpp) |
 /// | sites | sites.csv    | every model Site per frame in the lab's axes, metres (io/sites_csv.hpp) |
 ///
 /// Smoothing (smooth_hz) applies to every file written here — the animation and the .mot's DOF
