@@ -456,10 +456,10 @@ TEST_F(View, TimelineMarksTheFramesAnglesCsvFlags) {
     if (q.find("filled") != std::string::npos) filled.insert(static_cast<int>(f));
   }
   const auto expand = [](const nlohmann::json& runs) {
-    std::set<int> out;
+    std::set<int> frames;
     for (const auto& r : runs)
-      for (int f = r[0]; f <= r[1].get<int>(); ++f) out.insert(f);
-    return out;
+      for (int f = r[0]; f <= r[1].get<int>(); ++f) frames.insert(f);
+    return frames;
   };
   const auto& marks = page["atLoad"]["marks"];
   EXPECT_EQ(expand(marks["failed"]), failed);
