@@ -61,7 +61,9 @@ try {
     mkdirSync(a.shots, { recursive: true });
     const prefix = a.prefix ? `${a.prefix}-` : '';
     await page.locator('header').screenshot({ path: path.join(a.shots, `${prefix}summary.png`) });
-    await page.locator('#view').screenshot({ path: path.join(a.shots, `${prefix}scene-timeline.png`) });
+    const top = await page.locator('#scene').boundingBox(), bottom = await page.locator('#readout').boundingBox();
+    await page.screenshot({ path: path.join(a.shots, `${prefix}scene-timeline.png`), fullPage: true,
+      clip: { x: top.x, y: top.y, width: top.width, height: bottom.y + bottom.height - top.y } });
     for (const id of ['plot-angles', 'plot-error', 'plot-residuals'])
       await page.locator(`#${id}`).screenshot({ path: path.join(a.shots, `${prefix}${id}.png`) });
     writeFileSync(path.join(a.shots, `${prefix}page.png`), shot);

@@ -141,8 +141,8 @@ function main() {
   const boneMat = material(0xd9d2bd), jointMat = material(0x5a5f6b), siteMat = material(0x2f6ff2),
     scapMat = material(0xe31b0f), markerMat = material(0xffc400), otherSiteMat = material(0x9aa0aa),
     heldOutMat = material(0x00a6a6), untrackedMat = material(0x8e44ad);
-  const ghostOpts = { transparent: true, opacity: 0.3, depthWrite: false };
-  const ghostBoneMat = material(0x6f8fb0, ghostOpts), ghostJointMat = material(0x6f8fb0, ghostOpts);
+  const ghostOpts = { transparent: true, opacity: 0.4, depthWrite: false };
+  const ghostBoneMat = material(0x2a6fdb, ghostOpts), ghostJointMat = material(0x2a6fdb, ghostOpts);
   const sphereGeo = new THREE.SphereGeometry(1, 20, 14);
   const ball = (r, mat) => {
     const m = new THREE.Mesh(sphereGeo, mat);

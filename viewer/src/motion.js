@@ -20,6 +20,9 @@ export function checkMotion(data) {
     ['errors.rms_mm', data.errors.rms_mm.length, n],
     ['iterations', data.iterations.length, n],
   ];
+  if (data.quality) checks.push(['quality', data.quality.length, n]);
+  if (data.isb) data.isb.degrees.forEach((c, i) => checks.push([`isb ${data.isb.labels[i]}`, c.length, n]));
+  if (data.untracked) checks.push(['untracked.positions', data.untracked.positions.length, 3 * n * data.untracked.names.length]);
   for (const [what, got, want] of checks)
     if (got !== want) throw new Error(`motion.json: ${what} has ${got} values, ${want} expected for ${n} frames`);
   return n;

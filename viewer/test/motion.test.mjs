@@ -114,3 +114,15 @@ test('per-marker residual curves, the worst markers, and the CSV of a plot', () 
   assert.deepEqual(worstMarkers(d, 1), [1]);
   assert.equal(plotCsv(['frame', 'x, y'], [[1, 2], [0.5, null]]), 'frame,"x, y"\n1,0.5\n2,\n');
 });
+
+test('the lab fields are checked against the frame count too', () => {
+  const d = motion();
+  d.isb = { labels: ['ht.elevation'], degrees: [[1]] };
+  assert.throws(() => checkMotion(d), /isb ht.elevation has 1 values, 2 expected/);
+  const e = motion();
+  e.untracked = { names: ['x'], sites: [-1], positions: [0, 0, 0] };
+  assert.throws(() => checkMotion(e), /untracked.positions has 3 values, 6 expected/);
+  const q = motion();
+  q.quality = ['ok', 'ok'];
+  assert.equal(checkMotion(q), 2);
+});
