@@ -130,9 +130,17 @@ function main() {
   // The whole figure from its front-right, the right shoulder (the point of it all) towards the
   // camera: the subject's right is facing × up.
   const right = new THREE.Vector3().crossVectors(facing, new THREE.Vector3(0, 1, 0));
-  const target = centre.clone().add(new THREE.Vector3(0, 0.05, 0));
+  // Framed to hold the figure from the floor to the highest joint of the trial (an arm raised
+  // overhead included), sampled over some 40 frames.
+  const floor = grid.position.y;
+  let top = floor + 1.8;
+  for (let f = 0; f < n; f += Math.max(1, Math.floor(n / 40)))
+    for (const c of worldPose(data, f).centres) top = Math.max(top, c[1]);
+  const scale = (top - floor) / 1.8;
+  const target = new THREE.Vector3(centre.x, Math.max(centre.y + 0.05, (floor + top) / 2), centre.z);
   const camera = new THREE.PerspectiveCamera(35, 1, 0.05, 100);
-  camera.position.copy(target).addScaledVector(facing, 3.0).addScaledVector(right, 1.9).add(new THREE.Vector3(0, 0.45, 0));
+  camera.position.copy(target).addScaledVector(facing, 3.0 * scale).addScaledVector(right, 1.9 * scale)
+    .add(new THREE.Vector3(0, 0.45, 0));
   const controls = new OrbitControls(camera, canvas);
   controls.target.copy(target);
   controls.update();
