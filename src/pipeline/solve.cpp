@@ -128,7 +128,7 @@ Result<void> write_outputs(const SolveJob& job, SolveOutcome& o, std::vector<std
   // leaves nothing written.
   report::ExportOptions exports = job.exports;
   exports.viewer_settings = {std::string(ik::solver_kind_name(o.settings.options.solver)), o.settings.protocol,
-                             o.settings.model, o.settings.markers};
+                             o.settings.model, o.settings.markers, job.max_angular_velocity_deg_s};
   if (auto e = report::write_exports(job.outdir, rec, exports, inputs, &o.exports); !e) return e;
   if (wants(job.exports, report::ExportFormat::csv)) {
     if (auto e = report::write_solve_outputs(job.outdir, rec, o.report, o.settings, inputs); !e) return e;

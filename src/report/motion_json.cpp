@@ -139,7 +139,7 @@ nlohmann::json motion_json(const SolveRecord& r, const model::Motion& m, std::sp
   j["angles"] = {{"labels", alabels}, {"degrees", curves}};
 
   // angles.csv's flags, frame by frame: the timeline marks failed and gap-filled frames from them.
-  const AngleQuality quality = angle_quality(r);
+  const AngleQuality quality = angle_quality(r, o.settings.max_angular_velocity_deg_s);
   j["quality"] = quality.flags;
 
   // angles-isb.csv's columns, from the same table.

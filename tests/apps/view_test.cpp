@@ -298,7 +298,8 @@ TEST_F(Export, ViewerPageShowsTheSolveInHeadlessChromium) {
 // with an extra marker on the model Site r_radial_styloid that the marker set does not track, a
 // 5-frame gap in r_elbow_lat (gap-filled by the default cleaning), every root marker missing for
 // 12 frames (longer than the cleaning fills: those frames cannot be placed and fail), and
-// r_wrist_uln held out (--exclude-markers). A: the default solve; B: the thesis's protocol. The
+// r_wrist_uln held out (--exclude-markers). A: the default solve, jumps flagged above 100 deg/s;
+// B: the thesis's protocol. The
 // page of A compared with B is loaded once in headless Chromium.
 class View : public Export {
  protected:
@@ -330,7 +331,7 @@ class View : public Export {
     ASSERT_TRUE(io::write_qualisys_tsv(lab_trial.string(), t).ok());
     a = dir / "lab-a";
     b = dir / "lab-b";
-    const ShellRun ra = sh(kCli + " solve " + lab_trial.string() + " --exclude-markers r_wrist_uln --format csv,json,mot -o " +
+    const ShellRun ra = sh(kCli + " solve " + lab_trial.string() + " --exclude-markers r_wrist_uln --max-angular-velocity 100 --format csv,json,mot -o " +
                            a.string() + " 2>&1");
     ASSERT_EQ(ra.code, 0) << ra.out;
     const ShellRun rb = sh(kCli + " solve " + lab_trial.string() + " --protocol thesis --format csv,json -o " + b.string() + " 2>&1");
@@ -465,6 +466,13 @@ TEST_F(View, TimelineMarksTheFramesAnglesCsvFlags) {
   EXPECT_EQ(expand(marks["failed"]), failed);
   EXPECT_EQ(expand(marks["filled"]), filled);
   for (int f = 40; f < 52; ++f) EXPECT_TRUE(failed.count(f)) << f;
+  // motion.json's flags are angles.csv's, jumps beyond A's --max-angular-velocity 100 included.
+  std::size_t jumps = 0;
+  for (std::size_t f = 0; f < rows.size(); ++f) {
+    EXPECT_EQ(motion_a["quality"][f], rows[f].at("quality")) << f;
+    jumps += rows[f].at("quality").find("jump") != std::string::npos;
+  }
+  EXPECT_GT(jumps, 0u);
   for (int f = 20; f < 25; ++f) EXPECT_TRUE(filled.count(f)) << f;
 }
 

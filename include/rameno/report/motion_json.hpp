@@ -41,6 +41,9 @@ namespace rameno::report {
 /// (report::SolveSettings), filled in by the pipeline; empty fields are shown as unknown.
 struct MotionJsonSettings {
   std::string solver, protocol, model, marker_set;
+  /// The jump threshold of angles.csv's quality flags (`--max-angular-velocity`), so that
+  /// motion.json's flags are angles.csv's.
+  double max_angular_velocity_deg_s = kDefaultMaxAngularVelocityDegS;
 };
 
 struct MotionJsonOptions {
