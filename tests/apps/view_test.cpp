@@ -331,7 +331,7 @@ class View : public Export {
     ASSERT_TRUE(io::write_qualisys_tsv(lab_trial.string(), t).ok());
     a = dir / "lab-a";
     b = dir / "lab-b";
-    const ShellRun ra = sh(kCli + " solve " + lab_trial.string() + " --exclude-markers r_wrist_uln --max-angular-velocity 100 --format csv,json,mot -o " +
+    const ShellRun ra = sh(kCli + " solve " + lab_trial.string() + " --exclude-markers r_wrist_uln --max-angular-velocity 100 --format csv,json -o " +
                            a.string() + " 2>&1");
     ASSERT_EQ(ra.code, 0) << ra.out;
     const ShellRun rb = sh(kCli + " solve " + lab_trial.string() + " --protocol thesis --format csv,json -o " + b.string() + " 2>&1");
