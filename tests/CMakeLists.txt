@@ -10,7 +10,7 @@ set(RAMENO_TESTS_OUTSIDE_UNITY
   anatomy/stiffness_test.cpp
   apps/experiment_test.cpp apps/labfiles_test.cpp apps/simulate_test.cpp apps/solve_limits_test.cpp
   apps/solve_solver_test.cpp apps/view_test.cpp
-  ik/dls_test.cpp ik/jacobian_test.cpp
+  ik/dls_test.cpp ik/fast_chain_test.cpp ik/jacobian_test.cpp
   io/bounded_resources_test.cpp io/fuzz_corpus_test.cpp io/hanim_errors_test.cpp io/hanim_test.cpp io/joint_description_test.cpp io/qualisys_tsv_test.cpp io/trc_test.cpp
   mocap/outliers_test.cpp mocap/probe_test.cpp model/skeleton_test.cpp report/bvh_export_test.cpp report/motion_x3d_test.cpp)
 foreach(f ${RAMENO_TESTS_OUTSIDE_UNITY})
@@ -40,6 +40,10 @@ foreach(module math model anatomy mocap sim ik eval io report pipeline apps)
       RAMENO_SHARED_DATA_DIR="${RAMENO_SHARED_DATA_DIR}"
       RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
       RAMENO_CLI="$<$<TARGET_EXISTS:rameno_cli>:$<TARGET_FILE:rameno_cli>>")
+    # The fixed-size solver's tests run on the shipped humanoid (io reads it).
+    if(module STREQUAL "ik")
+      target_link_libraries(rameno_${module}_tests PRIVATE rameno_io)
+    endif()
     if(TARGET rameno_cli AND module STREQUAL "apps")
       add_dependencies(rameno_${module}_tests rameno_cli)
     endif()
