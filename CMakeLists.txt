@@ -22,6 +22,7 @@ if(NOT RAMENO_FULL_DEBUG_INFO)
   add_compile_options($<$<AND:$<CONFIG:RelWithDebInfo>,$<COMPILE_LANGUAGE:CXX>>:-g1>)
 endif()
 option(RAMENO_BUILD_BENCH "Build the Google Benchmark target" ON)
+option(RAMENO_BUILD_BENCH_COMPARE "Build the side-by-side benchmark against Simbody's Assembler (make bench-compare; needs libsimbody-dev)" OFF)
 # AddressSanitizer and UndefinedBehaviorSanitizer on everything this project compiles and links (the
 # library, the CLI, the tests): `make sanitize` builds build-sanitize/ with it and runs a subset of
 # the suite (docs/RELIABILITY.md). Any finding stops the program (-fno-sanitize-recover=all).
@@ -218,6 +219,10 @@ if(RAMENO_BUILD_APPS)
   endif()
 endif()
 
+# `make bench-compare`: rameno against Simbody's Assembler (bench/compare, docs/PERFORMANCE.md).
+if(RAMENO_BUILD_BENCH_COMPARE)
+  add_subdirectory(bench/compare)
+endif()
 if(RAMENO_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)

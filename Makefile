@@ -2,6 +2,7 @@
 #   make demo    install what is missing (Debian packages), build the CLI, solve the bundled sample trial
 #   make test    the same set-up, then the whole test suite
 #   make bench   the same set-up, then the Google Benchmark suite (Release build)
+#   make bench-compare  rameno against Simbody's Assembler on the same chain and frames (docs/PERFORMANCE.md; BENCH_JSON=FILE)
 #   make bench-python  the Python module's overhead over the C++ solve (Release build, docs/PYTHON.md)
 #   make validate  rameno validate on the real trials of ../shared/data; the tables of docs/VALIDATION.md
 #   make sanitize the same set-up, then the math, model, anatomy, mocap, sim, ik and io tests under ASan and UBSan (build-sanitize/)
@@ -13,7 +14,7 @@ JOBS    ?= 2
 # Ninja when it is there, looked for when the recipe runs (bootstrap may just have installed it).
 GEN      = $$(command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all bootstrap bootstrap-demo configure build demo test sanitize fuzz fuzz-coverage bench bench-python validate trials clean
+.PHONY: all bootstrap bootstrap-demo bootstrap-compare configure build demo test sanitize fuzz fuzz-coverage bench bench-compare bench-python validate trials clean
 
 all: build
 
@@ -22,6 +23,8 @@ bootstrap:
 	@bash scripts/bootstrap.sh
 bootstrap-demo:
 	@bash scripts/bootstrap.sh demo
+bootstrap-compare:
+	@bash scripts/bootstrap.sh compare
 
 # The first run configures (generator and build type then live in the cache); later runs configure
 # again, which takes a second and finds what bootstrap installed since (GoogleTest after make demo).
@@ -90,6 +93,16 @@ bench: bootstrap
 	cmake -S . -B $(BUILD)-bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DRAMENO_BUILD_TESTS=OFF
 	cmake --build $(BUILD)-bench -j$(JOBS) --target rameno_bench
 	$(BUILD)-bench/bin/rameno_bench $(BENCH_ARGS)
+
+# rameno's fixed-size chain solver and its DLS against Simbody's Assembler (Debian's libsimbody-dev,
+# installed by bootstrap's compare group only), the same 9-DOF SC–AC–GH chain, markers and frames,
+# warm and cold, and the upper body's joint least squares; BENCH_JSON=FILE writes the figures
+# (docs/PERFORMANCE.md). Pin it to one core for steady figures: taskset -c 1 make bench-compare.
+BENCH_JSON ?=
+bench-compare: bootstrap-compare
+	cmake -S . -B $(BUILD)-bench $(GEN) -DCMAKE_BUILD_TYPE=Release -DRAMENO_BUILD_TESTS=OFF -DRAMENO_BUILD_BENCH_COMPARE=ON
+	cmake --build $(BUILD)-bench -j$(JOBS) --target rameno_bench_compare
+	$(BUILD)-bench/bin/rameno_bench_compare $(if $(BENCH_JSON),--json $(BENCH_JSON)) $(BENCH_ARGS)
 
 # The Python module against the C++ pipeline on the same job (bench/python_overhead.py), with
 # Debian's python3 (the one whose packages provide numpy).

@@ -2,6 +2,7 @@
 # rameno's one list of system dependencies (Debian package names).
 #   scripts/bootstrap.sh demo   what `make demo` needs: the compiler, the libraries, Node.js for the viewer
 #   scripts/bootstrap.sh        all of it: the above, then the test and benchmark tools (`make test`, `make bench`)
+#   scripts/bootstrap.sh compare  what `make demo` needs and Simbody, for `make bench-compare` only
 # Installs what is missing when run as root; otherwise prints the exact apt-get line and stops.
 # Idempotent: a second run with everything present installs nothing and prints one line.
 set -euo pipefail
@@ -34,6 +35,10 @@ TEST_PACKAGES=(
   libclang-rt-14-dev # libFuzzer and the sanitizer runtimes for clang 14
   llvm              # llvm-profdata and llvm-cov: the fuzz corpora's coverage (docs/RELIABILITY.md)
 )
+# `make bench-compare` only (rameno against Simbody's Assembler); neither demo nor test needs it.
+COMPARE_PACKAGES=(
+  libsimbody-dev    # Simbody 3.7: the Assembler OpenSim's inverse kinematics runs on
+)
 
 # Debian's nodejs comes without npm (its own package); NodeSource's nodejs carries npm and conflicts
 # with Debian's, so npm is asked for only when no npm command is there.
@@ -42,7 +47,8 @@ command -v npm >/dev/null 2>&1 || DEMO_PACKAGES+=(npm)
 case "${1:-all}" in
   demo) PACKAGES=("${DEMO_PACKAGES[@]}") ;;
   all)  PACKAGES=("${DEMO_PACKAGES[@]}" "${TEST_PACKAGES[@]}") ;;
-  *)    echo "usage: scripts/bootstrap.sh [demo|all]" >&2; exit 2 ;;
+  compare) PACKAGES=("${DEMO_PACKAGES[@]}" "${COMPARE_PACKAGES[@]}") ;;
+  *)    echo "usage: scripts/bootstrap.sh [demo|all|compare]" >&2; exit 2 ;;
 esac
 
 missing=()

@@ -1,0 +1,429 @@
+// `make bench-compare [BENCH_JSON=FILE]`: rameno against Simbody's Assembler (OpenSim's IK engine)
+// on the same 9-DOF SC–AC–GH chain, the same markers and the same frames (docs/PERFORMANCE.md).
+//
+// The trial is the bundled ABD (data/trials/synthetic: 1400 frames at 200 Hz, 1 mm marker noise,
+// soft-tissue artefact) on its subject model with rameno's default joint model. The thorax is
+// placed per frame by a rameno solve of the spine (untimed set-up); D, EL and EM are then taken
+// into the frame of the chain's parent, where both solvers see a fixed base:
+//   rameno:  ik::solve_fast_chain (ik/fast_chain.hpp) at the least-squares optimum (SolverOptions'
+//            optimality tests), and for reference ik::solve_dls with the same tests;
+//   Simbody: the same joints as nine Pin mobilizers (same centres, axes and composition order),
+//            the three markers as one Markers goal of weight 1, Assembler accuracy 1e-5.
+// Warm: every frame from the previous solution (Simbody: Assembler::track; rameno: the previous
+// solution extrapolated at constant velocity). Cold: the thesis's 113 frames 80:1200:10, each
+// from the rest pose (Simbody: assemble() from the default state). Each pass is repeated, the
+// solvers interleaved, and the median time taken. Heap allocations inside rameno's timed loops
+// are counted by replacing the global operator new.
+//
+// The upper body: ik::solve_trial with the joint least-squares solve (SolverKind::lm) of every
+// chain of the thesis marker set on the same trial, warm, one thread.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "rameno/anatomy/shoulder.hpp"
+#include "rameno/ik/dls.hpp"
+#include "rameno/ik/fast_chain.hpp"
+#include "rameno/ik/problem.hpp"
+#include "rameno/ik/trial_solver.hpp"
+#include "rameno/io/hanim.hpp"
+#include "rameno/io/marker_file.hpp"
+#include "rameno/io/marker_set.hpp"
+#include "simbody_chain.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace rameno;
+using Clock = std::chrono::steady_clock;
+
+[[noreturn]] void fail(const std::string& what) {
+  std::fprintf(stderr, "bench-compare: %s\n", what.c_str());
+  std::exit(1);
+}
+
+template <class T>
+T take(Result<T> r) {
+  if (!r.ok()) fail(r.error().to_string());
+  return std::move(r).value();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Data {
+  model::Skeleton skeleton;
+  anatomy::JointModelSet joint_set;
+  mocap::MarkerSet set;
+  mocap::MarkerTrial trial;
+};
+
+Data load(const std::string& dir) {
+  Data d;
+  d.skeleton = take(io::read_hanim(dir + "/trials/synthetic/ABD.subject.x3d"));
+  d.joint_set = anatomy::default_joint_model_set(d.skeleton);
+  d.set = take(io::load_marker_set(dir + "/markersets/thesis.json"));
+  d.trial = take(io::read_marker_file(dir + "/trials/synthetic/ABD.tsv"));
+  return d;
+}
+
+const std::vector<std::string> kChainJoints = {"r_sternoclavicular", "r_acromioclavicular", "r_shoulder"};
+const std::vector<std::string> kMarkers = {"r_deltoid", "r_elbow_lat", "r_elbow_med"};
+
+// The chain problem both solvers see: per frame, D, EL, EM in the frame of the chain's parent.
+struct ChainProblem {
+  ik::SolveProblem problem;
+  ik::Chain chain;
+  ik::ParentFrame base;                          // the parent at rest: model space
+  std::vector<std::array<ik::Target, 3>> targets;  // per frame
+  std::vector<double> observations;              // frames × 3 markers × 3 (NaN: missing)
+  std::vector<std::size_t> cold_frames;          // 80:1200:10
+};
+
+ChainProblem make_chain_problem(const Data& d) {
+  ik::ProblemOptions po;
+  po.chains = {model::ChainSpec{"spine", {"vl5", "vl4", "vl3", "vl2", "vl1", "vt12", "vt11", "vt10", "vt9", "vt8", "vt7", "vt6", "vt5", "vt4", "vt3", "vt2", "vt1"}, {"vt1"}},
+               model::ChainSpec{"shoulder", kChainJoints, kMarkers}};
+  ChainProblem c{take(ik::make_solve_problem(d.skeleton, d.set, d.trial, d.joint_set, po)), {}, {}, {}, {}, {}};
+  const model::Skeleton& s = c.problem.skeleton;
+  const anatomy::DofModel& dm = c.problem.dofs();
+  // The thorax of every frame from a warm DLS solve of the spine and the chain at the optimum.
+  ik::TrialSolveOptions opt;
+  opt.solver = ik::SolverKind::dls;
+  opt.start = ik::StartPose::previous;
+  opt.chunk_frames = 0;
+  const ik::TrialSolution sol = ik::solve_trial(c.problem, opt);
+  std::vector<model::JointId> js;
+  for (const auto& j : kChainJoints) js.push_back(s.joint_id(j));
+  std::vector<ik::EndEffector> ee;
+  for (const auto& n : kMarkers) ee.push_back(ik::EndEffector{s.site_id(n), 1.0, n});
+  c.chain = ik::make_chain(s, dm, "shoulder", js, ee);
+  const model::JointId parent = *s.joint(c.chain.top).parent;
+  const Eigen::Vector3d parent_center = s.joint(parent).center;
+  c.base.rotation.setIdentity();
+  c.base.position = parent_center;
+  c.base.center = parent_center;
+  std::array<std::size_t, 3> column{};
+  for (std::size_t m = 0; m < 3; ++m) {
+    const auto it = std::find(c.problem.trial.marker_names.begin(), c.problem.trial.marker_names.end(), kMarkers[m]);
+    if (it == c.problem.trial.marker_names.end()) fail("the trial lacks " + kMarkers[m]);
+    column[m] = static_cast<std::size_t>(it - c.problem.trial.marker_names.begin());
+  }
+  model::Pose pose(s);
+  model::KinematicsWorkspace fk(s);
+  const std::size_t frames = sol.frames.size();
+  c.targets.resize(frames);
+  c.observations.resize(frames * 9);
+  for (std::size_t f = 0; f < frames; ++f) {
+    pose.root_rotation = sol.placement[f].rotation;
+    pose.root_translation = sol.placement[f].translation;
+    dm.to_pose(sol.q_of(f), pose);
+    model::forward_kinematics(s, pose, fk);
+    const auto p = static_cast<std::size_t>(parent.value);
+    for (std::size_t m = 0; m < 3; ++m) {
+      const Eigen::Vector3d x = c.problem.trial.at(f, column[m]);
+      const Eigen::Vector3d local = parent_center + fk.joint_rotation[p].transpose() * (x - fk.joint_position[p]);
+      c.targets[f][m].position = local;  // NaN stays NaN: inactive
+      for (int k = 0; k < 3; ++k) c.observations[f * 9 + m * 3 + static_cast<std::size_t>(k)] = local[k];
+    }
+  }
+  c.cold_frames = ik::FrameSelection::parse("80:1200:10")->pick(c.problem.trial);
+  return c;
+}
+
+rameno_compare::SimbodyChain make_simbody(const ChainProblem& c, double accuracy) {
+  const model::Skeleton& s = c.problem.skeleton;
+  const anatomy::DofModel& dm = c.problem.dofs();
+  std::vector<rameno_compare::PinJoint> joints;
+  for (std::size_t i = 0; i < kChainJoints.size(); ++i) {
+    const model::JointId j = s.joint_id(kChainJoints[i]);
+    rameno_compare::PinJoint pj;
+    const Eigen::Vector3d center = s.joint(j).center - c.base.center + c.base.position;
+    pj.center = {center.x(), center.y(), center.z()};
+    pj.parent = static_cast<int>(i) - 1;
+    const auto& jd = dm.joint(j);
+    for (std::int32_t k = jd.count; k-- > 0;) {  // outermost first: R = R(a_3) R(a_2) R(a_1)
+      const Eigen::Vector3d& a = dm.dofs()[static_cast<std::size_t>(jd.first + k)].axis;
+      pj.axes.push_back({a.x(), a.y(), a.z()});
+    }
+    joints.push_back(pj);
+  }
+  std::vector<rameno_compare::ChainMarker> markers;
+  for (const auto& n : kMarkers) {
+    const model::Site& site = s.site(s.site_id(n));
+    const auto it = std::find(kChainJoints.begin(), kChainJoints.end(), s.joint(site.joint).name);
+    if (it == kChainJoints.end()) fail(n + " is not carried by the chain's joints");
+    const Eigen::Vector3d off = site.position - s.joint(site.joint).center;
+    markers.push_back({static_cast<int>(it - kChainJoints.begin()), {off.x(), off.y(), off.z()}, 1.0});
+  }
+  return rameno_compare::SimbodyChain(joints, markers, accuracy);
+}
+
+struct PassResult {
+  double seconds = 0.0;
+  double rms_m = 0.0;       // RMS marker distance over the frames and markers
+  double iterations = 0.0;  // per frame
+  long allocations = 0;
+  std::size_t frames = 0;
+  bool all_converged = true;
+};
+
+// rameno's fast solver over `frames` (warm: each from the previous solution extrapolated at
+// constant velocity; cold: each from rest).
+PassResult rameno_pass(const ChainProblem& c, const ik::FastChain& fc, const std::vector<std::size_t>& frames, bool warm,
+                       std::vector<double>& q, std::vector<double>& q_prev, std::vector<double>& q_prev2) {
+  const ik::SolverOptions common;  // optimality
+  PassResult r;
+  std::fill(q.begin(), q.end(), 0.0);
+  std::fill(q_prev.begin(), q_prev.end(), 0.0);
+  std::fill(q_prev2.begin(), q_prev2.end(), 0.0);
+  const auto cols = fc.columns();
+  double sum_sq = 0.0;
+  long its = 0, markers = 0;
+  std::size_t solved = 0;
+  const long allocs_before = g_allocations.load();
+  const auto t0 = Clock::now();
+  for (const std::size_t f : frames) {
+    if (!warm) {
+      std::fill(q.begin(), q.end(), 0.0);
+    } else if (solved >= 2) {
+      for (const auto& col : cols) {
+        const auto k = static_cast<std::size_t>(col.q_index);
+        q[k] = 2.0 * q_prev[k] - q_prev2[k];
+      }
+    }
+    const ik::ChainReport rep = ik::solve_fast_chain(fc, c.targets[f], c.base, q, common);
+    its += rep.iterations;
+    r.all_converged = r.all_converged && rep.converged;
+    for (std::size_t m = 0; m < 3; ++m)
+      if (std::isfinite(rep.residual_m[m])) {
+        sum_sq += rep.residual_m[m] * rep.residual_m[m];
+        ++markers;
+      }
+    if (warm) {
+      for (const auto& col : cols) {
+        const auto k = static_cast<std::size_t>(col.q_index);
+        q_prev2[k] = q_prev[k];
+        q_prev[k] = q[k];
+      }
+    }
+    ++solved;
+  }
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.allocations = g_allocations.load() - allocs_before;
+  r.frames = frames.size();
+  r.rms_m = std::sqrt(sum_sq / static_cast<double>(std::max(1L, markers)));
+  r.iterations = static_cast<double>(its) / static_cast<double>(frames.size());
+  return r;
+}
+
+// rameno's DLS at the optimum (the existing solver, for reference): warm from the previous solution.
+PassResult dls_pass(const ChainProblem& c, const std::vector<std::size_t>& frames, bool warm, std::vector<double>& q,
+                    ik::DlsWorkspace& ws) {
+  const ik::SolverOptions common;
+  const ik::DlsOptions dls;
+  PassResult r;
+  std::fill(q.begin(), q.end(), 0.0);
+  double sum_sq = 0.0;
+  long its = 0, markers = 0;
+  const long allocs_before = g_allocations.load();
+  const auto t0 = Clock::now();
+  for (const std::size_t f : frames) {
+    if (!warm) std::fill(q.begin(), q.end(), 0.0);
+    const ik::ChainReport rep = ik::solve_dls(c.problem.skeleton, c.problem.dofs(), c.chain, c.targets[f], c.base, q, common, dls, ws);
+    its += rep.iterations;
+    r.all_converged = r.all_converged && rep.converged;
+    for (std::size_t m = 0; m < 3; ++m)
+      if (std::isfinite(rep.residual_m[m])) {
+        sum_sq += rep.residual_m[m] * rep.residual_m[m];
+        ++markers;
+      }
+  }
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.allocations = g_allocations.load() - allocs_before;
+  r.frames = frames.size();
+  r.rms_m = std::sqrt(sum_sq / static_cast<double>(std::max(1L, markers)));
+  r.iterations = static_cast<double>(its) / static_cast<double>(frames.size());
+  return r;
+}
+
+PassResult simbody_pass(const ChainProblem& c, const std::vector<std::size_t>& frames, bool warm, double accuracy) {
+  // A fresh assembler per pass: the warm pass tracks from the rest pose as rameno's does.
+  rameno_compare::SimbodyChain sb = make_simbody(c, accuracy);
+  PassResult r;
+  std::vector<std::array<double, 3>> errors(frames.size());
+  const auto t0 = Clock::now();
+  std::size_t i = 0;
+  for (const std::size_t f : frames) {
+    if (warm) (void)sb.track(&c.observations[f * 9]);
+    else (void)sb.assemble_from_rest(&c.observations[f * 9]);
+    sb.squared_errors(errors[i++].data());
+  }
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  double sum_sq = 0.0;
+  long markers = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    for (std::size_t m = 0; m < 3; ++m)
+      if (std::isfinite(c.observations[frames[k] * 9 + m * 3])) {
+        sum_sq += errors[k][m];
+        ++markers;
+      }
+  r.frames = frames.size();
+  r.rms_m = std::sqrt(sum_sq / static_cast<double>(std::max(1L, markers)));
+  return r;
+}
+
+struct Side {
+  std::vector<double> seconds;
+  PassResult last;
+  void add(const PassResult& p) {
+    seconds.push_back(p.seconds);
+    last = p;
+  }
+  [[nodiscard]] double fps() const { return static_cast<double>(last.frames) / median(seconds); }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string json_path, data_dir = RAMENO_DATA_DIR;
+  int repeat = 5;
+  bool upper_body = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--data" && i + 1 < argc) data_dir = argv[++i];
+    else if (a == "--no-upper-body") upper_body = false;
+    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body]");
+  }
+  const double accuracy = 1e-5;
+  const Data d = load(data_dir);
+  const ChainProblem c = make_chain_problem(d);
+  const ik::FastChain fc(c.problem.skeleton, c.problem.dofs(), c.chain);
+  std::vector<std::size_t> all(c.targets.size());
+  for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
+  std::vector<double> q(c.problem.dofs().size(), 0.0), q_prev = q, q_prev2 = q;
+  ik::DlsWorkspace ws;
+  ws.resize(c.problem.skeleton, c.problem.dofs());
+
+  Side warm_r, warm_s, warm_d, cold_r, cold_s, cold_d;
+  for (int k = 0; k < repeat; ++k) {  // interleaved: each repetition runs every solver once
+    warm_r.add(rameno_pass(c, fc, all, true, q, q_prev, q_prev2));
+    warm_s.add(simbody_pass(c, all, true, accuracy));
+    warm_d.add(dls_pass(c, all, true, q, ws));
+    cold_r.add(rameno_pass(c, fc, c.cold_frames, false, q, q_prev, q_prev2));
+    cold_s.add(simbody_pass(c, c.cold_frames, false, accuracy));
+    cold_d.add(dls_pass(c, c.cold_frames, false, q, ws));
+  }
+
+  // The whole upper body: every chain of the thesis set (the automatic plan), joint least squares.
+  double ub_fps = 0.0, ub_rms = 0.0;
+  std::size_t ub_frames = 0, ub_dofs = 0, ub_markers = 0;
+  long ub_allocs_per_frame_run = 0;
+  if (upper_body) {
+    const ik::SolveProblem up = take(ik::make_solve_problem(d.skeleton, d.set, d.trial, d.joint_set));
+    ik::TrialSolveOptions opt;
+    opt.solver = ik::SolverKind::lm;
+    opt.start = ik::StartPose::previous;
+    opt.threads = 1;
+    std::vector<double> secs;
+    ik::TrialSolution sol;
+    for (int k = 0; k < repeat; ++k) {
+      const long before = g_allocations.load();
+      sol = ik::solve_trial(up, opt);
+      ub_allocs_per_frame_run = g_allocations.load() - before;
+      secs.push_back(sol.solve_seconds);
+    }
+    ub_frames = sol.frames.size();
+    ub_fps = static_cast<double>(ub_frames) / median(secs);
+    const ik::WholeBody wb(up.skeleton, up.dofs(), up.plan);
+    double sum = 0.0;
+    long n = 0;
+    for (std::size_t f = 0; f < sol.frames.size(); ++f)
+      for (const std::size_t m : wb.markers()) {
+        const double e = sol.marker_error_m[f * sol.marker_count + m];
+        if (std::isfinite(e)) {
+          sum += e * e;
+          ++n;
+        }
+      }
+    ub_rms = std::sqrt(sum / static_cast<double>(std::max(1L, n)));
+    ub_dofs = wb.dofs().size();
+    ub_markers = wb.markers().size();
+  }
+
+  const double warm_ratio = warm_r.fps() / warm_s.fps(), cold_ratio = cold_r.fps() / cold_s.fps();
+  std::printf("SC-AC-GH chain (9 DOF), D EL EM, ABD %zu frames, 1 mm noise; medians of %d interleaved runs\n", all.size(), repeat);
+  std::printf("%-6s %-28s %12s %10s %12s %14s\n", "", "solver", "frames/s", "RMS mm", "iter/frame", "allocs/frame");
+  auto row = [](const char* mode, const char* name, const Side& s, bool iters) {
+    std::printf("%-6s %-28s %12.0f %10.4f %12s %14.3f\n", mode, name, s.fps(), s.last.rms_m * 1e3,
+                iters ? std::to_string(s.last.iterations).substr(0, 6).c_str() : "-",
+                static_cast<double>(s.last.allocations) / static_cast<double>(s.last.frames));
+  };
+  row("warm", "rameno fast chain (optimum)", warm_r, true);
+  row("warm", "rameno DLS (optimum)", warm_d, true);
+  row("warm", "Simbody Assembler::track", warm_s, false);
+  row("cold", "rameno fast chain (optimum)", cold_r, true);
+  row("cold", "rameno DLS (optimum)", cold_d, true);
+  row("cold", "Simbody Assembler::assemble", cold_s, false);
+  std::printf("ratio rameno / Simbody: warm %.1fx, cold %.1fx; RMS rameno / Simbody: warm %.4f, cold %.4f\n", warm_ratio,
+              cold_ratio, warm_r.last.rms_m / warm_s.last.rms_m, cold_r.last.rms_m / cold_s.last.rms_m);
+  if (!warm_r.last.all_converged || !cold_r.last.all_converged) std::printf("note: some rameno frames did not converge\n");
+  if (upper_body)
+    std::printf("upper body (thesis set, %zu DOFs, %zu markers, joint least squares, warm, 1 thread): %.0f frames/s, RMS %.3f mm\n",
+                ub_dofs, ub_markers, ub_fps, ub_rms * 1e3);
+
+  if (!json_path.empty()) {
+    std::FILE* out = std::fopen(json_path.c_str(), "w");
+    if (!out) fail("cannot write " + json_path);
+    auto part = [&](const char* name, const Side& r, const Side& s, const Side& dls, double ratio) {
+      std::fprintf(out,
+                   "  \"%s\": {\"rameno_fps\": %.1f, \"simbody_fps\": %.1f, \"ratio\": %.2f, \"rameno_rms_mm\": %.5f, "
+                   "\"simbody_rms_mm\": %.5f, \"rameno_iterations\": %.3f, \"rameno_allocations_per_frame\": %.3f, "
+                   "\"rameno_dls_fps\": %.1f, \"rameno_dls_rms_mm\": %.5f, \"frames\": %zu},\n",
+                   name, r.fps(), s.fps(), ratio, r.last.rms_m * 1e3, s.last.rms_m * 1e3, r.last.iterations,
+                   static_cast<double>(r.last.allocations) / static_cast<double>(r.last.frames), dls.fps(),
+                   dls.last.rms_m * 1e3, r.last.frames);
+    };
+    std::fprintf(out, "{\n");
+    part("warm", warm_r, warm_s, warm_d, warm_ratio);
+    part("cold", cold_r, cold_s, cold_d, cold_ratio);
+    std::fprintf(out, "  \"upper_body\": {\"fps\": %.1f, \"rms_mm\": %.4f, \"dofs\": %zu, \"markers\": %zu, \"frames\": %zu, \"allocations_per_trial\": %ld},\n",
+                 ub_fps, ub_rms * 1e3, ub_dofs, ub_markers, ub_frames, ub_allocs_per_frame_run);
+    std::fprintf(out, "  \"full_body\": {\"fps\": null},\n");
+    std::fprintf(out, "  \"repeat\": %d, \"simbody_accuracy\": %g\n}\n", repeat, accuracy);
+    std::fclose(out);
+  }
+  return 0;
+}
