@@ -2,9 +2,9 @@
 // on the same 9-DOF SC–AC–GH chain, the same markers and the same frames (docs/PERFORMANCE.md).
 //
 // The trial is the bundled ABD (data/trials/synthetic: 1400 frames at 200 Hz, 1 mm marker noise,
-// soft-tissue artefact) on its subject model with rameno's default joint model. The thorax is
-// placed per frame by a rameno solve of the spine (untimed set-up); D, EL and EM are then taken
-// into the frame of the chain's parent, where both solvers see a fixed base:
+// soft-tissue artefact) on its subject model with rameno's default joint model. The chain's parent
+// (the thorax) is posed per frame as the simulator posed it (ABD.truth.csv); D, EL and EM are
+// taken into its frame, where both solvers see a fixed base:
 //   rameno:  ik::solve_fast_chain (ik/fast_chain.hpp) at the least-squares optimum (SolverOptions'
 //            optimality tests), and for reference ik::solve_dls with the same tests;
 //   Simbody: the same joints as nine Pin mobilizers (same centres, axes and composition order),
@@ -18,6 +18,7 @@
 // The upper body: ik::solve_trial with the joint least-squares solve (SolverKind::lm) of every
 // chain of the thesis marker set on the same trial, warm, one thread.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -36,6 +37,7 @@
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/marker_file.hpp"
 #include "rameno/io/marker_set.hpp"
+#include "rameno/io/truth.hpp"
 #include "simbody_chain.hpp"
 
 namespace {
@@ -64,6 +66,8 @@ namespace {
 
 using namespace rameno;
 using Clock = std::chrono::steady_clock;
+ik::FastChainOptions g_fast;  // --damping MU0: the fast solver's initial damping
+bool g_extrapolate = true;    // --no-extrapolation: warm from the previous solution as it is
 
 [[noreturn]] void fail(const std::string& what) {
   std::fprintf(stderr, "bench-compare: %s\n", what.c_str());
@@ -110,19 +114,21 @@ struct ChainProblem {
   std::vector<std::size_t> cold_frames;          // 80:1200:10
 };
 
-ChainProblem make_chain_problem(const Data& d) {
+ChainProblem make_chain_problem(const Data& d, const std::string& truth_path) {
   ik::ProblemOptions po;
   po.chains = {model::ChainSpec{"spine", {"vl5", "vl4", "vl3", "vl2", "vl1", "vt12", "vt11", "vt10", "vt9", "vt8", "vt7", "vt6", "vt5", "vt4", "vt3", "vt2", "vt1"}, {"vt1"}},
                model::ChainSpec{"shoulder", kChainJoints, kMarkers}};
   ChainProblem c{take(ik::make_solve_problem(d.skeleton, d.set, d.trial, d.joint_set, po)), {}, {}, {}, {}, {}};
   const model::Skeleton& s = c.problem.skeleton;
   const anatomy::DofModel& dm = c.problem.dofs();
-  // The thorax of every frame from a warm DLS solve of the spine and the chain at the optimum.
-  ik::TrialSolveOptions opt;
-  opt.solver = ik::SolverKind::dls;
-  opt.start = ik::StartPose::previous;
-  opt.chunk_frames = 0;
-  const ik::TrialSolution sol = ik::solve_trial(c.problem, opt);
+  // The thorax of every frame as the simulator posed it (ABD.truth.csv): a base that the markers'
+  // noise does not shake, so that the chain's own problem is what both solvers see.
+  const sim::GroundTruth truth = take(io::read_truth_csv(truth_path));
+  if (truth.frame_count() != c.problem.trial.frame_count()) fail("the truth file does not match the trial");
+  std::vector<std::int32_t> truth_dof(truth.dof_labels.size(), -1);
+  for (std::size_t i = 0; i < truth.dof_labels.size(); ++i)
+    for (std::size_t k = 0; k < dm.size(); ++k)
+      if (dm.label(s, anatomy::DofIndex{static_cast<std::int32_t>(k)}) == truth.dof_labels[i]) truth_dof[i] = static_cast<std::int32_t>(k);
   std::vector<model::JointId> js;
   for (const auto& j : kChainJoints) js.push_back(s.joint_id(j));
   std::vector<ik::EndEffector> ee;
@@ -141,13 +147,16 @@ ChainProblem make_chain_problem(const Data& d) {
   }
   model::Pose pose(s);
   model::KinematicsWorkspace fk(s);
-  const std::size_t frames = sol.frames.size();
+  const std::size_t frames = truth.frame_count();
   c.targets.resize(frames);
   c.observations.resize(frames * 9);
   for (std::size_t f = 0; f < frames; ++f) {
-    pose.root_rotation = sol.placement[f].rotation;
-    pose.root_translation = sol.placement[f].translation;
-    dm.to_pose(sol.q_of(f), pose);
+    pose.root_rotation = truth.frames[f].root_rotation;
+    pose.root_translation = truth.frames[f].root_translation;
+    std::vector<double> q_truth(dm.size(), 0.0);
+    for (std::size_t i = 0; i < truth_dof.size(); ++i)
+      if (truth_dof[i] >= 0) q_truth[static_cast<std::size_t>(truth_dof[i])] = truth.dof_angles[f * truth.dof_labels.size() + i];
+    dm.to_pose(q_truth, pose);
     model::forward_kinematics(s, pose, fk);
     const auto p = static_cast<std::size_t>(parent.value);
     for (std::size_t m = 0; m < 3; ++m) {
@@ -196,6 +205,7 @@ struct PassResult {
   long allocations = 0;
   std::size_t frames = 0;
   bool all_converged = true;
+  std::array<long, 7> criteria{};  // frames per StopCriterion
 };
 
 // rameno's fast solver over `frames` (warm: each from the previous solution extrapolated at
@@ -216,14 +226,15 @@ PassResult rameno_pass(const ChainProblem& c, const ik::FastChain& fc, const std
   for (const std::size_t f : frames) {
     if (!warm) {
       std::fill(q.begin(), q.end(), 0.0);
-    } else if (solved >= 2) {
+    } else if (g_extrapolate && solved >= 2) {
       for (const auto& col : cols) {
         const auto k = static_cast<std::size_t>(col.q_index);
         q[k] = 2.0 * q_prev[k] - q_prev2[k];
       }
     }
-    const ik::ChainReport rep = ik::solve_fast_chain(fc, c.targets[f], c.base, q, common);
+    const ik::ChainReport rep = ik::solve_fast_chain(fc, c.targets[f], c.base, q, common, g_fast);
     its += rep.iterations;
+    ++r.criteria[static_cast<std::size_t>(rep.criterion)];
     r.all_converged = r.all_converged && rep.converged;
     for (std::size_t m = 0; m < 3; ++m)
       if (std::isfinite(rep.residual_m[m])) {
@@ -325,11 +336,13 @@ int main(int argc, char** argv) {
     else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--data" && i + 1 < argc) data_dir = argv[++i];
     else if (a == "--no-upper-body") upper_body = false;
-    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body]");
+    else if (a == "--no-extrapolation") g_extrapolate = false;
+    else if (a == "--damping" && i + 1 < argc) g_fast.initial_damping = std::atof(argv[++i]);
+    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--damping MU0] [--no-extrapolation]");
   }
   const double accuracy = 1e-5;
   const Data d = load(data_dir);
-  const ChainProblem c = make_chain_problem(d);
+  const ChainProblem c = make_chain_problem(d, data_dir + "/trials/synthetic/ABD.truth.csv");
   const ik::FastChain fc(c.problem.skeleton, c.problem.dofs(), c.chain);
   std::vector<std::size_t> all(c.targets.size());
   for (std::size_t f = 0; f < all.size(); ++f) all[f] = f;
@@ -399,6 +412,13 @@ int main(int argc, char** argv) {
   row("cold", "Simbody Assembler::assemble", cold_s, false);
   std::printf("ratio rameno / Simbody: warm %.1fx, cold %.1fx; RMS rameno / Simbody: warm %.4f, cold %.4f\n", warm_ratio,
               cold_ratio, warm_r.last.rms_m / warm_s.last.rms_m, cold_r.last.rms_m / cold_s.last.rms_m);
+  for (const auto* side : {&warm_r, &cold_r}) {
+    std::printf("%s stops:", side == &warm_r ? "warm" : "cold");
+    for (std::size_t k = 0; k < side->last.criteria.size(); ++k)
+      if (side->last.criteria[k] > 0)
+        std::printf(" %s %ld", std::string(ik::stop_criterion_name(static_cast<ik::StopCriterion>(k))).c_str(), side->last.criteria[k]);
+    std::printf("\n");
+  }
   if (!warm_r.last.all_converged || !cold_r.last.all_converged) std::printf("note: some rameno frames did not converge\n");
   if (upper_body)
     std::printf("upper body (thesis set, %zu DOFs, %zu markers, joint least squares, warm, 1 thread): %.0f frames/s, RMS %.3f mm\n",

@@ -78,6 +78,9 @@ FastChain::FastChain(const model::Skeleton& s, const anatomy::DofModel& dm, cons
     c.joint = chain.dof_joint_slot[static_cast<std::size_t>(k)];
     c.axis = dm.dof(dof).axis;
     c.moves = chain.moves[static_cast<std::size_t>(k)];
+    c.lower = dm.dof(dof).lower;
+    c.upper = dm.dof(dof).upper;
+    c.flips = dm.flip_controller(dof).has_value();
   }
   for (int k = 0; k < n_;) {
     const std::int32_t slot = columns_[static_cast<std::size_t>(k)].joint;
@@ -145,15 +148,19 @@ enum : std::uint8_t { kFree = 0, kFixed = 1, kHeld = 2 };
 /// triangle, unrolled for the fixed size N. False when M is not positive definite.
 template <int N>
 bool cholesky_solve(Eigen::Matrix<double, N, N>& M, Eigen::Matrix<double, N, 1>& b) {
+#pragma GCC unroll 12
   for (int j = 0; j < N; ++j) {
     double d = M(j, j);
+#pragma GCC unroll 12
     for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
     if (!(d > 0.0)) return false;
     d = std::sqrt(d);
     M(j, j) = d;
     const double inv = 1.0 / d;
+#pragma GCC unroll 12
     for (int i = j + 1; i < N; ++i) {
       double v = M(i, j);
+#pragma GCC unroll 12
       for (int k = 0; k < j; ++k) v -= M(i, k) * M(j, k);
       M(i, j) = v * inv;
     }
@@ -222,28 +229,30 @@ struct LmSolver {
     double mu = opt.initial_damping;
     r.criterion = StopCriterion::iterations;
     VecN w, g, dy, dq;
-    MatN A;
+    MatN A;  // W Jᵀ Ω J W (lower triangle)
     std::array<std::uint8_t, N> state{};
     std::array<double, N> lower{}, upper{}, q_old{};
+    for (int k = 0; k < N; ++k) {
+      const auto& col = cols[static_cast<std::size_t>(k)];
+      w[k] = common.stiffness ? std::clamp(dm.stiffness(anatomy::DofIndex{col.q_index}, q), 0.0, 1.0) : 1.0;
+      lower[static_cast<std::size_t>(k)] = common.limits ? col.lower : -std::numeric_limits<double>::infinity();
+      upper[static_cast<std::size_t>(k)] = common.limits ? col.upper : std::numeric_limits<double>::infinity();
+    }
     int it = 0;
     bool refresh = true;  // the frames changed: A and g are to be built anew
+    bool accepted_last = true;
     while (it < common.max_iterations) {
       if (refresh) {
         // A = W Jᵀ Ω J W and g = W Jᵀ Ω (x − p), accumulated effector by effector over the columns
         // that move it (the Jacobian's column k for effector e: a_k × (p_e − c_k)).
-        for (int k = 0; k < N; ++k) {
-          const anatomy::DofIndex d{cols[static_cast<std::size_t>(k)].q_index};
-          const double wk = common.stiffness ? std::clamp(dm.stiffness(d, q), 0.0, 1.0) : 1.0;
-          w[k] = wk;
-          if (common.limits) {
-            const anatomy::Range rg = dm.range(d, q);
-            lower[static_cast<std::size_t>(k)] = rg.lower;
-            upper[static_cast<std::size_t>(k)] = rg.upper;
-          } else {
-            lower[static_cast<std::size_t>(k)] = -std::numeric_limits<double>::infinity();
-            upper[static_cast<std::size_t>(k)] = std::numeric_limits<double>::infinity();
-          }
-        }
+        // Ranges in the current posture: only a second swing's moves with the angles.
+        if (common.limits)
+          for (int k = 0; k < N; ++k)
+            if (cols[static_cast<std::size_t>(k)].flips) {
+              const anatomy::Range rg = dm.range(anatomy::DofIndex{cols[static_cast<std::size_t>(k)].q_index}, q);
+              lower[static_cast<std::size_t>(k)] = rg.lower;
+              upper[static_cast<std::size_t>(k)] = rg.upper;
+            }
         A.setZero();
         g.setZero();
         for (int e = 0; e < n_ee; ++e) {
@@ -259,11 +268,9 @@ struct LmSolver {
             else
               C.col(k).setZero();
           }
-          // The lower triangle only (the factorisation reads no more).
-          for (int i = 0; i < N; ++i) {
-            g[i] += we * C.col(i).dot(res);
-            for (int j = 0; j <= i; ++j) A(i, j) += we * C.col(i).dot(C.col(j));
-          }
+          const Eigen::Matrix<double, N, 3> Ct = we * C.transpose();
+          A.noalias() += Ct.lazyProduct(C);
+          g.noalias() += Ct * res;
         }
         // The active set: fixed DOFs, and DOFs on a limit that the descent pushes against.
         double gradient = 0.0;
@@ -317,12 +324,20 @@ struct LmSolver {
         next = std::clamp(next, lo, hi);
         q[qi] = next;
       }
-      chain_frames(fc, parent, q, carried, *trial);
-      const double F_new = cost(*trial);
       double step = 0.0;
       for (int k = 0; k < N; ++k)
         step = std::max(step, std::abs(q[static_cast<std::size_t>(cols[static_cast<std::size_t>(k)].q_index)] - q_old[static_cast<std::size_t>(k)]));
-      if (F_new <= F) {
+      // The step test before the step is taken: once the undamped-regime step (the last one was
+      // accepted, μ shrinking) has vanished, F cannot change by more than rounding along it.
+      if (accepted_last && step <= common.step_tolerance_rad) {
+        for (int k = 0; k < N; ++k) q[static_cast<std::size_t>(cols[static_cast<std::size_t>(k)].q_index)] = q_old[static_cast<std::size_t>(k)];
+        r.criterion = StopCriterion::step;
+        break;
+      }
+      chain_frames(fc, parent, q, carried, *trial);
+      const double F_new = cost(*trial);
+      accepted_last = F_new <= F;
+      if (accepted_last) {
         std::swap(frames, trial);
         const double before = F;
         F = F_new;

@@ -7,7 +7,9 @@
 /// solve_dls solves with Convergence::optimality (docs/SOLVERS.md, "Fixed-size least squares"):
 ///   F(q) = Σ_e w_e w_p |x_e − p_e(q)|²
 /// over the chain's DOFs, with the DofModel's limits (an active set and a projection into the
-/// box) and its stiffness as column weights (Δq = W Δy; a DOF of stiffness 0 does not move). It
+/// box) and its stiffness, evaluated at the frame's starting posture, as column weights (Δq = W Δy;
+/// a DOF of stiffness 0 does not move; at the optimum the weights change only which of equally
+/// good postures a redundant chain stops at, never the cost). It
 /// stops on the optimality tests of SolverOptions (γ, δ, ε; the same criteria as DLS), never lets
 /// F increase, and allocates nothing. Positions only: a chain solve with orientation targets
 /// (SolverOptions::orientation_weight > 0) belongs to solve_dls.
@@ -78,6 +80,8 @@ class FastChain {
     std::int32_t joint = 0;            ///< local joint
     Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  ///< rest axis, model space
     std::uint32_t moves = 0;           ///< bit e: moves effector e
+    double lower = 0.0, upper = 0.0;   ///< the DOF's box (radians)
+    bool flips = false;                ///< its range shifts with another DOF (second swing): DofModel::range
   };
   struct EffectorData {
     std::int32_t joint = 0;            ///< local joint
