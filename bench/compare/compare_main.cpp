@@ -289,26 +289,33 @@ PassResult dls_pass(const ChainProblem& c, const std::vector<std::size_t>& frame
 }
 
 PassResult simbody_pass(const ChainProblem& c, const std::vector<std::size_t>& frames, bool warm, double accuracy) {
-  // A fresh assembler per pass: the warm pass tracks from the rest pose as rameno's does.
-  rameno_compare::SimbodyChain sb = make_simbody(c, accuracy);
+  // A fresh assembler per pass: the warm pass tracks from the rest pose as rameno's does. The
+  // timed pass only solves; a second, untimed pass (the same deterministic solves) measures the
+  // markers' errors, so that Simbody's time holds no reporting.
   PassResult r;
-  std::vector<std::array<double, 3>> errors(frames.size());
-  const auto t0 = Clock::now();
-  std::size_t i = 0;
+  {
+    rameno_compare::SimbodyChain sb = make_simbody(c, accuracy);
+    const auto t0 = Clock::now();
+    for (const std::size_t f : frames) {
+      if (warm) (void)sb.track(&c.observations[f * 9]);
+      else (void)sb.assemble_from_rest(&c.observations[f * 9]);
+    }
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  rameno_compare::SimbodyChain sb = make_simbody(c, accuracy);
+  double sum_sq = 0.0;
+  long markers = 0;
+  std::array<double, 3> errors{};
   for (const std::size_t f : frames) {
     if (warm) (void)sb.track(&c.observations[f * 9]);
     else (void)sb.assemble_from_rest(&c.observations[f * 9]);
-    sb.squared_errors(errors[i++].data());
-  }
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  double sum_sq = 0.0;
-  long markers = 0;
-  for (std::size_t k = 0; k < frames.size(); ++k)
+    sb.squared_errors(errors.data());
     for (std::size_t m = 0; m < 3; ++m)
-      if (std::isfinite(c.observations[frames[k] * 9 + m * 3])) {
-        sum_sq += errors[k][m];
+      if (std::isfinite(c.observations[f * 9 + m * 3])) {
+        sum_sq += errors[m];
         ++markers;
       }
+  }
   r.frames = frames.size();
   r.rms_m = std::sqrt(sum_sq / static_cast<double>(std::max(1L, markers)));
   return r;
@@ -337,8 +344,9 @@ int main(int argc, char** argv) {
     else if (a == "--data" && i + 1 < argc) data_dir = argv[++i];
     else if (a == "--no-upper-body") upper_body = false;
     else if (a == "--no-extrapolation") g_extrapolate = false;
+    else if (a == "--max-step" && i + 1 < argc) g_fast.max_step_rad = std::atof(argv[++i]);
     else if (a == "--damping" && i + 1 < argc) g_fast.initial_damping = std::atof(argv[++i]);
-    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--damping MU0] [--no-extrapolation]");
+    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--damping MU0] [--no-extrapolation] [--max-step RAD]");
   }
   const double accuracy = 1e-5;
   const Data d = load(data_dir);

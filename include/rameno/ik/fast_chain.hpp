@@ -47,7 +47,9 @@ struct FastChainOptions {
   double initial_damping = 1e-6;  ///< μ₀, relative to the largest diagonal entry of A
   double min_damping = 1e-9;      ///< μ never falls below this (the null space stays damped)
   double max_damping = 1e10;      ///< past this no step lowers F: stalled
-  double max_step_rad = 0.5;      ///< |Δq|∞ of a step (trust region)
+  /// |Δq|∞ of a step (trust region). Wide: the damping keeps a step short where the model is poor,
+  /// and from the rest pose (an arm abducted 120°) a short cap costs iterations (docs/SOLVERS.md).
+  double max_step_rad = 4.0;
 };
 
 class FastChain {
