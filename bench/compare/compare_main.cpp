@@ -337,16 +337,18 @@ int main(int argc, char** argv) {
   std::string json_path, data_dir = RAMENO_DATA_DIR;
   int repeat = 5;
   bool upper_body = true;
+  std::string part = "both";  // --only warm|cold: that mode's passes alone (for callgrind)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--json" && i + 1 < argc) json_path = argv[++i];
     else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--data" && i + 1 < argc) data_dir = argv[++i];
     else if (a == "--no-upper-body") upper_body = false;
+    else if (a == "--only" && i + 1 < argc) part = argv[++i];
     else if (a == "--no-extrapolation") g_extrapolate = false;
     else if (a == "--max-step" && i + 1 < argc) g_fast.max_step_rad = std::atof(argv[++i]);
     else if (a == "--damping" && i + 1 < argc) g_fast.initial_damping = std::atof(argv[++i]);
-    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--damping MU0] [--no-extrapolation] [--max-step RAD]");
+    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--damping MU0] [--no-extrapolation] [--max-step RAD] [--only warm|cold]");
   }
   const double accuracy = 1e-5;
   const Data d = load(data_dir);
@@ -360,12 +362,20 @@ int main(int argc, char** argv) {
 
   Side warm_r, warm_s, warm_d, cold_r, cold_s, cold_d;
   for (int k = 0; k < repeat; ++k) {  // interleaved: each repetition runs every solver once
-    warm_r.add(rameno_pass(c, fc, all, true, q, q_prev, q_prev2));
-    warm_s.add(simbody_pass(c, all, true, accuracy));
-    warm_d.add(dls_pass(c, all, true, q, ws));
-    cold_r.add(rameno_pass(c, fc, c.cold_frames, false, q, q_prev, q_prev2));
-    cold_s.add(simbody_pass(c, c.cold_frames, false, accuracy));
-    cold_d.add(dls_pass(c, c.cold_frames, false, q, ws));
+    if (part != "cold") {
+      warm_r.add(rameno_pass(c, fc, all, true, q, q_prev, q_prev2));
+      warm_s.add(simbody_pass(c, all, true, accuracy));
+      warm_d.add(dls_pass(c, all, true, q, ws));
+    }
+    if (part != "warm") {
+      cold_r.add(rameno_pass(c, fc, c.cold_frames, false, q, q_prev, q_prev2));
+      cold_s.add(simbody_pass(c, c.cold_frames, false, accuracy));
+      cold_d.add(dls_pass(c, c.cold_frames, false, q, ws));
+    }
+  }
+  if (part != "both") {  // one mode only (instruction counts under callgrind): no table
+    std::printf("ran the %s passes only\n", part.c_str());
+    return 0;
   }
 
   // The whole upper body: every chain of the thesis set (the automatic plan), joint least squares.
