@@ -17,24 +17,12 @@
 #include "rameno/ik/ccd.hpp"
 #include "rameno/ik/dls.hpp"
 #include "rameno/ik/trial_solver.hpp"
+#include "allocation_counter.hpp"
 #include "rameno/io/hanim.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
+std::atomic<long>& g_allocations = rameno_bench::allocations;
 }  // namespace
-
-// The replacement pairs malloc with free on purpose; GCC's -Wmismatched-new-delete cannot see
-// that the new and delete below belong together once they are inlined.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 

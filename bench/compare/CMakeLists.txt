@@ -9,6 +9,7 @@ target_include_directories(rameno_simbody_chain SYSTEM PRIVATE ${Simbody_INCLUDE
 target_link_libraries(rameno_simbody_chain PRIVATE ${Simbody_LIBRARIES})
 target_compile_options(rameno_simbody_chain PRIVATE -UNDEBUG)
 add_executable(rameno_bench_compare compare_main.cpp)
+target_include_directories(rameno_bench_compare PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(rameno_bench_compare PRIVATE rameno rameno_simbody_chain ${Simbody_LIBRARIES} rameno_warnings)
 target_compile_definitions(rameno_bench_compare PRIVATE RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 set_target_properties(rameno_bench_compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

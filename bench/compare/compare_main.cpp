@@ -38,29 +38,12 @@
 #include "rameno/io/marker_file.hpp"
 #include "rameno/io/marker_set.hpp"
 #include "rameno/io/truth.hpp"
+#include "allocation_counter.hpp"
 #include "simbody_chain.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
+std::atomic<long>& g_allocations = rameno_bench::allocations;
 }  // namespace
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -208,31 +191,18 @@ struct PassResult {
   std::array<long, 7> criteria{};  // frames per StopCriterion
 };
 
-// rameno's fast solver over `frames` (warm: each from the previous solution extrapolated at
-// constant velocity; cold: each from rest).
-PassResult rameno_pass(const ChainProblem& c, const ik::FastChain& fc, const std::vector<std::size_t>& frames, bool warm,
-                       std::vector<double>& q, std::vector<double>& q_prev, std::vector<double>& q_prev2) {
-  const ik::SolverOptions common;  // optimality
+// One rameno solver over `frames`: start(i) sets q before the i-th solve, solve(f) solves frame f.
+template <class Start, class Solve>
+PassResult chain_pass(const std::vector<std::size_t>& frames, Start&& start, Solve&& solve) {
   PassResult r;
-  std::fill(q.begin(), q.end(), 0.0);
-  std::fill(q_prev.begin(), q_prev.end(), 0.0);
-  std::fill(q_prev2.begin(), q_prev2.end(), 0.0);
-  const auto cols = fc.columns();
   double sum_sq = 0.0;
   long its = 0, markers = 0;
-  std::size_t solved = 0;
+  std::size_t i = 0;
   const long allocs_before = g_allocations.load();
   const auto t0 = Clock::now();
   for (const std::size_t f : frames) {
-    if (!warm) {
-      std::fill(q.begin(), q.end(), 0.0);
-    } else if (g_extrapolate && solved >= 2) {
-      for (const auto& col : cols) {
-        const auto k = static_cast<std::size_t>(col.q_index);
-        q[k] = 2.0 * q_prev[k] - q_prev2[k];
-      }
-    }
-    const ik::ChainReport rep = ik::solve_fast_chain(fc, c.targets[f], c.base, q, common, g_fast);
+    start(i++);
+    const ik::ChainReport rep = solve(f);
     its += rep.iterations;
     ++r.criteria[static_cast<std::size_t>(rep.criterion)];
     r.all_converged = r.all_converged && rep.converged;
@@ -241,14 +211,6 @@ PassResult rameno_pass(const ChainProblem& c, const ik::FastChain& fc, const std
         sum_sq += rep.residual_m[m] * rep.residual_m[m];
         ++markers;
       }
-    if (warm) {
-      for (const auto& col : cols) {
-        const auto k = static_cast<std::size_t>(col.q_index);
-        q_prev2[k] = q_prev[k];
-        q_prev[k] = q[k];
-      }
-    }
-    ++solved;
   }
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.allocations = g_allocations.load() - allocs_before;
@@ -258,34 +220,49 @@ PassResult rameno_pass(const ChainProblem& c, const ik::FastChain& fc, const std
   return r;
 }
 
+// rameno's fast solver (warm: each frame from the previous solution extrapolated at constant
+// velocity; cold: each from rest).
+PassResult rameno_pass(const ChainProblem& c, const ik::FastChain& fc, const std::vector<std::size_t>& frames, bool warm,
+                       std::vector<double>& q, std::vector<double>& q_prev, std::vector<double>& q_prev2) {
+  const ik::SolverOptions common;  // optimality
+  std::fill(q.begin(), q.end(), 0.0);
+  std::fill(q_prev.begin(), q_prev.end(), 0.0);
+  std::fill(q_prev2.begin(), q_prev2.end(), 0.0);
+  const auto cols = fc.columns();
+  return chain_pass(
+      frames,
+      [&](std::size_t i) {
+        if (!warm) {
+          std::fill(q.begin(), q.end(), 0.0);
+        } else if (g_extrapolate && i >= 2) {
+          for (const auto& col : cols) {
+            const auto k = static_cast<std::size_t>(col.q_index);
+            q[k] = 2.0 * q_prev[k] - q_prev2[k];
+          }
+        }
+      },
+      [&](std::size_t f) {
+        const ik::ChainReport rep = ik::solve_fast_chain(fc, c.targets[f], c.base, q, common, g_fast);
+        for (const auto& col : cols) {
+          const auto k = static_cast<std::size_t>(col.q_index);
+          q_prev2[k] = q_prev[k];
+          q_prev[k] = q[k];
+        }
+        return rep;
+      });
+}
+
 // rameno's DLS at the optimum (the existing solver, for reference): warm from the previous solution.
 PassResult dls_pass(const ChainProblem& c, const std::vector<std::size_t>& frames, bool warm, std::vector<double>& q,
                     ik::DlsWorkspace& ws) {
   const ik::SolverOptions common;
   const ik::DlsOptions dls;
-  PassResult r;
   std::fill(q.begin(), q.end(), 0.0);
-  double sum_sq = 0.0;
-  long its = 0, markers = 0;
-  const long allocs_before = g_allocations.load();
-  const auto t0 = Clock::now();
-  for (const std::size_t f : frames) {
-    if (!warm) std::fill(q.begin(), q.end(), 0.0);
-    const ik::ChainReport rep = ik::solve_dls(c.problem.skeleton, c.problem.dofs(), c.chain, c.targets[f], c.base, q, common, dls, ws);
-    its += rep.iterations;
-    r.all_converged = r.all_converged && rep.converged;
-    for (std::size_t m = 0; m < 3; ++m)
-      if (std::isfinite(rep.residual_m[m])) {
-        sum_sq += rep.residual_m[m] * rep.residual_m[m];
-        ++markers;
-      }
-  }
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  r.allocations = g_allocations.load() - allocs_before;
-  r.frames = frames.size();
-  r.rms_m = std::sqrt(sum_sq / static_cast<double>(std::max(1L, markers)));
-  r.iterations = static_cast<double>(its) / static_cast<double>(frames.size());
-  return r;
+  return chain_pass(
+      frames, [&](std::size_t) { if (!warm) std::fill(q.begin(), q.end(), 0.0); },
+      [&](std::size_t f) {
+        return ik::solve_dls(c.problem.skeleton, c.problem.dofs(), c.chain, c.targets[f], c.base, q, common, dls, ws);
+      });
 }
 
 PassResult simbody_pass(const ChainProblem& c, const std::vector<std::size_t>& frames, bool warm, double accuracy) {

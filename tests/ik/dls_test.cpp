@@ -28,25 +28,12 @@ struct Fixture {
   Fixture() : Fixture(DofModel::uniform(testing::test_arm(), "xyz")) {}
 
   std::vector<Target> targets_for(const std::vector<double>& q, const std::vector<std::string>& sites) {
-    model::Pose pose(s);
-    dm.to_pose(q, pose);
-    model::forward_kinematics(s, pose, fk);
-    std::vector<Target> t;
-    for (const auto& n : sites) t.push_back(Target{fk.site_position[static_cast<std::size_t>(s.site_id(n).value)], {}});
-    return t;
+    return testing::site_targets(s, dm, fk, q, sites);
   }
   Chain chain(const std::vector<std::string>& joints, const std::vector<std::string>& sites) {
-    std::vector<model::JointId> js;
-    for (const auto& j : joints) js.push_back(s.joint_id(j));
-    std::vector<EndEffector> ee;
-    for (const auto& n : sites) ee.push_back(EndEffector{s.site_id(n), 1.0, n});
-    return make_chain(s, dm, "test", js, ee);
+    return testing::named_chain(s, dm, joints, sites);
   }
-  ParentFrame parent(const Chain& c) {
-    model::Pose pose(s);
-    model::forward_kinematics(s, pose, fk);
-    return parent_frame(s, pose, fk, c.top);
-  }
+  ParentFrame parent(const Chain& c) { return testing::rest_parent(s, fk, c); }
   // Distance of each effector from its target by an independent full forward-kinematics pass.
   double max_error(const std::vector<double>& q, const std::vector<std::string>& sites, const std::vector<Target>& t) {
     model::Pose pose(s);
@@ -171,18 +158,7 @@ TEST(Dls, StretchedArmTowardsAnUnreachableTargetDoesNotBlowUp) {
   }
 }
 
-DofModel limited_model(const model::Skeleton& s, double shoulder_limit) {
-  std::vector<anatomy::JointDofSpec> specs;
-  for (const auto& j : kShoulder) {
-    anatomy::JointDofSpec spec;
-    spec.joint = j;
-    spec.sequence = "xyz";
-    const double l = j == "r_shoulder" ? shoulder_limit : 0.15;
-    spec.limits = {anatomy::Range{-l, l}, anatomy::Range{-l, l}, anatomy::Range{-l, l}};
-    specs.push_back(spec);
-  }
-  return anatomy::DofModelBuilder(s, specs, true, "xyz").build();
-}
+DofModel limited_model(const model::Skeleton& s, double shoulder_limit) { return testing::limited_girdle(s, shoulder_limit); }
 
 // Every DOF stays inside its range after every single iteration, and the error still decreases.
 TEST(Dls, ActiveSetClampingNeverLeavesALimitViolated) {

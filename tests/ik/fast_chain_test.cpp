@@ -35,24 +35,11 @@ struct FastFixture {
     return FastFixture(std::move(skel), std::move(m));
   }
   Chain chain(const std::vector<std::string>& joints, const std::vector<std::string>& sites) const {
-    std::vector<model::JointId> js;
-    for (const auto& j : joints) js.push_back(s.joint_id(j));
-    std::vector<EndEffector> ee;
-    for (const auto& n : sites) ee.push_back(EndEffector{s.site_id(n), 1.0, n});
-    return make_chain(s, dm, "test", js, ee);
+    return testing::named_chain(s, dm, joints, sites);
   }
-  ParentFrame parent(const Chain& c) {
-    model::Pose pose(s);
-    model::forward_kinematics(s, pose, fk);
-    return parent_frame(s, pose, fk, c.top);
-  }
+  ParentFrame parent(const Chain& c) { return testing::rest_parent(s, fk, c); }
   std::vector<Target> targets_for(const std::vector<double>& q, const std::vector<std::string>& sites) {
-    model::Pose pose(s);
-    dm.to_pose(q, pose);
-    model::forward_kinematics(s, pose, fk);
-    std::vector<Target> t;
-    for (const auto& n : sites) t.push_back(Target{fk.site_position[static_cast<std::size_t>(s.site_id(n).value)], {}});
-    return t;
+    return testing::site_targets(s, dm, fk, q, sites);
   }
   // Σ |p_e − x_e|² by an independent full forward-kinematics pass.
   double sum_sq(const std::vector<double>& q, const std::vector<std::string>& sites, const std::vector<Target>& t) {
@@ -198,25 +185,11 @@ TEST(FastChain, ReachesTheSameOptimumAsDlsOnTheShoulderChain) {
   RecordProperty("worst_rms_difference_m", std::to_string(worst));
 }
 
-DofModel limited(const model::Skeleton& s, double limit, double fixed_stiffness) {
-  std::vector<anatomy::JointDofSpec> specs;
-  for (const auto& j : kGirdle) {
-    anatomy::JointDofSpec spec;
-    spec.joint = j;
-    spec.sequence = "xyz";
-    const double l = j == "r_shoulder" ? limit : 0.15;
-    spec.limits = {anatomy::Range{-l, l}, anatomy::Range{-l, l}, anatomy::Range{-l, l}};
-    if (j == "r_acromioclavicular") spec.static_stiffness = {1.0, fixed_stiffness, 1.0};
-    specs.push_back(spec);
-  }
-  return anatomy::DofModelBuilder(s, specs, true, "xyz").build();
-}
-
 // Targets mostly beyond the limits: every DOF ends inside its range, a DOF of stiffness 0 keeps
 // its angle, F never ends above its start, and the optimum on the box is a true one: at a free
 // DOF the gradient vanishes, at a DOF on a limit it points out of the box.
 TEST(FastChain, KeepsLimitsAndFixedDofsAndStopsAtTheBoxOptimum) {
-  FastFixture f(testing::test_arm(), limited(testing::test_arm(), 0.4, 0.0));
+  FastFixture f(testing::test_arm(), testing::limited_girdle(testing::test_arm(), 0.4, 0.0));
   const Chain c = f.chain(kGirdle, kArmMarkers);
   const FastChain fc(f.s, f.dm, c);
   const ParentFrame p = f.parent(c);

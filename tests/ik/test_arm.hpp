@@ -3,9 +3,14 @@
 // vt1, sternoclavicular, acromioclavicular, glenohumeral, elbow; the thesis's arm markers as Sites.
 #include <Eigen/SVD>
 #include <random>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "rameno/anatomy/dof_model.hpp"
+#include "rameno/ik/chain.hpp"
+#include "rameno/ik/frames.hpp"
+#include "rameno/model/pose.hpp"
 #include "rameno/model/skeleton.hpp"
 
 namespace rameno::testing {
@@ -63,6 +68,50 @@ inline Eigen::Matrix3d best_rotation_about(const Eigen::Vector3d& c, const std::
     for (std::size_t i = 0; i < p.size(); ++i) *cost += (c + r * (p[i] - c) - x[i]).squaredNorm();
   }
   return r;
+}
+
+/// A chain of the named joints with the named Sites as end effectors of weight 1.
+inline ik::Chain named_chain(const model::Skeleton& s, const anatomy::DofModel& dm, const std::vector<std::string>& joints,
+                             const std::vector<std::string>& sites) {
+  std::vector<model::JointId> js;
+  for (const auto& j : joints) js.push_back(s.joint_id(j));
+  std::vector<ik::EndEffector> ee;
+  for (const auto& n : sites) ee.push_back(ik::EndEffector{s.site_id(n), 1.0, n});
+  return ik::make_chain(s, dm, "test", js, ee);
+}
+
+/// The frame of the chain's parent in the rest pose.
+inline ik::ParentFrame rest_parent(const model::Skeleton& s, model::KinematicsWorkspace& fk, const ik::Chain& c) {
+  model::Pose pose(s);
+  model::forward_kinematics(s, pose, fk);
+  return ik::parent_frame(s, pose, fk, c.top);
+}
+
+/// The named Sites' positions in posture q, as targets.
+inline std::vector<ik::Target> site_targets(const model::Skeleton& s, const anatomy::DofModel& dm, model::KinematicsWorkspace& fk,
+                                            const std::vector<double>& q, const std::vector<std::string>& sites) {
+  model::Pose pose(s);
+  dm.to_pose(q, pose);
+  model::forward_kinematics(s, pose, fk);
+  std::vector<ik::Target> t;
+  for (const auto& n : sites) t.push_back(ik::Target{fk.site_position[static_cast<std::size_t>(s.site_id(n).value)], {}});
+  return t;
+}
+
+/// The SC, AC and GH joints with every axis limited (GH to ±shoulder_limit, the girdle to ±0.15);
+/// the AC's y axis with the given static stiffness.
+inline anatomy::DofModel limited_girdle(const model::Skeleton& s, double shoulder_limit, double ac_y_stiffness = 1.0) {
+  std::vector<anatomy::JointDofSpec> specs;
+  for (const char* j : {"r_sternoclavicular", "r_acromioclavicular", "r_shoulder"}) {
+    anatomy::JointDofSpec spec;
+    spec.joint = j;
+    spec.sequence = "xyz";
+    const double l = std::string_view(j) == "r_shoulder" ? shoulder_limit : 0.15;
+    spec.limits = {anatomy::Range{-l, l}, anatomy::Range{-l, l}, anatomy::Range{-l, l}};
+    if (std::string_view(j) == "r_acromioclavicular") spec.static_stiffness = {1.0, ac_y_stiffness, 1.0};
+    specs.push_back(spec);
+  }
+  return anatomy::DofModelBuilder(s, specs, true, "xyz").build();
 }
 
 }  // namespace rameno::testing
