@@ -539,7 +539,7 @@ void place_sites(Calibration& c, std::vector<SitePlacement>* out, bool all_marke
   for (std::size_t b = 0; b < bound.size(); ++b) {
     if (!bound[b].place || (bound[b].landmark && !c.landmarks)) continue;
     if (samples[b].empty()) {
-      if (!all_markers)  // said once, on the first placement
+      if (!all_markers && bound[b].landmark == c.landmarks)  // said once: on the first placement of its kind
         c.res.warnings.push_back("marker \"" + bound[b].binding.entry_name +
                                  "\" is missing in every static frame; its Site is not placed");
       if (!bound[b].in_base) continue;

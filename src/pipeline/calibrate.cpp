@@ -186,6 +186,11 @@ Result<ik::CalibrationResult> calibrate(const CalibrationJob& job, const Inputs&
   }
 }
 
+// A probed landmark this far from where the scaled model has its Site was most likely probed on
+// another landmark: on the wheelchair athlete's static trial the five right-arm probes land 55–77 mm
+// from the scaled Sites, the acromion's probing trial named as the medial epicondyle 153 mm away.
+constexpr double kProbedLandmarkFar_m = 0.12;
+
 // What the report should also warn about, beyond the calibration's own remarks.
 void add_job_warnings(const CalibrationJob& job, CalibrationOutcome& o) {
   // A probed landmark far from its Site even after calibration was most likely probed in another
@@ -199,7 +204,7 @@ void add_job_warnings(const CalibrationJob& job, CalibrationOutcome& o) {
             "probed landmark {} is {:.0f} mm from its Site {} after calibration: check that {} probes {}", p.landmark,
             m.after_rms_m * 1e3, m.site, p.trial, p.landmark));
     for (const auto& s : o.calibration.sites)
-      if (s.marker == p.landmark && !s.created && (s.placed - s.scaled).norm() > 0.05)
+      if (s.marker == p.landmark && !s.created && (s.placed - s.scaled).norm() > kProbedLandmarkFar_m)
         o.calibration.warnings.push_back(fmt::format(
             "probed landmark {} is {:.0f} mm from where the scaled model has its Site {}: check that {} probes {}",
             p.landmark, (s.placed - s.scaled).norm() * 1e3, s.site, p.trial, p.landmark));
