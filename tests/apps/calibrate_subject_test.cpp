@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <string>
 
 #include "rameno/ik/calibrate.hpp"
@@ -12,21 +13,13 @@
 #include "rameno/model/geometry.hpp"
 #include "rameno/sim/simulate.hpp"
 #include "rameno/sim/subject.hpp"
+#include "support/bundled.hpp"
 
 namespace rameno {
 namespace {
 
-model::Skeleton default_humanoid() {
-  auto r = io::read_hanim(std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d");
-  if (!r.ok()) throw std::runtime_error(r.error().to_string());
-  return std::move(r).value();
-}
-
-mocap::MarkerSet bundled_set(const std::string& name) {
-  auto r = io::load_marker_set(std::string(RAMENO_DATA_DIR) + "/markersets/" + name + ".json");
-  if (!r.ok()) throw std::runtime_error(r.error().to_string());
-  return std::move(r).value();
-}
+model::Skeleton default_humanoid() { return rameno::testing::bundled_humanoid(); }
+mocap::MarkerSet bundled_set(const std::string& name) { return rameno::testing::bundled_marker_set(name); }
 
 constexpr const char* kScapula[] = {"r_angulus_acromialis", "r_trigonum_spinae", "r_angulus_inferior"};
 
@@ -166,26 +159,29 @@ namespace {
 // along its depth (model z) by `depth` about the segment's joint centre: a thorax 30 % deeper than
 // the model's whose heights are the model's.
 model::Skeleton deeper_trunk(const model::Skeleton& base, double depth) {
-  std::vector<Eigen::Vector3d> f(base.joint_count(), Eigen::Vector3d::Ones());
-  for (std::size_t j = 0; j < base.joint_count(); ++j) {
+  auto trunk = [&](std::size_t j) {
     const std::string& n = base.joints()[j].name;
-    if (n == "HumanoidRoot" || n.starts_with("vt") || n.starts_with("vc") || n.starts_with("vl")) f[j].z() = depth;
-  }
+    return n == "HumanoidRoot" || n.starts_with("vt") || n.starts_with("vc") || n.starts_with("vl");
+  };
+  // Where a rest point of joint j's segment lands: that segment's joint centre where its parent's
+  // segment puts it, plus the point's offset from the centre, stretched in depth on the trunk.
+  std::function<Eigen::Vector3d(std::size_t, const Eigen::Vector3d&)> land = [&](std::size_t j, const Eigen::Vector3d& p) {
+    const model::Joint& joint = base.joints()[j];
+    Eigen::Vector3d offset = p - joint.center;
+    if (trunk(j)) offset.z() *= depth;
+    const Eigen::Vector3d centre =
+        joint.parent ? land(static_cast<std::size_t>(joint.parent->value), joint.center) : joint.center;
+    return Eigen::Vector3d(centre + offset);
+  };
   model::SkeletonGeometry g = model::geometry_of(base);
-  const auto& joints = base.joints();
-  for (std::size_t j = 0; j < joints.size(); ++j)
-    if (joints[j].parent) {
-      const auto p = static_cast<std::size_t>(joints[j].parent->value);
-      g.centers[j] = g.centers[p] + f[p].cwiseProduct(joints[j].center - joints[p].center);
-    }
-  for (std::size_t i = 0; i < base.sites().size(); ++i) {
-    const auto j = static_cast<std::size_t>(base.sites()[i].joint.value);
-    g.site_positions[i] = g.centers[j] + f[j].cwiseProduct(base.sites()[i].position - joints[j].center);
-  }
-  for (std::size_t i = 0; i < base.segments().size(); ++i) {
-    const auto j = static_cast<std::size_t>(base.segments()[i].joint.value);
-    g.centers_of_mass[i] = g.centers[j] + f[j].cwiseProduct(base.segments()[i].center_of_mass - joints[j].center);
-  }
+  for (std::size_t j = 0; j < base.joint_count(); ++j)
+    if (const auto& parent = base.joints()[j].parent)
+      g.centers[j] = land(static_cast<std::size_t>(parent->value), base.joints()[j].center);
+  for (std::size_t i = 0; i < base.sites().size(); ++i)
+    g.site_positions[i] = land(static_cast<std::size_t>(base.sites()[i].joint.value), base.sites()[i].position);
+  for (std::size_t i = 0; i < base.segments().size(); ++i)
+    g.centers_of_mass[i] =
+        land(static_cast<std::size_t>(base.segments()[i].joint.value), base.segments()[i].center_of_mass);
   return model::with_geometry(base, g, base.info());
 }
 

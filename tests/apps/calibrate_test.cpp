@@ -18,6 +18,7 @@
 #include "rameno/io/marker_set.hpp"
 #include "rameno/sim/simulate.hpp"
 #include "rameno/sim/subject.hpp"
+#include "support/bundled.hpp"
 #include "cli_support.hpp"
 
 namespace fs = std::filesystem;
@@ -28,17 +29,8 @@ namespace {
 
 using namespace rameno;
 
-model::Skeleton default_humanoid() {
-  auto r = io::read_hanim(std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d");
-  if (!r.ok()) throw std::runtime_error(r.error().to_string());
-  return std::move(r).value();
-}
-
-mocap::MarkerSet bundled_set(const std::string& name) {
-  auto r = io::load_marker_set(std::string(RAMENO_DATA_DIR) + "/markersets/" + name + ".json");
-  if (!r.ok()) throw std::runtime_error(r.error().to_string());
-  return std::move(r).value();
-}
+model::Skeleton default_humanoid() { return rameno::testing::bundled_humanoid(); }
+mocap::MarkerSet bundled_set(const std::string& name) { return rameno::testing::bundled_marker_set(name); }
 
 double length(const model::Skeleton& s, const char* a, const char* b) {
   return (s.joint(s.joint_id(a)).center - s.joint(s.joint_id(b)).center).norm();
