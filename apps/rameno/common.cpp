@@ -82,10 +82,13 @@ namespace {
 std::string bundled(const std::string& name, const std::string& folder, const std::string& ext) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::exists(name, ec)) return name;
+  // A file of that name wins; a folder of that name (say an output folder called "irsst") does not
+  // hide the bundled file.
+  if (fs::exists(name, ec) && !fs::is_directory(name, ec)) return name;
   if (name.find('/') == std::string::npos && name.find('.') == std::string::npos) {
     const fs::path p = fs::path(data_dir()) / folder / (name + ext);
     if (fs::exists(p, ec)) return p.string();
+    if (fs::is_directory(name, ec)) return name;  // the reader says it is a folder
     // A bare name that is neither a file nor bundled: say what there is.
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(fs::path(data_dir()) / folder, ec))

@@ -90,6 +90,31 @@ TEST(Messages, ViewOfAMissingFolderSaysItDoesNotExist) {
   EXPECT_TRUE(has(f.err, file.string() + " is a file, not a folder")) << f.err;
 }
 
+TEST(Messages, AFolderNamedLikeABundledSetDoesNotHideIt) {
+  TempDir dir("messages-shadow");
+  // An output folder called "thesis" in the working directory, as `-o thesis` leaves one.
+  fs::create_directories(dir.path / "thesis" / "frames");
+  const std::string trial = (dir.path / "ABD.tsv").string();
+  ASSERT_EQ(cli(dir.path, "simulate ABD --frames 20 --quiet -o " + trial).code, 0);
+  // Run from that directory, where "thesis" names the folder as well as the bundled set.
+  auto in_dir = [&](const std::string& args) {
+    const std::string e = (dir.path / "stderr").string();
+    const int status = std::system(("cd '" + dir.path.string() + "' && " + std::string(RAMENO_CLI) + " " + args +
+                                    " > /dev/null 2> '" + e + "'")
+                                       .c_str());
+    return CliResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", rameno::clitest::slurp(e)};
+  };
+  const CliResult r = in_dir("solve ABD.tsv --markers thesis -o out");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(has(r.err, "is a folder")) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path / "out" / "angles.csv"));
+  // A folder with a name that is not bundled is still named as the folder it is.
+  fs::create_directories(dir.path / "mylab");
+  const CliResult m = in_dir("solve ABD.tsv --markers mylab -o out2");
+  EXPECT_NE(m.code, 0);
+  EXPECT_TRUE(has(m.err, "is a folder, expected a file")) << m.err;
+}
+
 TEST(Messages, ConvertWithNegativeDecimalsIsAUsageError) {
   TempDir dir("messages-decimals");
   for (const char* ext : {".trc", ".tsv"}) {
