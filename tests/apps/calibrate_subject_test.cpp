@@ -253,3 +253,47 @@ TEST(CalibrateSubject, PerAxisScalingRecoversAThorax30PercentDeeperWithin3mm) {
 
 }  // namespace
 }  // namespace rameno
+
+namespace rameno {
+namespace {
+
+TEST(CalibrateSubject, TheRecordedRestShoulderSurvivesTheX3dFileAndABadOneIsNamed) {
+  const model::Skeleton base = testing::bundled_humanoid();
+  const Static st = simulated_static(base, 1.68, 12);
+  const ik::CalibrationResult res = ik::calibrate(base, testing::bundled_marker_set("thesis-scapula"), st.trial);
+  ASSERT_FALSE(res.rest_girdle.empty());
+  // Through the file a solve reads: the same rhythm targets for the same posture.
+  auto again = io::parse_hanim(io::format_hanim_x3d(res.subject), "subject.x3d");
+  ASSERT_TRUE(again.ok()) << again.error().to_string();
+  const ik::RhythmTask a = ik::RhythmTask::for_skeleton(res.subject, anatomy::RhythmModel::combined);
+  const ik::RhythmTask b = ik::RhythmTask::for_skeleton(*again, anatomy::RhythmModel::combined);
+  const Eigen::Matrix3d thorax = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d humerus = Eigen::AngleAxisd(-1.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Matrix3d ca, sa, cb, sb;
+  a.desired(thorax, humerus, ca, sa);
+  b.desired(thorax, humerus, cb, sb);
+  EXPECT_LT((ca - cb).norm(), 1e-6);
+  EXPECT_LT((sa - sb).norm(), 1e-6);
+  // The recorded rest changes the targets: without it the rhythm counts from the zero pose.
+  model::HumanoidInfo plain = res.subject.info();
+  for (auto it = plain.info.begin(); it != plain.info.end();)
+    it = it->first.starts_with(ik::kRestPostureInfo) ? plain.info.erase(it) : std::next(it);
+  const model::Skeleton zero = model::with_geometry(res.subject, model::geometry_of(res.subject), plain);
+  Eigen::Matrix3d cz, sz;
+  ik::RhythmTask::for_skeleton(zero, anatomy::RhythmModel::combined).desired(thorax, humerus, cz, sz);
+  EXPECT_GT((sa - sz).norm(), 1e-3);
+  // A malformed entry is an error naming the key.
+  model::HumanoidInfo bad = res.subject.info();
+  bad.info[std::string(ik::kRestPostureInfo) + "r_acromioclavicular"] = "0 0 1";
+  const model::Skeleton broken = model::with_geometry(res.subject, model::geometry_of(res.subject), bad);
+  try {
+    (void)ik::RhythmTask::for_skeleton(broken, anatomy::RhythmModel::combined);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rameno.rest.r_acromioclavicular"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected \"x y z angle\""), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rameno
