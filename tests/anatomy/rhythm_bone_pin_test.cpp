@@ -1,0 +1,101 @@
+// rameno's shoulder rhythm against measured bone motion: the scapulothoracic curves of the
+// studies in ../shared/data/spartacus-shoulder-kinematics (bone pins, 3-D imaging; GPL-3, so read
+// here at test time and never copied into the project) that report elevation in the scapular
+// plane in the ISB Y-X'-Z'' sequence. Each study's signs are its own, so what is compared is the
+// size of the change between 30 and 120 degrees of humerothoracic elevation: how far the scapula
+// rotates upwards and tilts backwards while the arm rises, which is what rameno's rhythm adds to a
+// subject's rest posture (anatomy/rhythm.hpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rameno/anatomy/rhythm.hpp"
+#include "rameno/math/angle.hpp"
+
+namespace rameno::anatomy {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A two-column curve: humerothoracic elevation (deg), joint angle (deg), sorted by elevation.
+std::vector<std::pair<double, double>> read_curve(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::pair<double, double>> out;
+  while (std::getline(in, line)) {
+    if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a byte-order mark
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    double x = 0.0, y = 0.0;
+    if (s >> x >> y) out.emplace_back(x, y);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Linear interpolation; NaN outside the curve (1 degree of slack for digitising).
+double at(const std::vector<std::pair<double, double>>& c, double x) {
+  if (c.size() < 2 || x < c.front().first - 1.0 || x > c.back().first + 1.0) return std::nan("");
+  for (std::size_t i = 1; i < c.size(); ++i)
+    if (x <= c[i].first || i + 1 == c.size()) {
+      const auto& [x0, y0] = c[i - 1];
+      const auto& [x1, y1] = c[i];
+      return y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+    }
+  return std::nan("");
+}
+
+struct Study {
+  const char* folder;
+  const char* upward;  // the study's upward/medial rotation curve
+  const char* tilt;
+};
+// The mean curves of the studies with scapular-plane elevation in Y-X'-Z'' (index/dataset_clean_of_joint_data.csv).
+constexpr Study kStudies[] = {
+    {"#3_Chu_et_al", "ST_medRotation_elevationScapular.csv", "ST_tilt_elevationScapular.csv"},
+    {"#11_Ludewig_et_al", "ST_medRotation_elevationScapular.csv", "ST_tilt_elevationScapular.csv"},
+    {"#13_Matsumura_et_al", "ST_medRotation_elevationScapular.csv", "ST_tilt_elevationScapular.csv"},
+};
+
+TEST(RhythmBonePins, TheScapulasRiseAndTiltFrom30To120DegreesLieWithinTheMeasuredStudies) {
+  const fs::path root = fs::path(RAMENO_SHARED_DATA_DIR) / "spartacus-shoulder-kinematics" / "studies";
+  if (!fs::exists(root)) GTEST_SKIP() << root << " is absent";
+  std::vector<double> upward, tilt;
+  for (const Study& s : kStudies) {
+    const auto u = read_curve(root / s.folder / s.upward), t = read_curve(root / s.folder / s.tilt);
+    const double du = std::abs(at(u, 120.0) - at(u, 30.0)), dt = std::abs(at(t, 120.0) - at(t, 30.0));
+    ASSERT_TRUE(std::isfinite(du) && std::isfinite(dt)) << s.folder;
+    upward.push_back(du);
+    tilt.push_back(dt);
+  }
+  // The studies disagree by several degrees: the comparison is with their range, widened by 3°.
+  const auto [umin, umax] = std::minmax_element(upward.begin(), upward.end());
+  const auto [tmin, tmax] = std::minmax_element(tilt.begin(), tilt.end());
+  EXPECT_GT(*umax - *umin, 2.0) << "the studies are not one curve";
+  for (const RhythmModel model : {RhythmModel::combined, RhythmModel::ludewig_2009, RhythmModel::de_groot_brand_2001}) {
+    const ShoulderRhythm rhythm(model, de_groot_brand_mean_rest(), kScapularPlane, math::deg_to_rad(30.0));
+    const ScapulaAngles a = rhythm(kScapularPlane, math::deg_to_rad(30.0)).scapula;
+    const ScapulaAngles b = rhythm(kScapularPlane, math::deg_to_rad(120.0)).scapula;
+    const double du = math::rad_to_deg(b.upward_rotation - a.upward_rotation);
+    const double dt = math::rad_to_deg(b.posterior_tilt - a.posterior_tilt);
+    // Upwards and backwards, as every study has it.
+    EXPECT_GT(du, 0.0) << rhythm_model_name(model);
+    EXPECT_GT(dt, 0.0) << rhythm_model_name(model);
+    EXPECT_GE(du, *umin - 3.0) << rhythm_model_name(model) << ": upward rotation " << du << " deg";
+    EXPECT_LE(du, *umax + 3.0) << rhythm_model_name(model) << ": upward rotation " << du << " deg";
+    EXPECT_GE(dt, *tmin - 3.0) << rhythm_model_name(model) << ": posterior tilt " << dt << " deg";
+    EXPECT_LE(dt, *tmax + 3.0) << rhythm_model_name(model) << ": posterior tilt " << dt << " deg";
+    std::printf("%-16s upward rotation +%.1f deg (studies %.1f-%.1f), posterior tilt +%.1f deg (studies %.1f-%.1f)\n",
+                std::string(rhythm_model_name(model)).c_str(), du, *umin, *umax, dt, *tmin, *tmax);
+  }
+}
+
+}  // namespace
+}  // namespace rameno::anatomy
