@@ -13,10 +13,12 @@
 #include <map>
 #include <stdexcept>
 
+#include "rameno/anatomy/defaults.hpp"
 #include "rameno/anatomy/joint_frame.hpp"
 #include "rameno/anatomy/joint_model.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/ik/plan.hpp"
+#include "rameno/ik/problem.hpp"
 #include "rameno/math/fit.hpp"
 #include "rameno/mocap/placement.hpp"
 #include "rameno/model/geometry.hpp"
@@ -623,9 +625,12 @@ std::vector<std::vector<model::JointId>> shoulders(const model::Skeleton& s) {
 // axis and radians as an SFRotation). The geometry keeps the model's anatomical zero; the rhythm
 // counts its changes from this posture (ik::RhythmTask::for_skeleton), so that the subject's
 // clavicle, scapula and arm as the static trial had them are the girdle's rest.
-// Only a scapula that the static trial poses by itself — three or more of its markers measured —
-// has a static posture to record: with fewer, the calibration's IK leaves the girdle wherever the
-// least-squares fit of the arm markers happens to turn it, and the model's zero stays the rest.
+//
+// The posture is the one `rameno solve` itself finds on the static frames — the whole-body least
+// squares of the recommended protocol, every marker tracked, no rhythm, on the model being
+// calibrated with its default joint model — so that a solve can reach it: the calibration's own
+// chain-by-chain posture may turn the girdle beyond what the joint model's ranges let the solve
+// reproduce (tested: CalibrateSubject.ASolveReproducesTheRecordedRestOnTheStaticTrial).
 void rest_girdle(Calibration& c) {
   auto chains = shoulders(c.current);
   std::erase_if(chains, [&](const std::vector<model::JointId>& chain) {
@@ -639,23 +644,43 @@ void rest_girdle(Calibration& c) {
     return on_scapula < 3;
   });
   if (chains.empty()) return;
-  CalibrationSolver solver(c.current, c.dofs(c.current), c.bound, c.trial, true, nullptr);
+  mocap::MarkerTrial still = c.trial;  // the sampled static frames only
+  still.resize(c.frames.size(), c.trial.marker_count());
+  still.marker_names = c.trial.marker_names;
+  for (std::size_t k = 0; k < c.frames.size(); ++k) {
+    still.frame_numbers[k] = c.trial.frame_numbers[c.frames[k]];
+    still.times[k] = c.trial.times[c.frames[k]];
+    for (std::size_t m = 0; m < c.trial.marker_count(); ++m) still.at(k, m) = c.trial.at(c.frames[k], m);
+  }
+  still.filled.clear();
+  auto problem = make_solve_problem(c.current, c.set, std::move(still), anatomy::default_joint_model_set(c.current));
+  if (!problem.ok()) {
+    c.res.warnings.push_back("the static posture of the shoulder is not recorded as the subject's rest: " +
+                             problem.error().message);
+    return;
+  }
+  TrialSolveOptions opt;
+  opt.solver = SolverKind::lm;
+  opt.start = StartPose::previous;
+  opt.ccd.mode = MultiEffector::least_squares;
+  const TrialSolution sol = solve_trial(*problem, opt);
+  const anatomy::DofModel& dm = problem->dofs();
   const std::size_t n = c.base.joint_count();
   std::vector<Eigen::Vector4d> sum(n, Eigen::Vector4d::Zero());
   std::vector<bool> rest(n, false);
   for (const auto& chain : chains)
     for (const auto j : chain) rest[static_cast<std::size_t>(j.value)] = true;
   std::size_t frames = 0;
-  solver.run(c.trial, c.frames, c.o, [&](std::size_t, const model::KinematicsWorkspace& fk) {
+  for (std::size_t f = 0; f < sol.frames.size(); ++f) {
+    if (!sol.frames[f].placed) continue;
     for (std::size_t j = 0; j < n; ++j) {
       if (!rest[j]) continue;
-      const auto p = static_cast<std::size_t>(c.current.joints()[j].parent->value);
-      Eigen::Vector4d q = Eigen::Quaterniond(fk.joint_rotation[p].transpose() * fk.joint_rotation[j]).normalized().coeffs();
+      Eigen::Vector4d q = dm.joint_rotation(model::JointId{static_cast<std::int32_t>(j)}, sol.q_of(f)).normalized().coeffs();
       if (q.dot(sum[j]) < 0.0) q = -q;
       sum[j] += q;
     }
     ++frames;
-  });
+  }
   if (frames == 0) return;
   for (std::size_t j = 0; j < n; ++j) {
     if (!rest[j]) continue;

@@ -14,6 +14,8 @@
 #include "rameno/sim/simulate.hpp"
 #include "rameno/sim/subject.hpp"
 #include "support/bundled.hpp"
+#include "cli_support.hpp"
+#include <nlohmann/json.hpp>
 
 namespace rameno {
 namespace {
@@ -293,6 +295,33 @@ TEST(CalibrateSubject, TheRecordedRestShoulderSurvivesTheX3dFileAndABadOneIsName
     EXPECT_NE(std::string(e.what()).find("rameno.rest.r_acromioclavicular"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("expected \"x y z angle\""), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace rameno
+
+namespace rameno {
+namespace {
+
+// The recorded rest is one the solve reaches: solving the static trial itself with the rhythm, the
+// scapula's markers left out, puts the tracked acromion and the held-out landmarks where they were
+// measured (the simulated skin artefact off, so the markers are the bones'). With the calibration's
+// chain-by-chain posture recorded instead, the acromion stayed 8.4 mm off.
+TEST(CalibrateSubject, ASolveReproducesTheRecordedRestOnTheStaticTrial) {
+  clitest::TempDir dir("calibrate-rest");
+  const std::string st = (dir.path / "STATIC.tsv").string(), subj = (dir.path / "subject.x3d").string();
+  ASSERT_EQ(clitest::cli(dir.path, "simulate STATIC --scapula-markers --frames 100 --seed 3 --sta 0 --quiet -o " + st).code, 0);
+  const auto cal = clitest::cli(dir.path, "calibrate " + st + " --markers thesis-scapula -o " + subj);
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  const auto out = dir.path / "solved";
+  const auto solve = clitest::cli(dir.path, "solve " + st + " --model " + subj + " --markers thesis-scapula " +
+                                                "--exclude-markers r_angulus_acromialis,r_trigonum_spinae,r_angulus_inferior -o " +
+                                                out.string());
+  ASSERT_EQ(solve.code, 0) << solve.err;
+  const auto summary = nlohmann::json::parse(clitest::slurp(out / "summary.json"));
+  const auto rms = [&](const char* m) { return summary["markers"][m]["rms_m"].get<double>(); };
+  EXPECT_LT(rms("r_acromion"), 0.005);
+  for (const char* m : kScapula) EXPECT_LT(rms(m), 0.010) << m;
 }
 
 }  // namespace
