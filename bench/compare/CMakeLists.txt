@@ -11,7 +11,8 @@ target_compile_options(rameno_simbody_chain PRIVATE -UNDEBUG)
 add_executable(rameno_bench_compare compare_main.cpp)
 target_include_directories(rameno_bench_compare PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(rameno_bench_compare PRIVATE rameno rameno_simbody_chain ${Simbody_LIBRARIES} rameno_warnings)
-target_compile_definitions(rameno_bench_compare PRIVATE RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(rameno_bench_compare PRIVATE RAMENO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  RAMENO_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 set_target_properties(rameno_bench_compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # Simbody 3.7's headers predate C++20's reversed comparison operators (ambiguous operator== on
 # its index types): its translation unit is C++17.

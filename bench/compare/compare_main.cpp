@@ -17,6 +17,9 @@
 //
 // The upper body: ik::solve_trial with the joint least-squares solve (SolverKind::lm) of every
 // chain of the thesis marker set on the same trial, warm, one thread.
+// The full body: the same solve of every chain of Plug-in Gait's full-body set (39 markers) on the
+// humanoid driven by the CMU BVH 16_15 (sim/full_body.hpp, read from ../shared/data: it may not be
+// copied into the project), 1 mm noise, warm, one thread; skipped (null) when the file is absent.
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -25,7 +28,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +43,8 @@
 #include "rameno/io/marker_file.hpp"
 #include "rameno/io/marker_set.hpp"
 #include "rameno/io/truth.hpp"
+#include "rameno/io/bvh.hpp"
+#include "rameno/sim/full_body.hpp"
 #include "allocation_counter.hpp"
 #include "simbody_chain.hpp"
 
@@ -308,12 +315,72 @@ struct Side {
   [[nodiscard]] double fps() const { return static_cast<double>(last.frames) / median(seconds); }
 };
 
+// ik::solve_trial with the joint least squares, warm, one thread, `repeat` times: frames/s (median),
+// marker RMS over the jointly solved markers, allocations of the last run, iterations per frame.
+struct TrialBench {
+  double fps = 0.0, rms_m = 0.0, iterations = 0.0;
+  std::size_t frames = 0, dofs = 0, markers = 0;
+  long allocations = 0;
+  bool all_converged = true;
+};
+
+TrialBench bench_trial(const ik::SolveProblem& problem, int repeat) {
+  ik::TrialSolveOptions opt;
+  opt.solver = ik::SolverKind::lm;
+  opt.start = ik::StartPose::previous;
+  opt.threads = 1;
+  std::vector<double> secs;
+  ik::TrialSolution sol;
+  TrialBench b;
+  for (int k = 0; k < repeat; ++k) {
+    const long before = g_allocations.load();
+    sol = ik::solve_trial(problem, opt);
+    b.allocations = g_allocations.load() - before;
+    secs.push_back(sol.solve_seconds);
+  }
+  b.frames = sol.frames.size();
+  b.fps = static_cast<double>(b.frames) / median(secs);
+  const ik::WholeBody wb(problem.skeleton, problem.dofs(), problem.plan);
+  double sum = 0.0;
+  long n = 0, its = 0;
+  for (std::size_t f = 0; f < sol.frames.size(); ++f) {
+    its += sol.frames[f].iterations;
+    b.all_converged = b.all_converged && sol.frames[f].converged;
+    for (const std::size_t m : wb.markers()) {
+      const double e = sol.marker_error_m[f * sol.marker_count + m];
+      if (std::isfinite(e)) {
+        sum += e * e;
+        ++n;
+      }
+    }
+  }
+  b.rms_m = std::sqrt(sum / static_cast<double>(std::max(1L, n)));
+  b.iterations = static_cast<double>(its) / static_cast<double>(std::max<std::size_t>(1, b.frames));
+  b.dofs = wb.dofs().size();
+  b.markers = wb.markers().size();
+  return b;
+}
+
+// The full-body simulated trial as a solve problem, or nullopt when the BVH is absent.
+std::optional<ik::SolveProblem> full_body_problem(const std::string& data_dir, const std::string& bvh_path) {
+  if (!std::ifstream(bvh_path)) return std::nullopt;
+  const model::Skeleton humanoid = sim::with_full_body_sites(take(io::read_hanim(data_dir + "/models/rameno-humanoid.x3d")));
+  const io::Bvh bvh = take(io::read_bvh(bvh_path));
+  const model::Skeleton source = io::skeleton_from_bvh(bvh, 0.01);
+  const model::Motion motion = io::motion_from_bvh(bvh, source, 0.01);
+  sim::FullBodyTrial trial = sim::simulate_full_body(humanoid, source, motion);
+  const mocap::MarkerSet set = take(io::load_marker_set(data_dir + "/markersets/plug-in-gait-full-body.json"));
+  const anatomy::JointModelSet joints = anatomy::default_joint_model_set(humanoid);
+  return take(ik::make_solve_problem(humanoid, set, std::move(trial.markers), joints));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string json_path, data_dir = RAMENO_DATA_DIR;
   int repeat = 5;
   bool upper_body = true;
+  std::string bvh_path = RAMENO_SHARED_DATA_DIR "/imusim-qtm-tsv-cmu-bvh/16_15.bvh";
   std::string part = "both";  // --only warm|cold: that mode's passes alone (for callgrind)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -321,11 +388,14 @@ int main(int argc, char** argv) {
     else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--data" && i + 1 < argc) data_dir = argv[++i];
     else if (a == "--no-upper-body") upper_body = false;
+    else if (a == "--bvh" && i + 1 < argc) bvh_path = argv[++i];
+    else if (a == "--only-trials") part = "trials";
+    else if (a == "--only-full-body") part = "full";
     else if (a == "--only" && i + 1 < argc) part = argv[++i];
     else if (a == "--no-extrapolation") g_extrapolate = false;
     else if (a == "--max-step" && i + 1 < argc) g_fast.max_step_rad = std::atof(argv[++i]);
     else if (a == "--damping" && i + 1 < argc) g_fast.initial_damping = std::atof(argv[++i]);
-    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--damping MU0] [--no-extrapolation] [--max-step RAD] [--only warm|cold]");
+    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--bvh FILE] [--only-trials] [--only-full-body] [--damping MU0] [--no-extrapolation] [--max-step RAD] [--only warm|cold]");
   }
   const double accuracy = 1e-5;
   const Data d = load(data_dir);
@@ -339,6 +409,7 @@ int main(int argc, char** argv) {
 
   Side warm_r, warm_s, warm_d, cold_r, cold_s, cold_d;
   for (int k = 0; k < repeat; ++k) {  // interleaved: each repetition runs every solver once
+    if (part == "trials" || part == "full") break;
     if (part != "cold") {
       warm_r.add(rameno_pass(c, fc, all, true, q, q_prev, q_prev2));
       warm_s.add(simbody_pass(c, all, true, accuracy));
@@ -350,45 +421,28 @@ int main(int argc, char** argv) {
       cold_d.add(dls_pass(c, c.cold_frames, false, q, ws));
     }
   }
-  if (part != "both") {  // one mode only (instruction counts under callgrind): no table
+  if (part == "warm" || part == "cold") {  // one mode only (instruction counts under callgrind): no table
     std::printf("ran the %s passes only\n", part.c_str());
     return 0;
   }
 
-  // The whole upper body: every chain of the thesis set (the automatic plan), joint least squares.
-  double ub_fps = 0.0, ub_rms = 0.0;
-  std::size_t ub_frames = 0, ub_dofs = 0, ub_markers = 0;
-  long ub_allocs_per_frame_run = 0;
-  if (upper_body) {
-    const ik::SolveProblem up = take(ik::make_solve_problem(d.skeleton, d.set, d.trial, d.joint_set));
-    ik::TrialSolveOptions opt;
-    opt.solver = ik::SolverKind::lm;
-    opt.start = ik::StartPose::previous;
-    opt.threads = 1;
-    std::vector<double> secs;
-    ik::TrialSolution sol;
-    for (int k = 0; k < repeat; ++k) {
-      const long before = g_allocations.load();
-      sol = ik::solve_trial(up, opt);
-      ub_allocs_per_frame_run = g_allocations.load() - before;
-      secs.push_back(sol.solve_seconds);
-    }
-    ub_frames = sol.frames.size();
-    ub_fps = static_cast<double>(ub_frames) / median(secs);
-    const ik::WholeBody wb(up.skeleton, up.dofs(), up.plan);
-    double sum = 0.0;
-    long n = 0;
-    for (std::size_t f = 0; f < sol.frames.size(); ++f)
-      for (const std::size_t m : wb.markers()) {
-        const double e = sol.marker_error_m[f * sol.marker_count + m];
-        if (std::isfinite(e)) {
-          sum += e * e;
-          ++n;
-        }
-      }
-    ub_rms = std::sqrt(sum / static_cast<double>(std::max(1L, n)));
-    ub_dofs = wb.dofs().size();
-    ub_markers = wb.markers().size();
+  // The whole upper body: every chain of the thesis set (the automatic plan), joint least squares;
+  // the full body: every chain of Plug-in Gait's full-body set on the CMU motion.
+  TrialBench ub, fb;
+  if (upper_body && part != "full") ub = bench_trial(take(ik::make_solve_problem(d.skeleton, d.set, d.trial, d.joint_set)), repeat);
+  const std::optional<ik::SolveProblem> full = upper_body ? full_body_problem(data_dir, bvh_path) : std::nullopt;
+  if (full) fb = bench_trial(*full, repeat);
+  auto trial_line = [](const char* what, const TrialBench& b) {
+    std::printf("%s: %zu DOFs, %zu markers, %zu frames, joint least squares, warm, 1 thread: %.0f frames/s, RMS %.3f mm, "
+                "%.2f iterations/frame, %ld allocations per trial%s\n",
+                what, b.dofs, b.markers, b.frames, b.fps, b.rms_m * 1e3, b.iterations, b.allocations,
+                b.all_converged ? "" : " (some frames did not converge)");
+  };
+  if (part == "trials" || part == "full") {
+    if (upper_body && part != "full") trial_line("upper body (thesis set, ABD)", ub);
+    if (full) trial_line("full body (Plug-in Gait full body, CMU 16_15)", fb);
+    else std::printf("full body: %s not found, skipped\n", bvh_path.c_str());
+    return 0;
   }
 
   const double warm_ratio = warm_r.fps() / warm_s.fps(), cold_ratio = cold_r.fps() / cold_s.fps();
@@ -415,9 +469,9 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   if (!warm_r.last.all_converged || !cold_r.last.all_converged) std::printf("note: some rameno frames did not converge\n");
-  if (upper_body)
-    std::printf("upper body (thesis set, %zu DOFs, %zu markers, joint least squares, warm, 1 thread): %.0f frames/s, RMS %.3f mm\n",
-                ub_dofs, ub_markers, ub_fps, ub_rms * 1e3);
+  if (upper_body) trial_line("upper body (thesis set, ABD)", ub);
+  if (full) trial_line("full body (Plug-in Gait full body, CMU 16_15)", fb);
+  else if (upper_body) std::printf("full body: %s not found, skipped\n", bvh_path.c_str());
 
   if (!json_path.empty()) {
     std::FILE* out = std::fopen(json_path.c_str(), "w");
@@ -434,9 +488,17 @@ int main(int argc, char** argv) {
     std::fprintf(out, "{\n");
     part("warm", warm_r, warm_s, warm_d, warm_ratio);
     part("cold", cold_r, cold_s, cold_d, cold_ratio);
-    std::fprintf(out, "  \"upper_body\": {\"fps\": %.1f, \"rms_mm\": %.4f, \"dofs\": %zu, \"markers\": %zu, \"frames\": %zu, \"allocations_per_trial\": %ld},\n",
-                 ub_fps, ub_rms * 1e3, ub_dofs, ub_markers, ub_frames, ub_allocs_per_frame_run);
-    std::fprintf(out, "  \"full_body\": {\"fps\": null},\n");
+    auto trial_part = [&](const char* name, const TrialBench& b, bool present) {
+      if (!present) {
+        std::fprintf(out, "  \"%s\": {\"fps\": null},\n", name);
+        return;
+      }
+      std::fprintf(out, "  \"%s\": {\"fps\": %.1f, \"rms_mm\": %.4f, \"dofs\": %zu, \"markers\": %zu, \"frames\": %zu, "
+                   "\"iterations\": %.3f, \"allocations_per_trial\": %ld},\n",
+                   name, b.fps, b.rms_m * 1e3, b.dofs, b.markers, b.frames, b.iterations, b.allocations);
+    };
+    trial_part("upper_body", ub, upper_body);
+    trial_part("full_body", fb, full.has_value());
     std::fprintf(out, "  \"repeat\": %d, \"simbody_accuracy\": %g\n}\n", repeat, accuracy);
     std::fclose(out);
   }

@@ -32,7 +32,6 @@
 /// when the iteration cap is reached or the damping grows past any use (no step decreases F). F
 /// never increases.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -135,12 +134,14 @@ struct WholeBodyWorkspace {
   model::KinematicsWorkspace fk;
   std::vector<Eigen::Vector3d> axis, pivot;      ///< per column, world
   std::vector<Eigen::Vector3d> residual;         ///< per marker
+  std::vector<Eigen::Vector3d> jacobian;         ///< scratch: one marker's Jacobian columns
   std::vector<double> irls;                      ///< per marker: w_i ρ'(r)/r
   std::vector<double> q_start, q_trial, w;
   std::vector<std::uint8_t> state;               ///< per column: free, fixed, held on a limit
-  Eigen::MatrixXd A, A_free;                     ///< JᵀΩJ (+ regularisation); the damped, scaled system
-  Eigen::VectorXd g, g_free, y, y_free;          ///< ∇F; scaled; the step Δq; the scaled solution
-  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  Eigen::MatrixXd A;                             ///< JᵀΩJ (+ regularisation), upper triangle
+  /// The free columns' damped, scaled system and its Cholesky factor, packed in the leading block.
+  Eigen::MatrixXd A_free;
+  Eigen::VectorXd g, g_free, y, y_free;          ///< ∇F; scaled (packed); the step Δq; the scaled solution (packed)
   std::vector<std::int32_t> free_columns;
   WholeBodyWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const WholeBody& wb);
 };

@@ -1,0 +1,151 @@
+// The full-body simulated trial (sim/full_body.hpp) and its joint least-squares solve: the
+// humanoid of data/models driven by the CMU BVH of ../shared/data (GPL-3 data, read in place;
+// the tests that need it skip without it).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "rameno/anatomy/shoulder.hpp"
+#include "rameno/ik/problem.hpp"
+#include "rameno/ik/trial_solver.hpp"
+#include "rameno/io/bvh.hpp"
+#include "rameno/io/hanim.hpp"
+#include "rameno/io/marker_set.hpp"
+#include "rameno/model/pose.hpp"
+#include "rameno/sim/full_body.hpp"
+
+namespace {
+
+using namespace rameno;
+
+const std::string kBvh = std::string(RAMENO_SHARED_DATA_DIR) + "/imusim-qtm-tsv-cmu-bvh/16_15.bvh";
+
+model::Skeleton humanoid() {
+  auto h = io::read_hanim(std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d");
+  EXPECT_TRUE(h.ok());
+  return sim::with_full_body_sites(h.value());
+}
+
+mocap::MarkerSet full_body_set() {
+  auto set = io::load_marker_set(std::string(RAMENO_DATA_DIR) + "/markersets/plug-in-gait-full-body.json");
+  EXPECT_TRUE(set.ok());
+  return set.value();
+}
+
+struct Source {
+  model::Skeleton skeleton;
+  model::Motion motion;
+};
+
+Source cmu() {
+  auto bvh = io::read_bvh(kBvh);
+  EXPECT_TRUE(bvh.ok());
+  Source s;
+  s.skeleton = io::skeleton_from_bvh(bvh.value(), 0.01);
+  s.motion = io::motion_from_bvh(bvh.value(), s.skeleton, 0.01);
+  return s;
+}
+
+TEST(FullBody, SitesAndSetBindEveryMarker) {
+  const model::Skeleton h = humanoid();
+  const mocap::MarkerSet set = full_body_set();
+  ASSERT_EQ(set.markers.size(), 39u);
+  std::set<std::string> names;
+  for (const auto& m : set.markers) {
+    names.insert(m.name);
+    EXPECT_TRUE(h.find_site(m.site)) << m.name << " -> " << m.site;
+  }
+  EXPECT_EQ(names.size(), 39u);
+  // The set's file and the simulator's list are the same markers on the same Sites.
+  for (const auto& [marker, site] : sim::plug_in_gait_full_body_sites()) {
+    const auto it = std::find_if(set.markers.begin(), set.markers.end(), [&](const auto& m) { return m.name == marker; });
+    ASSERT_NE(it, set.markers.end()) << marker;
+    EXPECT_EQ(it->site, site);
+  }
+  // Adding them again changes nothing (a subject that has them keeps its own).
+  EXPECT_EQ(sim::with_full_body_sites(h), h);
+}
+
+TEST(FullBody, MappedJointsTakeTheSourceOrientationsAndTheMarkersCarryTheNoise) {
+  if (!std::filesystem::exists(kBvh)) GTEST_SKIP() << "shared data not present: " << kBvh;
+  const model::Skeleton h = humanoid();
+  const Source src = cmu();
+  const sim::FullBodyTrial trial = sim::simulate_full_body(h, src.skeleton, src.motion);
+  ASSERT_EQ(trial.markers.frame_count(), src.motion.frame_count());
+  ASSERT_EQ(trial.markers.marker_count(), 39u);
+  EXPECT_NEAR(trial.markers.rate_hz, 1.0 / 0.00833333, 1e-6);  // the BVH's Frame Time
+
+  model::Pose hp(h), sp(src.skeleton);
+  model::KinematicsWorkspace hk(h), sk(src.skeleton);
+  double sum = 0.0, sum_sq = 0.0;
+  long n = 0;
+  for (std::size_t f = 0; f < src.motion.frame_count(); f += 7) {
+    for (std::size_t j = 0; j < h.joint_count(); ++j) hp.joint_rotations[j] = trial.truth.joint_rotations[f * h.joint_count() + j];
+    hp.root_rotation = trial.truth.root_rotation[f];
+    hp.root_translation = trial.truth.root_translation[f];
+    model::forward_kinematics(h, hp, hk);
+    for (std::size_t j = 0; j < src.skeleton.joint_count(); ++j)
+      sp.joint_rotations[j] = src.motion.rotation(f, model::JointId{static_cast<std::int32_t>(j)});
+    sp.root_rotation = src.motion.root_rotation[f];
+    sp.root_translation = src.motion.root_translation[f];
+    model::forward_kinematics(src.skeleton, sp, sk);
+    for (const auto& [hj, sj] : sim::cmu_joint_map()) {
+      const auto a = static_cast<std::size_t>(h.joint_id(hj).value), b = static_cast<std::size_t>(src.skeleton.joint_id(sj).value);
+      EXPECT_LT((hk.joint_rotation[a] - sk.joint_rotation[b]).norm(), 1e-9) << hj << " frame " << f;
+    }
+    for (std::size_t m = 0; m < 39; ++m) {
+      const auto site = h.site_id(sim::plug_in_gait_full_body_sites()[m].second);
+      const Eigen::Vector3d e = trial.markers.at(f, m) - hk.site_position[static_cast<std::size_t>(site.value)];
+      for (int k = 0; k < 3; ++k) {
+        sum += e[k];
+        sum_sq += e[k] * e[k];
+        ++n;
+      }
+    }
+  }
+  const double mean = sum / static_cast<double>(n);
+  const double sd = std::sqrt(sum_sq / static_cast<double>(n) - mean * mean);
+  EXPECT_NEAR(sd, 0.001, 0.00005);       // 1 mm, 5 % for the sample of 8,000 coordinates
+  EXPECT_LT(std::abs(mean), 0.00005);
+  // The humanoid's root moves as the source's, scaled by the legs' ratio (0.83 m against 0.8 m of
+  // the CMU subject: between 0.5 and 2); the first frame stands where the rest pose does.
+  const Eigen::Vector3d h0 = h.joint(h.root()).center;
+  EXPECT_LT((trial.truth.root_translation[0] + trial.truth.root_rotation[0] * h0 - h0).norm(), 1e-12);
+}
+
+TEST(FullBody, JointLeastSquaresFitsTheMarkersToTheNoise) {
+  if (!std::filesystem::exists(kBvh)) GTEST_SKIP() << "shared data not present: " << kBvh;
+  const model::Skeleton h = humanoid();
+  const Source src = cmu();
+  sim::FullBodyOptions o;
+  o.noise_sd_m = 0.0;
+  sim::FullBodyTrial trial = sim::simulate_full_body(h, src.skeleton, src.motion, o);
+  auto problem = ik::make_solve_problem(h, full_body_set(), std::move(trial.markers), anatomy::default_joint_model_set(h));
+  ASSERT_TRUE(problem.ok()) << problem.error().to_string();
+  EXPECT_EQ(problem.value().plan.markers.size(), 39u);
+  ik::TrialSolveOptions opt;
+  opt.solver = ik::SolverKind::lm;
+  opt.start = ik::StartPose::previous;
+  opt.frames = ik::FrameSelection::parse("1:60");
+  const ik::TrialSolution sol = ik::solve_trial(problem.value(), opt);
+  ASSERT_EQ(sol.frames.size(), 60u);
+  double sum = 0.0;
+  long n = 0;
+  for (std::size_t f = 0; f < sol.frames.size(); ++f)
+    for (std::size_t m = 0; m < sol.marker_count; ++m) {
+      const double e = sol.marker_error_m[f * sol.marker_count + m];
+      if (std::isfinite(e)) {
+        sum += e * e;
+        ++n;
+      }
+    }
+  // Without noise the posture that made the markers would fit them exactly; what is left over all
+  // 39 markers (2.6 mm RMS when measured) comes from the joint models' limits, which the CMU
+  // subject's motion passes, and from the held neck, solved to the chain tolerance, not the optimum.
+  EXPECT_EQ(n, 60 * 39);
+  EXPECT_LT(std::sqrt(sum / static_cast<double>(n)), 0.004);
+}
+
+}  // namespace
