@@ -8,6 +8,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -431,7 +432,7 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
       if (i < keep) solve_into(i, warm, i - lo, ws, q, passes);
       else solve_into(i, sol, i, ws, q, passes);
       const FrameResult& r = i < keep ? warm.frames[i - lo] : sol.frames[i];
-      if (r.converged) start = q;
+      if (r.converged) std::copy(q.begin(), q.end(), start.begin());
     };
     for (std::size_t i = first; i < hi; ++i) solve_at(i);
     if (first > lo && first < hi) {
@@ -486,11 +487,13 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
     };
     std::vector<double> trial_q(nd);
     // How to write `own` (a frame of the chunk's path) as `ref` (the same frame on the path it
-    // joins); nullopt when the two are not the same posture.
-    auto rewrite_for = [&](const double* ref, const double* own) -> std::optional<Rewrite> {
-      Rewrite w;
-      w.branch.assign(dm.joint_count(), 0);
-      w.turns.assign(nd, 0.0);
+    // joins), into `w` (sized once: the seams allocate nothing per frame); false when the two are
+    // not the same posture.
+    Rewrite w;
+    w.branch.assign(dm.joint_count(), 0);
+    w.turns.assign(nd, 0.0);
+    auto rewrite_for = [&](const double* ref, const double* own) -> bool {
+      std::fill(w.branch.begin(), w.branch.end(), std::uint8_t{0});
       std::copy_n(own, nd, trial_q.begin());
       for (std::size_t j = 0; j < dm.joint_count(); ++j) {
         const anatomy::JointDofs& jd = dm.joint(model::JointId{static_cast<std::int32_t>(j)});
@@ -499,7 +502,7 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
         const Eigen::Quaterniond r0 = dm.joint_rotation(model::JointId{static_cast<std::int32_t>(j)}, trial_q);
         double best = std::numeric_limits<double>::infinity();
         for (std::uint8_t k = 0; k < 3; ++k) {
-          std::vector<double> cand(trial_q.begin() + static_cast<std::ptrdiff_t>(f), trial_q.begin() + static_cast<std::ptrdiff_t>(f + 3));
+          const std::array<double, 3> cand{trial_q[f], trial_q[f + 1], trial_q[f + 2]};
           branch_of(trial_q, jd, k);
           const bool same = std::abs(dm.joint_rotation(model::JointId{static_cast<std::int32_t>(j)}, trial_q).dot(r0)) > 1.0 - 1e-12;
           double worst = 0.0;
@@ -518,9 +521,9 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
       for (std::size_t d = 0; d < nd; ++d) {
         const double delta = ref[d] - trial_q[d];
         w.turns[d] = std::round(delta / kTurn);
-        if (!(std::abs(delta - kTurn * w.turns[d]) <= kMeetDof)) return std::nullopt;
+        if (!(std::abs(delta - kTurn * w.turns[d]) <= kMeetDof)) return false;
       }
-      return w;
+      return true;
     };
     auto markers_meet = [&](const double* ea, const double* eb) {
       for (std::size_t m = 0; m < nm; ++m)
@@ -528,12 +531,12 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
           return false;
       return true;
     };
-    auto apply = [&](const Rewrite& w, std::size_t from, std::size_t e) {
+    auto apply = [&](const Rewrite& rw, std::size_t from, std::size_t e) {
       for (std::size_t i = from; i < e; ++i) {
         std::span<double> q(sol.q.data() + i * nd, nd);
         for (std::size_t j = 0; j < dm.joint_count(); ++j)
-          if (w.branch[j]) branch_of(q, dm.joint(model::JointId{static_cast<std::int32_t>(j)}), w.branch[j]);
-        for (std::size_t d = 0; d < nd; ++d) q[d] += w.turns[d] * kTurn;
+          if (rw.branch[j]) branch_of(q, dm.joint(model::JointId{static_cast<std::int32_t>(j)}), rw.branch[j]);
+        for (std::size_t d = 0; d < nd; ++d) q[d] += rw.turns[d] * kTurn;
       }
     };
     std::vector<double> q(nd), kept(nd), start(nd);
@@ -543,8 +546,8 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
       const double* own = &warm[c].q[(b - 1 - lo) * nd];
       if (sol.frames[b - 1].converged && warm[c].frames[b - 1 - lo].converged &&
           markers_meet(&sol.marker_error_m[(b - 1) * nm], &warm[c].marker_error_m[(b - 1 - lo) * nm]))
-        if (const auto w = rewrite_for(&sol.q[(b - 1) * nd], own)) {
-          apply(*w, b, e);
+        if (rewrite_for(&sol.q[(b - 1) * nd], own)) {
+          apply(w, b, e);
           continue;
         }
       // Go on along the previous path, from the last frame before b that converged, until it meets
@@ -561,11 +564,11 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
         std::copy_n(&sol.q[i * nd], nd, kept.begin());
         std::copy_n(&sol.marker_error_m[i * nm], nm, kept_errors.begin());
         const bool chunk_converged = sol.frames[i].converged;
-        start = q;
+        std::copy(q.begin(), q.end(), start.begin());
         solve_into(i, scratch, 0, ws, q, 1);
         if (chunk_converged && scratch.frames[0].converged && markers_meet(scratch.marker_error_m.data(), kept_errors.data()))
-          if (const auto w = rewrite_for(q.data(), kept.data())) {
-            apply(*w, i, e);
+          if (rewrite_for(q.data(), kept.data())) {
+            apply(w, i, e);
             break;
           }
         sol.frames[i] = scratch.frames[0];
@@ -575,7 +578,7 @@ TrialSolution solve_trial(const model::Skeleton& s, const anatomy::DofModel& dm,
         std::copy_n(scratch.marker_error_m.begin(), sol.marker_count,
                     sol.marker_error_m.begin() + static_cast<std::ptrdiff_t>(i * sol.marker_count));
         std::copy(q.begin(), q.end(), sol.q.begin() + static_cast<std::ptrdiff_t>(i * nd));
-        if (!scratch.frames[0].converged) q = start;  // a failed frame does not hand its posture on
+        if (!scratch.frames[0].converged) std::copy(start.begin(), start.end(), q.begin());  // a failed frame does not hand its posture on
       }
     }
   } else if (options.threads <= 1) {
