@@ -57,6 +57,7 @@ namespace {
 using namespace rameno;
 using Clock = std::chrono::steady_clock;
 ik::FastChainOptions g_fast;  // --damping MU0: the fast solver's initial damping
+ik::WholeBodyOptions g_lm;    // --lm-damping MU0: the joint least squares' initial damping
 bool g_extrapolate = true;    // --no-extrapolation: warm from the previous solution as it is
 
 [[noreturn]] void fail(const std::string& what) {
@@ -329,6 +330,7 @@ TrialBench bench_trial(const ik::SolveProblem& problem, int repeat) {
   opt.solver = ik::SolverKind::lm;
   opt.start = ik::StartPose::previous;
   opt.threads = 1;
+  opt.lm = g_lm;
   std::vector<double> secs;
   ik::TrialSolution sol;
   TrialBench b;
@@ -395,7 +397,8 @@ int main(int argc, char** argv) {
     else if (a == "--no-extrapolation") g_extrapolate = false;
     else if (a == "--max-step" && i + 1 < argc) g_fast.max_step_rad = std::atof(argv[++i]);
     else if (a == "--damping" && i + 1 < argc) g_fast.initial_damping = std::atof(argv[++i]);
-    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--bvh FILE] [--only-trials] [--only-full-body] [--damping MU0] [--no-extrapolation] [--max-step RAD] [--only warm|cold]");
+    else if (a == "--lm-damping" && i + 1 < argc) g_lm.initial_damping = std::atof(argv[++i]);
+    else fail("usage: rameno_bench_compare [--json FILE] [--repeat N] [--data DIR] [--no-upper-body] [--bvh FILE] [--only-trials] [--only-full-body] [--damping MU0] [--lm-damping MU0] [--no-extrapolation] [--max-step RAD] [--only warm|cold]");
   }
   const double accuracy = 1e-5;
   const Data d = load(data_dir);

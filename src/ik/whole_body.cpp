@@ -64,6 +64,9 @@ WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, cons
     const std::int32_t j = dm.dofs()[d].joint.value;
     if (joints_.empty() || joints_.back() != j) joints_.push_back(j);
   }
+  for (const std::int32_t j : joints_)  // pre-order: a subtree is the index range [top, subtree_end)
+    if (moving_subtrees_.empty() || j >= s.subtree_end(model::JointId{moving_subtrees_.back()}).value)
+      moving_subtrees_.push_back(j);
   std::vector<bool> used(plan.markers.size(), false);
   for (std::size_t c = 0; c < plan.chains.size(); ++c)
     if (!held_[c])
@@ -132,10 +135,21 @@ struct WbSolve {
   [[nodiscard]] double& q_of(std::size_t k) const { return q[static_cast<std::size_t>(wb.dofs()[k].value)]; }
   [[nodiscard]] bool use_rhythm() const { return rhythm && o.rhythm_weight > 0.0; }
 
-  // Forward kinematics of q; residuals, IRLS weights and the rhythm errors; returns F.
+  bool posed = false;  // ws.pose and ws.fk hold every joint's frame (after the first evaluate)
+
+  // Forward kinematics of q; residuals, IRLS weights and the rhythm errors; returns F. Only the
+  // solved DOFs change during the solve: after the first call, only their joints' rotations and the
+  // subtrees below them are recomputed (the same arithmetic as the whole skeleton's).
   double evaluate() {
-    dm.to_pose(q, ws.pose);
-    model::forward_kinematics(s, ws.pose, ws.fk);
+    if (!posed) {
+      dm.to_pose(q, ws.pose);
+      model::forward_kinematics(s, ws.pose, ws.fk);
+      posed = true;
+    } else {
+      for (const std::int32_t j : wb.joints())
+        ws.pose.joint_rotations[static_cast<std::size_t>(j)] = dm.joint_rotation(model::JointId{j}, q);
+      for (const std::int32_t top : wb.moving_subtrees()) model::forward_kinematics_subtree(s, ws.pose, model::JointId{top}, ws.fk);
+    }
     double f = 0.0;
     active = 0;
     sum_sq = 0.0;

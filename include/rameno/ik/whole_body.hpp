@@ -108,6 +108,9 @@ class WholeBody {
   [[nodiscard]] std::int32_t column_of(anatomy::DofIndex d) const { return column_of_[static_cast<std::size_t>(d.value)]; }
   /// The joints that carry solved DOFs, ascending.
   [[nodiscard]] const std::vector<std::int32_t>& joints() const { return joints_; }
+  /// The fewest of those whose subtrees hold them all, ascending: the part of the skeleton whose
+  /// frames a change of the solved DOFs moves (the solve's forward kinematics covers only it).
+  [[nodiscard]] const std::vector<std::int32_t>& moving_subtrees() const { return moving_subtrees_; }
   [[nodiscard]] model::SiteId site(std::size_t m) const { return site_[m]; }
   [[nodiscard]] double weight(std::size_t m) const { return weight_[m]; }
   /// Columns that turn the clavicle's (0) or the scapula's (1) frame relative to the thorax, when
@@ -120,6 +123,7 @@ class WholeBody {
   std::vector<model::JointId> dof_joint_;        // per column
   std::vector<std::int32_t> column_of_;          // per DOF of the model
   std::vector<std::int32_t> joints_;             // joints with solved DOFs, ascending
+  std::vector<std::int32_t> moving_subtrees_;    // their subtrees' tops
   std::vector<std::size_t> markers_;
   std::vector<model::SiteId> site_;              // per marker
   std::vector<double> weight_;                   // per marker
