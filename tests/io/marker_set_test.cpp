@@ -96,7 +96,7 @@ TEST(BundledMarkerSets, IsbSetMapsLandmarksToTheHumanoidSites) {
 }
 
 TEST(BundledMarkerSets, FormatReadsBackEqual) {
-  for (const char* name : {"thesis.json", "isb.json", "ktk-wheelchair.json", "plug-in-gait.json", "irsst.json"}) {
+  for (const char* name : {"thesis.json", "isb.json", "ktk-wheelchair.json", "plug-in-gait.json", "plug-in-gait-full-body.json", "irsst.json"}) {
     auto r = load_marker_set(kSets + name);
     ASSERT_TRUE(r.ok()) << r.error().to_string();
     std::vector<Warning> warnings;
