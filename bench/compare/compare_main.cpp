@@ -322,6 +322,7 @@ struct TrialBench {
   double fps = 0.0, rms_m = 0.0, iterations = 0.0;
   std::size_t frames = 0, dofs = 0, markers = 0;
   long allocations = 0;
+  double allocations_per_frame = 0.0;
   bool all_converged = true;
 };
 
@@ -342,6 +343,19 @@ TrialBench bench_trial(const ik::SolveProblem& problem, int repeat) {
   }
   b.frames = sol.frames.size();
   b.fps = static_cast<double>(b.frames) / median(secs);
+  // Allocations per frame: two untimed solves of the first quarter and the first half of the
+  // frames (one warm path each, below the chunk size); what the set-up allocates cancels out.
+  long counted[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    ik::TrialSolveOptions part = opt;
+    part.frames = ik::FrameSelection::parse(std::to_string(problem.trial.frame_numbers.front()) + ":" +
+                                            std::to_string(problem.trial.frame_numbers.front() +
+                                                           static_cast<std::int64_t>(b.frames / (k == 0 ? 4 : 2)) - 1));
+    const long before = g_allocations.load();
+    (void)ik::solve_trial(problem, part);
+    counted[k] = g_allocations.load() - before;
+  }
+  b.allocations_per_frame = static_cast<double>(counted[1] - counted[0]) / static_cast<double>(b.frames / 2 - b.frames / 4);
   const ik::WholeBody wb(problem.skeleton, problem.dofs(), problem.plan);
   double sum = 0.0;
   long n = 0, its = 0;
@@ -437,8 +451,8 @@ int main(int argc, char** argv) {
   if (full) fb = bench_trial(*full, repeat);
   auto trial_line = [](const char* what, const TrialBench& b) {
     std::printf("%s: %zu DOFs, %zu markers, %zu frames, joint least squares, warm, 1 thread: %.0f frames/s, RMS %.3f mm, "
-                "%.2f iterations/frame, %ld allocations per trial%s\n",
-                what, b.dofs, b.markers, b.frames, b.fps, b.rms_m * 1e3, b.iterations, b.allocations,
+                "%.2f iterations/frame, %ld allocations per trial, %.3f per frame%s\n",
+                what, b.dofs, b.markers, b.frames, b.fps, b.rms_m * 1e3, b.iterations, b.allocations, b.allocations_per_frame,
                 b.all_converged ? "" : " (some frames did not converge)");
   };
   if (part == "trials" || part == "full") {
@@ -497,8 +511,8 @@ int main(int argc, char** argv) {
         return;
       }
       std::fprintf(out, "  \"%s\": {\"fps\": %.1f, \"rms_mm\": %.4f, \"dofs\": %zu, \"markers\": %zu, \"frames\": %zu, "
-                   "\"iterations\": %.3f, \"allocations_per_trial\": %ld},\n",
-                   name, b.fps, b.rms_m * 1e3, b.dofs, b.markers, b.frames, b.iterations, b.allocations);
+                   "\"iterations\": %.3f, \"allocations_per_trial\": %ld, \"allocations_per_frame\": %.3f},\n",
+                   name, b.fps, b.rms_m * 1e3, b.dofs, b.markers, b.frames, b.iterations, b.allocations, b.allocations_per_frame);
     };
     trial_part("upper_body", ub, upper_body);
     trial_part("full_body", fb, full.has_value());

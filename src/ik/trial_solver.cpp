@@ -70,6 +70,7 @@ std::optional<FrameSelection> FrameSelection::parse(std::string_view text, std::
 std::vector<std::size_t> FrameSelection::pick(const mocap::MarkerTrial& trial) const {
   std::vector<std::size_t> out;
   if (trial.frame_count() == 0) return out;
+  out.reserve(trial.frame_count());  // one allocation, whatever the selection picks
   const std::int64_t first = open_start ? trial.frame_numbers.front() : start;
   const std::int64_t last = open_stop ? std::numeric_limits<std::int64_t>::max() : stop;
   for (std::size_t f = 0; f < trial.frame_count(); ++f) {
