@@ -96,7 +96,8 @@ bench: bootstrap
 
 # rameno's fixed-size chain solver and its DLS against Simbody's Assembler (Debian's libsimbody-dev,
 # installed by bootstrap's compare group only), the same 9-DOF SC–AC–GH chain, markers and frames,
-# warm and cold, and the upper body's joint least squares; BENCH_JSON=FILE writes the figures
+# warm and cold, the upper body's joint least squares and the full-body simulated trial's (the CMU BVH
+# of ../shared/data on the humanoid, Plug-in Gait's 39 markers); BENCH_JSON=FILE writes the figures
 # (docs/PERFORMANCE.md). Pin it to one core for steady figures: taskset -c 1 make bench-compare.
 BENCH_JSON ?=
 bench-compare: bootstrap-compare
