@@ -493,7 +493,7 @@ int main(int argc, char** argv) {
   if (!json_path.empty()) {
     std::FILE* out = std::fopen(json_path.c_str(), "w");
     if (!out) fail("cannot write " + json_path);
-    auto part = [&](const char* name, const Side& r, const Side& s, const Side& dls, double ratio) {
+    auto mode_part = [&](const char* name, const Side& r, const Side& s, const Side& dls, double ratio) {
       std::fprintf(out,
                    "  \"%s\": {\"rameno_fps\": %.1f, \"simbody_fps\": %.1f, \"ratio\": %.2f, \"rameno_rms_mm\": %.5f, "
                    "\"simbody_rms_mm\": %.5f, \"rameno_iterations\": %.3f, \"rameno_allocations_per_frame\": %.3f, "
@@ -503,8 +503,8 @@ int main(int argc, char** argv) {
                    dls.last.rms_m * 1e3, r.last.frames);
     };
     std::fprintf(out, "{\n");
-    part("warm", warm_r, warm_s, warm_d, warm_ratio);
-    part("cold", cold_r, cold_s, cold_d, cold_ratio);
+    mode_part("warm", warm_r, warm_s, warm_d, warm_ratio);
+    mode_part("cold", cold_r, cold_s, cold_d, cold_ratio);
     auto trial_part = [&](const char* name, const TrialBench& b, bool present) {
       if (!present) {
         std::fprintf(out, "  \"%s\": {\"fps\": null},\n", name);
