@@ -36,10 +36,17 @@ try {
   // The mouse over the error plot at a quarter of its width, then away: the legend must come back.
   const over = page.locator('#plot-error .u-over');
   const box = await over.boundingBox();
+  // The plots update on the browser's next frames: wait for the legend to follow (at most 3 s, so
+  // that a loaded machine does not read it too early), and then to come back.
+  const errorLegend = (i, away) => page.waitForFunction(([i, away]) => {
+    const p = window.ramenoViewer.state().plots.find((q) => q.id === 'plot-error');
+    return away ? p.legendIdx !== i : p.legendIdx === i;
+  }, [i, away], { timeout: 3000 }).catch(() => {});
   await page.mouse.move(box.x + box.width * 0.25, box.y + box.height / 2);
-  await page.waitForTimeout(100);
+  await errorLegend(index, true);
   const hovering = await page.evaluate(() => window.ramenoViewer.state());
   await page.mouse.move(5, 5);
+  await errorLegend(index, false);
   await page.waitForTimeout(100);
   const afterHover = await page.evaluate(() => window.ramenoViewer.state());
   const summary = await page.evaluate(() => [...document.querySelectorAll('.summary')].filter((s) => !s.hidden).map((s) =>
