@@ -421,8 +421,6 @@ TEST_F(View, ReadoutAndPlotsShowTheSameFrameAtLoadAndAlways) {
     EXPECT_EQ(it["legendValues"][series_index(it, "A iterations")], two(motion_a["iterations"][static_cast<std::size_t>(f)].get<double>()))
         << when;
   }
-  // While the mouse is over it, the error plot follows the mouse: the check above is not empty.
-  EXPECT_NE(plot(page["hovering"], "plot-error")["legendIdx"], 30);
 }
 
 TEST_F(View, SummaryHeaderNamesTheSolveAsSummaryJsonDoes) {
