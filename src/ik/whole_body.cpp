@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "rameno/core/names.hpp"
@@ -84,6 +85,19 @@ WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, cons
       if (s.is_ancestor(dof_joint_[k], carrier)) columns_.push_back(static_cast<std::int32_t>(k));
     column_start_.push_back(columns_.size());
   }
+  // The frames the solve reads: a joint, and its ancestors up to the top of its moving subtree.
+  std::vector<bool> read(s.joint_count(), false);
+  auto reads = [&](model::JointId j) {
+    for (std::optional<model::JointId> k = j; k; k = s.joints()[static_cast<std::size_t>(k->value)].parent) {
+      const bool moving = std::any_of(moving_subtrees_.begin(), moving_subtrees_.end(), [&](std::int32_t top) {
+        return k->value >= top && k->value < s.subtree_end(model::JointId{top}).value;
+      });
+      if (!moving || read[static_cast<std::size_t>(k->value)]) break;
+      read[static_cast<std::size_t>(k->value)] = true;
+    }
+  };
+  for (const std::int32_t j : joints_) reads(model::JointId{j});
+  for (const model::SiteId site : site_) reads(s.site(site).joint);
   // The rhythm's errors are relative to the thorax: only the DOFs between it and the bone turn them.
   if (const auto f = anatomy::isb_shoulder_frames(s)) {
     const model::JointId bones[2] = {f->clavicle, f->scapula};
@@ -91,7 +105,10 @@ WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, cons
       for (std::size_t k = 0; k < dofs_.size(); ++k)
         if (s.is_ancestor(dof_joint_[k], bones[b]) && !s.is_ancestor(dof_joint_[k], f->thorax))
           rhythm_columns_[b].push_back(static_cast<std::int32_t>(k));
+    for (const model::JointId j : {f->thorax, f->clavicle, f->scapula, f->humerus}) reads(j);
   }
+  for (std::size_t j = 0; j < read.size(); ++j)
+    if (read[j]) frame_joints_.push_back(static_cast<std::int32_t>(j));
 }
 
 WholeBodyWorkspace::WholeBodyWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const WholeBody& wb)
@@ -111,7 +128,6 @@ WholeBodyWorkspace::WholeBodyWorkspace(const model::Skeleton& s, const anatomy::
   A.setZero(nn, nn);
   A_free.setZero(nn, nn);
   g.setZero(nn);
-  g_free.setZero(nn);
   y.setZero(nn);
   y_free.setZero(nn);
 }
@@ -141,7 +157,8 @@ struct WbSolve {
 
   // Forward kinematics of q; residuals, IRLS weights and the rhythm errors; returns F. Only the
   // solved DOFs change during the solve: after the first call, only their joints' rotations and the
-  // subtrees below them are recomputed (the same arithmetic as the whole skeleton's).
+  // frames the solve reads (WholeBody::frame_joints) are recomputed, with the same arithmetic as
+  // the whole skeleton's, and the markers' Sites; ws.fk's other entries below them go stale.
   double evaluate() {
     if (!posed) {
       dm.to_pose(q, ws.pose);
@@ -150,7 +167,11 @@ struct WbSolve {
     } else {
       for (const std::int32_t j : wb.joints())
         ws.pose.joint_rotations[static_cast<std::size_t>(j)] = dm.joint_rotation(model::JointId{j}, q);
-      for (const std::int32_t top : wb.moving_subtrees()) model::forward_kinematics_subtree(s, ws.pose, model::JointId{top}, ws.fk);
+      model::forward_kinematics_joints(s, ws.pose, wb.frame_joints(), ws.fk);
+      for (std::size_t m = 0; m < wb.markers().size(); ++m) {
+        const model::Site& site = s.sites()[static_cast<std::size_t>(wb.site(m).value)];
+        ws.fk.site_position[static_cast<std::size_t>(wb.site(m).value)] = ws.fk.point(s, site.joint, site.position);
+      }
     }
     double f = 0.0;
     active = 0;
@@ -274,18 +295,24 @@ struct WbSolve {
   // columns' system is formed, packed into the leading block of A_free, and factored there by
   // Cholesky (it is positive definite: JᵀΩJ is semidefinite and μ > 0), so that a frame whose
   // limits or stiffness hold columns solves a smaller system and nothing is allocated. Row i of
-  // the factor L is stored in column i of A_free (contiguous inner products).
+  // the factor L is stored in column i of A_free, so that the factor's inner products run over
+  // contiguous memory, as Eigen's vectorised dot products (a scalar loop is bound by the latency
+  // of its one running sum: the full body's 102 columns took 2.4 times as long).
   void damped_step(double mu) {
     const std::size_t nf = ws.free_columns.size();
     const std::int32_t* fc = ws.free_columns.data();
     double* base = ws.A_free.data();
     const auto ld = static_cast<std::size_t>(ws.A_free.rows());
     auto row = [&](std::size_t i) { return base + i * ld; };  // L(i, k) = row(i)[k], k ≤ i
-    double* g = ws.g_free.data();
+    auto dot = [](const double* a, const double* b, std::size_t len) {
+      const auto l = static_cast<Eigen::Index>(len);
+      return Eigen::Map<const Eigen::VectorXd>(a, l).dot(Eigen::Map<const Eigen::VectorXd>(b, l));
+    };
+    double* y = ws.y_free.data();
     for (std::size_t a = 0; a < nf; ++a) {
       const auto ka = static_cast<std::size_t>(fc[a]);
       const double wa = ws.w[ka];
-      g[a] = wa * ws.g[fc[a]];
+      y[a] = wa * ws.g[fc[a]];
       double* ra = row(a);
       const double* column = &ws.A(0, fc[a]);  // the upper triangle: A(fc[b], fc[a]), fc[b] ≤ fc[a]
       for (std::size_t b = 0; b <= a; ++b) ra[b] = wa * column[fc[b]] * ws.w[static_cast<std::size_t>(fc[b])];
@@ -293,29 +320,20 @@ struct WbSolve {
     }
     for (std::size_t j = 0; j < nf; ++j) {
       double* rj = row(j);
-      double d = rj[j];
-      for (std::size_t k = 0; k < j; ++k) d -= rj[k] * rj[k];
+      const double d = rj[j] - dot(rj, rj, j);
       // Rounding can leave a pivot of an almost singular system at or below zero; μ keeps it positive.
-      const double ljj = std::sqrt(d > 0.0 ? d : mu);
+      const double ljj = std::sqrt(d > 0.0 ? d : mu), inverse = 1.0 / ljj;
       rj[j] = ljj;
       for (std::size_t i = j + 1; i < nf; ++i) {
         double* ri = row(i);
-        double v = ri[j];
-        for (std::size_t k = 0; k < j; ++k) v -= ri[k] * rj[k];
-        ri[j] = v / ljj;
+        ri[j] = (ri[j] - dot(ri, rj, j)) * inverse;
       }
     }
-    double* y = ws.y_free.data();
-    for (std::size_t i = 0; i < nf; ++i) {  // L z = g
-      const double* ri = row(i);
-      double v = g[i];
-      for (std::size_t k = 0; k < i; ++k) v -= ri[k] * y[k];
-      y[i] = v / ri[i];
-    }
-    for (std::size_t i = nf; i-- > 0;) {  // Lᵀ y = z
-      double v = y[i];
-      for (std::size_t k = i + 1; k < nf; ++k) v -= row(k)[i] * y[k];
-      y[i] = v / row(i)[i];
+    for (std::size_t i = 0; i < nf; ++i) y[i] = (y[i] - dot(row(i), y, i)) / row(i)[i];  // L z = g, in place
+    for (std::size_t i = nf; i-- > 0;) {  // Lᵀ y = z, by columns of Lᵀ (rows of L: contiguous)
+      y[i] /= row(i)[i];
+      const auto l = static_cast<Eigen::Index>(i);
+      Eigen::Map<Eigen::VectorXd>(y, l) -= y[i] * Eigen::Map<const Eigen::VectorXd>(row(i), l);
     }
     ws.y.setZero();
     for (std::size_t a = 0; a < nf; ++a) ws.y[fc[a]] = -ws.w[static_cast<std::size_t>(fc[a])] * y[a];

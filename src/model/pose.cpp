@@ -59,4 +59,9 @@ void forward_kinematics_subtree(const Skeleton& s, const Pose& pose, JointId fro
   }
 }
 
+void forward_kinematics_joints(const Skeleton& s, const Pose& pose, std::span<const std::int32_t> joints,
+                               KinematicsWorkspace& ws) {
+  for (const std::int32_t j : joints) update_joint(s, pose, static_cast<std::size_t>(j), ws);
+}
+
 }  // namespace rameno::model

@@ -10,6 +10,7 @@
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/ik/problem.hpp"
 #include "rameno/ik/trial_solver.hpp"
+#include "rameno/ik/whole_body.hpp"
 #include "rameno/io/bvh.hpp"
 #include "rameno/io/hanim.hpp"
 #include "rameno/io/marker_set.hpp"
@@ -146,6 +147,57 @@ TEST(FullBody, JointLeastSquaresFitsTheMarkersToTheNoise) {
   // subject's motion passes, and from the held neck, solved to the chain tolerance, not the optimum.
   EXPECT_EQ(n, 60 * 39);
   EXPECT_LT(std::sqrt(sum / static_cast<double>(n)), 0.004);
+}
+
+// The joint solve recomputes only the frames it reads. On the full body, that is every joint on
+// the way from a solved DOF to a marker, and none of the hands' fingers that carry no marker.
+TEST(FullBody, TheJointSolveReadsTheFramesOfTheMarkersPathsOnly) {
+  const model::Skeleton h = humanoid();
+  const mocap::MarkerSet set = full_body_set();
+  mocap::MarkerTrial trial;
+  trial.format = "synthetic";
+  trial.rate_hz = 100.0;
+  for (const auto& m : set.markers) trial.marker_names.push_back(m.name);
+  trial.resize(1, trial.marker_names.size());
+  trial.frame_numbers[0] = 1;
+  model::Pose rest(h);
+  model::KinematicsWorkspace fk(h);
+  model::forward_kinematics(h, rest, fk);
+  for (std::size_t m = 0; m < set.markers.size(); ++m)
+    trial.at(0, m) = fk.site_position[static_cast<std::size_t>(h.site_id(set.markers[m].site).value)];
+  auto problem = ik::make_solve_problem(h, set, std::move(trial), anatomy::default_joint_model_set(h));
+  ASSERT_TRUE(problem.ok()) << problem.error().to_string();
+  const ik::SolveProblem& p = problem.value();
+  const ik::WholeBody wb(p.skeleton, p.dofs(), p.plan);
+  const auto& frames = wb.frame_joints();
+  ASSERT_FALSE(frames.empty());
+  auto reads = [&](model::JointId j) { return std::binary_search(frames.begin(), frames.end(), j.value); };
+  auto moving = [&](model::JointId j) {
+    return std::any_of(wb.moving_subtrees().begin(), wb.moving_subtrees().end(), [&](std::int32_t top) {
+      return j.value >= top && j.value < p.skeleton.subtree_end(model::JointId{top}).value;
+    });
+  };
+  EXPECT_TRUE(std::is_sorted(frames.begin(), frames.end()));
+  std::size_t in_subtrees = 0;
+  for (std::size_t j = 0; j < p.skeleton.joint_count(); ++j) in_subtrees += moving(model::JointId{static_cast<std::int32_t>(j)}) ? 1 : 0;
+  for (const std::int32_t j : wb.joints()) EXPECT_TRUE(reads(model::JointId{j})) << p.skeleton.joints()[static_cast<std::size_t>(j)].name;
+  for (std::size_t m = 0; m < wb.markers().size(); ++m) {
+    const model::JointId carrier = p.skeleton.site(wb.site(m)).joint;
+    EXPECT_TRUE(reads(carrier) || !moving(carrier)) << p.skeleton.site(wb.site(m)).name;
+  }
+  // Each frame read has its parent's frame current: read too, or above every moving subtree.
+  for (const std::int32_t j : frames) {
+    const auto parent = p.skeleton.joints()[static_cast<std::size_t>(j)].parent;
+    if (parent && moving(*parent)) EXPECT_TRUE(reads(*parent)) << p.skeleton.joints()[static_cast<std::size_t>(j)].name;
+  }
+  int fingers = 0;
+  for (const char* finger : {"l_pinky3", "r_ring2", "l_thumb1"})
+    if (const auto j = p.skeleton.find_joint(finger)) {
+      ++fingers;
+      EXPECT_FALSE(reads(*j)) << finger;
+    }
+  EXPECT_EQ(fingers, 3);
+  EXPECT_LT(frames.size(), in_subtrees);
 }
 
 }  // namespace

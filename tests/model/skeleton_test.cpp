@@ -74,6 +74,27 @@ TEST(ForwardKinematics, RotatingTheShoulderMovesTheArmAboutItsCenter) {
   for (std::size_t k = 0; k < s.site_count(); ++k) EXPECT_TRUE(ws.site_position[k].isApprox(ws2.site_position[k]));
 }
 
+TEST(ForwardKinematics, ListedJointsGetTheFramesOfTheWholePass) {
+  const Skeleton s = arm();
+  KinematicsWorkspace whole(s), listed(s);
+  Pose pose(s);
+  pose.root_translation = {0.1, -0.2, 0.3};
+  forward_kinematics(s, pose, whole);
+  forward_kinematics(s, pose, listed);
+  pose.joint_rotations[s.joint_id("r_shoulder").value] = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 0).normalized()));
+  pose.joint_rotations[s.joint_id("r_elbow").value] = Eigen::Quaterniond(Eigen::AngleAxisd(-0.6, Eigen::Vector3d::UnitX()));
+  forward_kinematics(s, pose, whole);
+  // The path root -> shoulder -> elbow only: the wrist (and the leg) keep their earlier frames.
+  const std::vector<std::int32_t> path = {s.joint_id("r_shoulder").value, s.joint_id("r_elbow").value};
+  forward_kinematics_joints(s, pose, path, listed);
+  for (const std::int32_t j : path) {
+    EXPECT_EQ(listed.joint_rotation[static_cast<std::size_t>(j)], whole.joint_rotation[static_cast<std::size_t>(j)]);
+    EXPECT_EQ(listed.joint_position[static_cast<std::size_t>(j)], whole.joint_position[static_cast<std::size_t>(j)]);
+  }
+  const auto wrist = static_cast<std::size_t>(s.joint_id("r_wrist").value);
+  EXPECT_FALSE(listed.joint_position[wrist].isApprox(whole.joint_position[wrist], 1e-6));
+}
+
 TEST(ForwardKinematics, GlobalPlacementIsRigid) {
   const Skeleton s = arm();
   KinematicsWorkspace ws(s);

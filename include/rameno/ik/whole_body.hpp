@@ -111,6 +111,10 @@ class WholeBody {
   /// The fewest of those whose subtrees hold them all, ascending: the part of the skeleton whose
   /// frames a change of the solved DOFs moves (the solve's forward kinematics covers only it).
   [[nodiscard]] const std::vector<std::int32_t>& moving_subtrees() const { return moving_subtrees_; }
+  /// The joints of those subtrees whose frames the solve reads, ascending: those with solved DOFs,
+  /// those that carry a marker's Site or a bone of the rhythm, and every joint between them and the
+  /// subtree's top. An arm's solve then leaves the hand's fingers alone.
+  [[nodiscard]] const std::vector<std::int32_t>& frame_joints() const { return frame_joints_; }
   [[nodiscard]] model::SiteId site(std::size_t m) const { return site_[m]; }
   [[nodiscard]] double weight(std::size_t m) const { return weight_[m]; }
   /// Columns that turn the clavicle's (0) or the scapula's (1) frame relative to the thorax, when
@@ -124,6 +128,7 @@ class WholeBody {
   std::vector<std::int32_t> column_of_;          // per DOF of the model
   std::vector<std::int32_t> joints_;             // joints with solved DOFs, ascending
   std::vector<std::int32_t> moving_subtrees_;    // their subtrees' tops
+  std::vector<std::int32_t> frame_joints_;       // the joints of those the solve reads, ascending
   std::vector<std::size_t> markers_;
   std::vector<model::SiteId> site_;              // per marker
   std::vector<double> weight_;                   // per marker
@@ -143,9 +148,10 @@ struct WholeBodyWorkspace {
   std::vector<double> q_start, q_trial, w;
   std::vector<std::uint8_t> state;               ///< per column: free, fixed, held on a limit
   Eigen::MatrixXd A;                             ///< JᵀΩJ (+ regularisation), upper triangle
-  /// The free columns' damped, scaled system and its Cholesky factor, packed in the leading block.
+  /// The free columns' damped, scaled system (upper triangle) and its Cholesky factor, packed in
+  /// the leading block.
   Eigen::MatrixXd A_free;
-  Eigen::VectorXd g, g_free, y, y_free;          ///< ∇F; scaled (packed); the step Δq; the scaled solution (packed)
+  Eigen::VectorXd g, y, y_free;                  ///< ∇F; the step Δq; the scaled right-hand side and solution (packed)
   std::vector<std::int32_t> free_columns;
   WholeBodyWorkspace(const model::Skeleton& s, const anatomy::DofModel& dm, const WholeBody& wb);
 };

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "rameno/model/skeleton.hpp"
@@ -54,5 +55,12 @@ void forward_kinematics(const Skeleton& skeleton, const Pose& pose, KinematicsWo
 /// Recomputes only the subtree below (and including) joint `from`, assuming its parent's frame in
 /// `ws` is current. Used by solvers that move one joint at a time.
 void forward_kinematics_subtree(const Skeleton& skeleton, const Pose& pose, JointId from, KinematicsWorkspace& ws);
+
+/// Recomputes the frames of the listed joints only (no sites), in the order given: each joint's
+/// parent is to be current in `ws` before it (ascending indices are pre-order, parents first). For
+/// solvers that need a few frames of a large subtree, such as an arm's under its hand's fingers.
+/// Checks nothing (a hot path): the caller guarantees the sizes and indices.
+void forward_kinematics_joints(const Skeleton& skeleton, const Pose& pose, std::span<const std::int32_t> joints,
+                               KinematicsWorkspace& ws);
 
 }  // namespace rameno::model
