@@ -105,8 +105,10 @@ WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, cons
       for (std::size_t k = 0; k < dofs_.size(); ++k)
         if (s.is_ancestor(dof_joint_[k], bones[b]) && !s.is_ancestor(dof_joint_[k], f->thorax))
           rhythm_columns_[b].push_back(static_cast<std::int32_t>(k));
-    for (const model::JointId j : {f->thorax, f->clavicle, f->scapula, f->humerus}) reads(j);
+    rhythm_bones_ = std::array<model::JointId, 4>{f->thorax, f->clavicle, f->scapula, f->humerus};
+    for (const model::JointId j : *rhythm_bones_) reads(j);
   }
+  frame_joints_.reserve(static_cast<std::size_t>(std::count(read.begin(), read.end(), true)));
   for (std::size_t j = 0; j < read.size(); ++j)
     if (read[j]) frame_joints_.push_back(static_cast<std::int32_t>(j));
 }
@@ -153,7 +155,9 @@ struct WbSolve {
   [[nodiscard]] double& q_of(std::size_t k) const { return q[static_cast<std::size_t>(wb.dofs()[k].value)]; }
   [[nodiscard]] bool use_rhythm() const { return rhythm && o.rhythm_weight > 0.0; }
 
-  bool posed = false;  // ws.pose and ws.fk hold every joint's frame (after the first evaluate)
+  // After the first evaluate: ws.pose holds every joint's rotation, ws.fk every joint's frame
+  // (later evaluations keep those of WholeBody::keeps_frame current).
+  bool posed = false;
 
   // Forward kinematics of q; residuals, IRLS weights and the rhythm errors; returns F. Only the
   // solved DOFs change during the solve: after the first call, only their joints' rotations and the
@@ -296,8 +300,8 @@ struct WbSolve {
   // Cholesky (it is positive definite: JᵀΩJ is semidefinite and μ > 0), so that a frame whose
   // limits or stiffness hold columns solves a smaller system and nothing is allocated. Row i of
   // the factor L is stored in column i of A_free, so that the factor's inner products run over
-  // contiguous memory, as Eigen's vectorised dot products (a scalar loop is bound by the latency
-  // of its one running sum: the full body's 102 columns took 2.4 times as long).
+  // contiguous memory, as Eigen's vectorised dot products (a scalar loop waits on its one running
+  // sum at every step), and the back substitution by columns of Lᵀ, as vector updates.
   void damped_step(double mu) {
     const std::size_t nf = ws.free_columns.size();
     const std::int32_t* fc = ws.free_columns.data();
@@ -465,6 +469,11 @@ WholeBodyReport solve_whole_body(const model::Skeleton& s, const anatomy::DofMod
     throw std::invalid_argument("solve_whole_body: the workspace was sized for another problem");
   if (!(options.loss_scale_m > 0.0) || !(options.max_step_rad > 0.0))
     throw std::invalid_argument("solve_whole_body: the loss scale and the step cap must be positive");
+  if (rhythm && options.rhythm_weight > 0.0) {
+    const anatomy::IsbShoulderFrames& f = rhythm->frames();
+    if (!wb.rhythm_bones() || *wb.rhythm_bones() != std::array<model::JointId, 4>{f.thorax, f.clavicle, f.scapula, f.humerus})
+      throw std::invalid_argument("solve_whole_body: the rhythm's bones are not the skeleton's ISB shoulder (anatomy::isb_shoulder_frames)");
+  }
   ws.pose.root_rotation = root_rotation;
   ws.pose.root_translation = root_translation;
   WbSolve solve{s, dm, wb, targets, q, common, options, ws, rhythm};

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <set>
 
+#include "rameno/anatomy/isb_frames.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/ik/problem.hpp"
 #include "rameno/ik/trial_solver.hpp"
@@ -194,10 +195,60 @@ TEST(FullBody, TheJointSolveReadsTheFramesOfTheMarkersPathsOnly) {
   for (const char* finger : {"l_pinky3", "r_ring2", "l_thumb1"})
     if (const auto j = p.skeleton.find_joint(finger)) {
       ++fingers;
+      EXPECT_TRUE(moving(*j)) << finger;  // in a solved subtree, so left alone by choice
       EXPECT_FALSE(reads(*j)) << finger;
     }
   EXPECT_EQ(fingers, 3);
   EXPECT_LT(frames.size(), in_subtrees);
+}
+
+// A problem whose only girdle marker is the acromion: no marker sits below the scapula, yet the
+// rhythm reads the scapula's and the humerus's frames, which the clavicle's DOFs move.
+TEST(FullBody, TheJointSolveReadsTheRhythmsBonesWithoutMarkersOnThem) {
+  const model::Skeleton h = humanoid();
+  auto set = io::load_marker_set(std::string(RAMENO_DATA_DIR) + "/markersets/thesis.json");
+  ASSERT_TRUE(set.ok());
+  mocap::MarkerTrial trial;
+  trial.format = "synthetic";
+  trial.rate_hz = 100.0;
+  trial.marker_names = {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1", "r_acromion"};
+  trial.resize(1, trial.marker_names.size());
+  trial.frame_numbers[0] = 1;
+  model::Pose rest(h);
+  model::KinematicsWorkspace fk(h);
+  model::forward_kinematics(h, rest, fk);
+  for (std::size_t m = 0; m < trial.marker_names.size(); ++m)
+    trial.at(0, m) = fk.site_position[static_cast<std::size_t>(h.site_id(trial.marker_names[m]).value)];
+  auto problem = ik::make_solve_problem(h, set.value(), std::move(trial), anatomy::default_joint_model_set(h));
+  ASSERT_TRUE(problem.ok()) << problem.error().to_string();
+  const ik::SolveProblem& p = problem.value();
+  const ik::WholeBody wb(p.skeleton, p.dofs(), p.plan);
+  ASSERT_TRUE(wb.rhythm_bones().has_value());
+  const auto& frames = wb.frame_joints();
+  for (const model::JointId bone : *wb.rhythm_bones()) {
+    const bool in_subtree = std::any_of(wb.moving_subtrees().begin(), wb.moving_subtrees().end(), [&](std::int32_t top) {
+      return bone.value >= top && bone.value < p.skeleton.subtree_end(model::JointId{top}).value;
+    });
+    if (in_subtree) EXPECT_TRUE(std::binary_search(frames.begin(), frames.end(), bone.value)) << p.skeleton.joints()[static_cast<std::size_t>(bone.value)].name;
+  }
+  // The humerus moves with the clavicle here and carries no marker of this problem.
+  const model::JointId humerus = (*wb.rhythm_bones())[3];
+  EXPECT_TRUE(std::binary_search(frames.begin(), frames.end(), humerus.value));
+  for (std::size_t m = 0; m < wb.markers().size(); ++m)
+    EXPECT_FALSE(p.skeleton.is_ancestor(humerus, p.skeleton.site(wb.site(m)).joint)) << p.skeleton.site(wb.site(m)).name;
+
+  // A rhythm naming other bones than the skeleton's ISB shoulder is refused, not read stale.
+  anatomy::IsbShoulderFrames other = *anatomy::isb_shoulder_frames(p.skeleton);
+  std::swap(other.scapula, other.humerus);
+  const ik::RhythmTask wrong(other, anatomy::RhythmModel::combined);
+  ik::WholeBodyWorkspace ws(p.skeleton, p.dofs(), wb);
+  std::vector<double> q(p.dofs().size(), 0.0);
+  std::vector<Eigen::Vector3d> targets(wb.markers().size(), Eigen::Vector3d::Zero());
+  ik::WholeBodyOptions o;
+  o.rhythm_weight = 0.05;
+  EXPECT_THROW((void)ik::solve_whole_body(p.skeleton, p.dofs(), wb, targets, Eigen::Quaterniond::Identity(),
+                                          Eigen::Vector3d::Zero(), q, ik::SolverOptions{}, o, ws, &wrong),
+               std::invalid_argument);
 }
 
 }  // namespace

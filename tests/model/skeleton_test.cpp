@@ -83,16 +83,26 @@ TEST(ForwardKinematics, ListedJointsGetTheFramesOfTheWholePass) {
   forward_kinematics(s, pose, listed);
   pose.joint_rotations[s.joint_id("r_shoulder").value] = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 0).normalized()));
   pose.joint_rotations[s.joint_id("r_elbow").value] = Eigen::Quaterniond(Eigen::AngleAxisd(-0.6, Eigen::Vector3d::UnitX()));
+  pose.joint_rotations[s.joint_id("r_hip").value] = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
   forward_kinematics(s, pose, whole);
-  // The path root -> shoulder -> elbow only: the wrist (and the leg) keep their earlier frames.
-  const std::vector<std::int32_t> path = {s.joint_id("r_shoulder").value, s.joint_id("r_elbow").value};
-  forward_kinematics_joints(s, pose, path, listed);
-  for (const std::int32_t j : path) {
+  // Shoulder, elbow and hip only (not one index range: the wrist lies between the elbow and the
+  // hip in pre-order): the wrist, the knee and every Site keep their earlier values.
+  const std::vector<std::int32_t> listed_joints = {s.joint_id("r_shoulder").value, s.joint_id("r_elbow").value,
+                                                   s.joint_id("r_hip").value};
+  ASSERT_TRUE(std::is_sorted(listed_joints.begin(), listed_joints.end()));
+  const auto wrist = static_cast<std::size_t>(s.joint_id("r_wrist").value);
+  ASSERT_GT(wrist, static_cast<std::size_t>(s.joint_id("r_elbow").value));
+  ASSERT_LT(wrist, static_cast<std::size_t>(s.joint_id("r_hip").value));
+  const Eigen::Vector3d wrist_before = listed.joint_position[wrist];
+  const Eigen::Vector3d hand_before = listed.site_position[static_cast<std::size_t>(s.site_id("r_hand").value)];
+  forward_kinematics_joints(s, pose, listed_joints, listed);
+  for (const std::int32_t j : listed_joints) {
     EXPECT_EQ(listed.joint_rotation[static_cast<std::size_t>(j)], whole.joint_rotation[static_cast<std::size_t>(j)]);
     EXPECT_EQ(listed.joint_position[static_cast<std::size_t>(j)], whole.joint_position[static_cast<std::size_t>(j)]);
   }
-  const auto wrist = static_cast<std::size_t>(s.joint_id("r_wrist").value);
+  EXPECT_EQ(listed.joint_position[wrist], wrist_before);
   EXPECT_FALSE(listed.joint_position[wrist].isApprox(whole.joint_position[wrist], 1e-6));
+  EXPECT_EQ(listed.site_position[static_cast<std::size_t>(s.site_id("r_hand").value)], hand_before);
 }
 
 TEST(ForwardKinematics, GlobalPlacementIsRigid) {

@@ -33,6 +33,7 @@
 /// never increases.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -109,12 +110,17 @@ class WholeBody {
   /// The joints that carry solved DOFs, ascending.
   [[nodiscard]] const std::vector<std::int32_t>& joints() const { return joints_; }
   /// The fewest of those whose subtrees hold them all, ascending: the part of the skeleton whose
-  /// frames a change of the solved DOFs moves (the solve's forward kinematics covers only it).
+  /// frames a change of the solved DOFs moves (the solve's forward kinematics covers only the
+  /// frame_joints() of it).
   [[nodiscard]] const std::vector<std::int32_t>& moving_subtrees() const { return moving_subtrees_; }
   /// The joints of those subtrees whose frames the solve reads, ascending: those with solved DOFs,
   /// those that carry a marker's Site or a bone of the rhythm, and every joint between them and the
   /// subtree's top. An arm's solve then leaves the hand's fingers alone.
   [[nodiscard]] const std::vector<std::int32_t>& frame_joints() const { return frame_joints_; }
+  /// The rhythm's bones, thorax, clavicle, scapula and humerus, as anatomy::isb_shoulder_frames(s)
+  /// finds them (none without the ISB landmarks): the only ones a RhythmTask may name in the solve
+  /// (their frames are read, their columns known).
+  [[nodiscard]] const std::optional<std::array<model::JointId, 4>>& rhythm_bones() const { return rhythm_bones_; }
   [[nodiscard]] model::SiteId site(std::size_t m) const { return site_[m]; }
   [[nodiscard]] double weight(std::size_t m) const { return weight_[m]; }
   /// Columns that turn the clavicle's (0) or the scapula's (1) frame relative to the thorax, when
@@ -129,6 +135,7 @@ class WholeBody {
   std::vector<std::int32_t> joints_;             // joints with solved DOFs, ascending
   std::vector<std::int32_t> moving_subtrees_;    // their subtrees' tops
   std::vector<std::int32_t> frame_joints_;       // the joints of those the solve reads, ascending
+  std::optional<std::array<model::JointId, 4>> rhythm_bones_;
   std::vector<std::size_t> markers_;
   std::vector<model::SiteId> site_;              // per marker
   std::vector<double> weight_;                   // per marker
@@ -140,6 +147,8 @@ class WholeBody {
 /// Per-thread scratch; sized once for a problem, a solve then allocates nothing.
 struct WholeBodyWorkspace {
   model::Pose pose;
+  /// After a solve, current only for WholeBody::frame_joints, the joints above the moving subtrees
+  /// and the markers' Sites.
   model::KinematicsWorkspace fk;
   std::vector<Eigen::Vector3d> axis, pivot;      ///< per column, world
   std::vector<Eigen::Vector3d> residual;         ///< per marker
