@@ -150,23 +150,30 @@ TEST(FullBody, JointLeastSquaresFitsTheMarkersToTheNoise) {
   EXPECT_LT(std::sqrt(sum / static_cast<double>(n)), 0.004);
 }
 
+// One frame of markers where the humanoid's Sites are at rest: (marker name, Site name) pairs.
+mocap::MarkerTrial rest_trial(const model::Skeleton& h, const std::vector<std::pair<std::string, std::string>>& markers) {
+  mocap::MarkerTrial trial;
+  trial.format = "synthetic";
+  trial.rate_hz = 100.0;
+  for (const auto& m : markers) trial.marker_names.push_back(m.first);
+  trial.resize(1, markers.size());
+  trial.frame_numbers[0] = 1;
+  model::Pose rest(h);
+  model::KinematicsWorkspace fk(h);
+  model::forward_kinematics(h, rest, fk);
+  for (std::size_t m = 0; m < markers.size(); ++m)
+    trial.at(0, m) = fk.site_position[static_cast<std::size_t>(h.site_id(markers[m].second).value)];
+  return trial;
+}
+
 // The joint solve recomputes only the frames it reads. On the full body, that is every joint on
 // the way from a solved DOF to a marker, and none of the hands' fingers that carry no marker.
 TEST(FullBody, TheJointSolveReadsTheFramesOfTheMarkersPathsOnly) {
   const model::Skeleton h = humanoid();
   const mocap::MarkerSet set = full_body_set();
-  mocap::MarkerTrial trial;
-  trial.format = "synthetic";
-  trial.rate_hz = 100.0;
-  for (const auto& m : set.markers) trial.marker_names.push_back(m.name);
-  trial.resize(1, trial.marker_names.size());
-  trial.frame_numbers[0] = 1;
-  model::Pose rest(h);
-  model::KinematicsWorkspace fk(h);
-  model::forward_kinematics(h, rest, fk);
-  for (std::size_t m = 0; m < set.markers.size(); ++m)
-    trial.at(0, m) = fk.site_position[static_cast<std::size_t>(h.site_id(set.markers[m].site).value)];
-  auto problem = ik::make_solve_problem(h, set, std::move(trial), anatomy::default_joint_model_set(h));
+  std::vector<std::pair<std::string, std::string>> markers;
+  for (const auto& m : set.markers) markers.emplace_back(m.name, m.site);
+  auto problem = ik::make_solve_problem(h, set, rest_trial(h, markers), anatomy::default_joint_model_set(h));
   ASSERT_TRUE(problem.ok()) << problem.error().to_string();
   const ik::SolveProblem& p = problem.value();
   const ik::WholeBody wb(p.skeleton, p.dofs(), p.plan);
@@ -208,18 +215,9 @@ TEST(FullBody, TheJointSolveReadsTheRhythmsBonesWithoutMarkersOnThem) {
   const model::Skeleton h = humanoid();
   auto set = io::load_marker_set(std::string(RAMENO_DATA_DIR) + "/markersets/thesis.json");
   ASSERT_TRUE(set.ok());
-  mocap::MarkerTrial trial;
-  trial.format = "synthetic";
-  trial.rate_hz = 100.0;
-  trial.marker_names = {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1", "r_acromion"};
-  trial.resize(1, trial.marker_names.size());
-  trial.frame_numbers[0] = 1;
-  model::Pose rest(h);
-  model::KinematicsWorkspace fk(h);
-  model::forward_kinematics(h, rest, fk);
-  for (std::size_t m = 0; m < trial.marker_names.size(); ++m)
-    trial.at(0, m) = fk.site_position[static_cast<std::size_t>(h.site_id(trial.marker_names[m]).value)];
-  auto problem = ik::make_solve_problem(h, set.value(), std::move(trial), anatomy::default_joint_model_set(h));
+  std::vector<std::pair<std::string, std::string>> markers;  // the thesis set's names are Site names
+  for (const char* name : {"r_pelvis", "l_pelvis", "sacrum_cra", "vt1", "r_acromion"}) markers.emplace_back(name, name);
+  auto problem = ik::make_solve_problem(h, set.value(), rest_trial(h, markers), anatomy::default_joint_model_set(h));
   ASSERT_TRUE(problem.ok()) << problem.error().to_string();
   const ik::SolveProblem& p = problem.value();
   const ik::WholeBody wb(p.skeleton, p.dofs(), p.plan);
