@@ -699,14 +699,22 @@ void rest_girdle(Calibration& c) {
 
 // ---- the glenohumeral centre from the scapular landmarks ------------------------------------
 
+// A distance for messages, whole millimetres.
+std::string mm(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f mm", m * 1e3);
+  return buf;
+}
+
+// Farther than this from the scaled estimate, a regressed GH centre is a mislabelled landmark's.
+constexpr double kRegressionPlausible_m = 0.04;
+
 // 3c. Where the static trial measures the five landmarks of a scapula that Meskers et al. 1998's
 // regression takes (AC, AA, TS, AI, PC), all of them Sites of the scapula placed onto the
 // subject's, and no functional trial fits that shoulder: its glenohumeral centre from the
 // regression. The placed Sites are the subject's landmarks in the scapula's rest frame, so the
 // regression on their rest positions is the subject's centre in that frame, which is model space
 // at rest. Returns the largest move of a centre (m).
-constexpr double kRegressionPlausible_m = 0.04;
-
 double regress_shoulders(Calibration& c) {
   static constexpr std::array<const char*, 5> kLandmarks{"acromioclavicular_site", "angulus_acromialis", "trigonum_spinae",
                                                          "angulus_inferior", "processus_coracoideus"};
@@ -747,9 +755,8 @@ double regress_shoulders(Calibration& c) {
     // 36 scapulae, a functional fit's "beyond anatomical variation" at 5 cm): a regression far
     // beyond that comes from a landmark that is not where its name says.
     if (const double off = (centre - c.scaled.centers[ji]).norm(); off > kRegressionPlausible_m) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%.0f mm from the scaled estimate", off * 1e3);
-      c.res.warnings.push_back("the " + joint + " centre the regression of Meskers et al. 1998 gives from " + named + " lies " + buf +
+      c.res.warnings.push_back("the " + joint + " centre the regression of Meskers et al. 1998 gives from " + named + " lies " +
+                               mm(off) + " from the scaled estimate" +
                                ", beyond anatomical variation; the scaled centre is kept: check those markers' labels and "
                                "placement (PC on the coracoid's tip, AC on the acromioclavicular joint)");
       continue;
@@ -1091,12 +1098,6 @@ Eigen::Vector3d median_point(std::vector<Eigen::Vector3d> v) {
     m[k] = x[x.size() / 2];
   }
   return m;
-}
-
-std::string mm(double m) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.0f mm", m * 1e3);
-  return buf;
 }
 
 // Implausible landmark geometry in the static trial (docs/CALIBRATION.md, "Landmark sanity"): each

@@ -156,7 +156,7 @@ struct WbSolve {
   [[nodiscard]] bool use_rhythm() const { return rhythm && o.rhythm_weight > 0.0; }
 
   // After the first evaluate: ws.pose holds every joint's rotation, ws.fk every joint's frame
-  // (later evaluations keep those of WholeBody::keeps_frame current).
+  // (later evaluations keep those of WholeBody::frame_joints and the markers' Sites current).
   bool posed = false;
 
   // Forward kinematics of q; residuals, IRLS weights and the rhythm errors; returns F. Only the
