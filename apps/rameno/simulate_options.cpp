@@ -34,7 +34,7 @@ void add_simulate_options(CLI::App& sub, SimulateArgs& a, bool output_required) 
   sub.add_option("--rate", a.rate, "Frame rate, Hz")->capture_default_str();
   sub.add_option("--gaps", a.gaps, "Number of gaps (5-40 frames each) in the arm and thorax markers")->capture_default_str();
   sub.add_option("--sway-deg", a.sway_deg, "Amplitude of a slow trunk sway, degrees (0 = still)")->capture_default_str();
-  sub.add_option("--rhythm", a.rhythm, "Scapulohumeral rhythm: combined (Ludewig 2009 + de Groot & Brand 2001 plane slopes), de-groot-brand, ludewig")
+  sub.add_option("--rhythm", a.rhythm, "Scapulohumeral rhythm: combined (Ludewig 2009 + de Groot & Brand 2001 plane slopes), de-groot-brand, ludewig, ludewig-planes (Ludewig 2009's three planes)")
       ->capture_default_str();
   sub.add_option("--model", a.model, "Base H-Anim humanoid, or \"default\"")->capture_default_str();
   sub.add_flag("--no-perturb", a.no_perturb, "Only scale the base humanoid; keep its proportions and joint centres");
@@ -57,7 +57,7 @@ pipeline::SimulationJob simulation_job(const SimulateArgs& a) {
   if (a.frames < 2) throw UsageError("--frames must be at least 2");
   if (!(a.rate > 0.0)) throw UsageError("--rate must be a positive frequency in Hz");
   const auto rhythm = anatomy::parse_rhythm_model(a.rhythm);
-  if (!rhythm) throw UsageError("--rhythm must be combined, de-groot-brand or ludewig, not \"" + a.rhythm + "\"");
+  if (!rhythm) throw UsageError("--rhythm must be combined, de-groot-brand, ludewig or ludewig-planes, not \"" + a.rhythm + "\"");
 
   pipeline::SimulationJob job;
   job.motion = a.motion;

@@ -23,7 +23,7 @@ void add_solver_options(CLI::App& sub, SolverArgs& a) {
                  "lm: the rhythm term, W x 5 cm of marker error per radian away from the regression (default 1); dls: "
                  "the null-space task that moves the clavicle and scapula towards it (default 0.2); ccd, jt and "
                  "--protocol thesis: 0");
-  sub.add_option("--rhythm-model", a.rhythm_model, "The regression of --rhythm: combined, de-groot-brand, ludewig")
+  sub.add_option("--rhythm-model", a.rhythm_model, "The regression of --rhythm: combined, de-groot-brand, ludewig, ludewig-planes")
       ->capture_default_str();
   sub.add_option("--max-step", a.max_step_deg, "dls, jt: largest change of one DOF per iteration, degrees")
       ->capture_default_str();
@@ -52,7 +52,7 @@ void apply_solver_options(const SolverArgs& a, ik::TrialSolveOptions& opt) {
   if (!(a.loss_scale > 0.0)) throw UsageError("--loss-scale must be a positive distance in metres");
   if (!(a.temporal_weight >= 0.0)) throw UsageError("--temporal-weight must be >= 0 (metres per radian)");
   const auto model = anatomy::parse_rhythm_model(a.rhythm_model);
-  if (!model) throw UsageError("--rhythm-model must be combined, de-groot-brand or ludewig, not \"" + a.rhythm_model + "\"");
+  if (!model) throw UsageError("--rhythm-model must be combined, de-groot-brand, ludewig or ludewig-planes, not \"" + a.rhythm_model + "\"");
   if (!(a.max_step_deg > 0.0)) throw UsageError("--max-step must be a positive angle in degrees");
   if (!(a.damping >= 0.0)) throw UsageError("--damping must be >= 0 (metres)");
   opt.solver = *kind;

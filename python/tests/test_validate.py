@@ -42,6 +42,26 @@ def test_validate_reports_the_error_computed_from_its_files(subject, tmp_path):
         assert abs(np.sqrt(np.mean(d ** 2)) - v["held_out"][m]["rms_mm"]) < 0.01, m
         assert abs(d.max() - v["held_out"][m]["max_mm"]) < 0.01, m
         assert v["held_out"][m]["frames"] == len(d)
+    # The rigid floor: the three Sites (one rigid scapula: their geometry in any solved frame) fitted
+    # to the three measured markers frame by frame, by Kabsch here.
+    geometry = np.stack([sites[0, names.index(f"{m}.x"):names.index(f"{m}.x") + 3] for m in SCAPULA])
+    measured = np.stack([trial.marker(m) for m in SCAPULA], axis=1)  # frames x 3 x 3
+    residual = []
+    for q in measured:
+        pc, qc = geometry.mean(0), q.mean(0)
+        u, _, vt = np.linalg.svd((geometry - pc).T @ (q - qc))
+        d = np.sign(np.linalg.det(vt.T @ u.T))
+        r = vt.T @ np.diag([1, 1, d]) @ u.T
+        residual.append(np.linalg.norm((geometry - pc) @ r.T + qc - q, axis=1) * 1000)
+    residual = np.array(residual)
+    for k, m in enumerate(SCAPULA):
+        floor = v["held_out"][m]["rigid_floor"]
+        assert abs(np.sqrt(np.mean(residual[:, k] ** 2)) - floor["rms_mm"]) < 0.01, m
+        # Bone-fixed markers with 1 mm of noise: what is left after a rigid fit is the noise.
+        assert floor["rms_mm"] < 2.0, m
+    # No rigid pose of the scapula fits its markers better than the best one.
+    assert sum(v["held_out"][m]["rigid_floor"]["rms_mm"] ** 2 for m in SCAPULA) <= \
+        sum(v["held_out"][m]["rms_mm"] ** 2 for m in SCAPULA)
     # The scapula's angles are compared, with bins of 30 deg that cover every solved frame.
     assert set(v["scapula_deg"]) == {"internal_rotation", "upward_rotation", "posterior_tilt"}
     assert sum(b["frames"] for b in v["elevation_bins"]) == v["solve"]["frames"] == 500
@@ -102,6 +122,16 @@ def test_the_scapula_angles_match_an_independent_isb_computation(subject, tmp_pa
         assert abs(rms[k] - rep[name]["rms"]) < 0.05, (name, rms[k], rep[name]["rms"])
     assert val.held_out_rms_mm().keys() == set(SCAPULA)
     assert any(w.endswith("validation.svg") for w in val.written)
+    # validation.csv, frame by frame: the report's figures come from it, and its differences are the
+    # ones computed here.
+    header = open(out / "validation.csv").readlines()[1].strip().split(",")
+    rows = np.loadtxt(out / "validation.csv", delimiter=",", skiprows=2)
+    assert len(rows) == rep["internal_rotation"]["frames"] == len(diff)
+    for k, name in enumerate(("internal_rotation", "upward_rotation", "posterior_tilt")):
+        d = rows[:, header.index(f"solved.{name}")] - rows[:, header.index(f"measured.{name}")]
+        assert abs(np.sqrt(np.mean(d ** 2)) - rep[name]["rms"]) < 0.01, name
+        assert np.sqrt(np.mean((d - diff[:, k]) ** 2)) < 0.1, name
+    assert np.all(np.diff(rows[:, 0]) > 0) and np.all((rows[:, 2] >= 0) & (rows[:, 2] <= 180))
 
 
 def test_validate_needs_held_out_markers(subject, tmp_path):

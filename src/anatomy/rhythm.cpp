@@ -110,7 +110,43 @@ double piecewise(const std::array<double, 4>& v, double e_deg) {
   return v[i] + t * (v[i + 1] - v[i]);
 }
 
+// Ludewig et al. 2009's three planes (rhythm.hpp's table), degrees: per quantity, per plane
+// (frontal, scapular, flexion), the values at kLudewigKnots.
+constexpr std::array<double, 3> kLudewigPlanes{0.0, 40.0, 90.0};
+using PlaneTable = std::array<std::array<double, 4>, 3>;
+constexpr PlaneTable kPlanesUpward{{{15.6, 26.5, 36.5, 46.4}, {15.5, 26.0, 34.4, 43.5}, {15.1, 24.4, 32.9, 43.3}}};
+constexpr PlaneTable kPlanesInternal{{{31.2, 30.5, 30.8, 30.6}, {38.5, 38.8, 39.0, 37.2}, {44.3, 46.7, 47.8, 43.5}}};
+constexpr PlaneTable kPlanesTilt{{{-10.2, -6.1, -2.1, 3.8}, {-11.2, -6.8, -2.8, 2.7}, {-10.4, -5.7, -1.4, 5.4}}};
+constexpr PlaneTable kPlanesClavElevation{{{14.3, 16.8, 18.1, 19.5}, {11.5, 14.4, 15.5, 16.9}, {10.1, 12.0, 13.5, 14.5}}};
+constexpr PlaneTable kPlanesRetraction{{{31.3, 37.3, 40.6, 44.0}, {24.6, 29.0, 32.0, 36.3}, {20.4, 22.7, 24.8, 31.7}}};
+constexpr PlaneTable kPlanesClavRotation{{{3.1, 8.6, 15.8, 24.8}, {1.9, 8.2, 15.2, 24.3}, {0.0, 6.6, 14.1, 25.0}}};
+constexpr double kPlaneBeyond = 30.0;  // how far past the outer planes their end segment goes on (degrees)
+
+// Piecewise linear in the plane (degrees) between the three planes' values.
+double across_planes(const std::array<double, 3>& v, double plane_deg) {
+  const double p = std::clamp(plane_deg, kLudewigPlanes.front() - kPlaneBeyond, kLudewigPlanes.back() + kPlaneBeyond);
+  const std::size_t i = p > kLudewigPlanes[1] ? 1 : 0;
+  const double t = (p - kLudewigPlanes[i]) / (kLudewigPlanes[i + 1] - kLudewigPlanes[i]);
+  return v[i] + t * (v[i + 1] - v[i]);
+}
+
+double planes_at(const PlaneTable& table, double plane_deg, double e_deg) {
+  return across_planes({piecewise(table[0], e_deg), piecewise(table[1], e_deg), piecewise(table[2], e_deg)}, plane_deg);
+}
+
 }  // namespace
+
+GirdleAngles ludewig_2009_planes(double plane_of_elevation, double elevation) {
+  const double p = rad_to_deg(plane_of_elevation), e = rad_to_deg(elevation);
+  GirdleAngles g;
+  g.scapula.upward_rotation = deg_to_rad(planes_at(kPlanesUpward, p, e));
+  g.scapula.internal_rotation = deg_to_rad(planes_at(kPlanesInternal, p, e));
+  g.scapula.posterior_tilt = deg_to_rad(planes_at(kPlanesTilt, p, e));
+  g.clavicle.elevation = deg_to_rad(planes_at(kPlanesClavElevation, p, e));
+  g.clavicle.retraction = deg_to_rad(planes_at(kPlanesRetraction, p, e));
+  g.clavicle.posterior_rotation = deg_to_rad(planes_at(kPlanesClavRotation, p, e));
+  return g;
+}
 
 GirdleAngles ludewig_2009(double elevation) {
   const double e = rad_to_deg(elevation);
@@ -128,6 +164,7 @@ std::optional<RhythmModel> parse_rhythm_model(std::string_view name) {
   if (name == "combined") return RhythmModel::combined;
   if (name == "de-groot-brand" || name == "degroot" || name == "dgb") return RhythmModel::de_groot_brand_2001;
   if (name == "ludewig") return RhythmModel::ludewig_2009;
+  if (name == "ludewig-planes") return RhythmModel::ludewig_planes;
   return std::nullopt;
 }
 
@@ -136,6 +173,7 @@ std::string_view rhythm_model_name(RhythmModel model) {
     case RhythmModel::combined: return "combined";
     case RhythmModel::de_groot_brand_2001: return "de-groot-brand";
     case RhythmModel::ludewig_2009: return "ludewig";
+    case RhythmModel::ludewig_planes: return "ludewig-planes";
   }
   return "?";
 }
@@ -148,12 +186,32 @@ double ShoulderRhythm::plane_weight(double elevation) {
   return s * s;
 }
 
+double ShoulderRhythm::plane_weight_planes(double elevation) {
+  const double s = std::sin(3.0 * std::clamp(elevation, 0.0, math::kPi / 6.0));
+  return s * s;
+}
+
 GirdleAngles ShoulderRhythm::published(double plane_of_elevation, double elevation) const {
   // A plane is an angle; the regressions are linear in it. Take the representative within 180° of
   // the scapular plane, so the cut lies behind the body on the far side, where no arm goes.
   plane_of_elevation = kScapularPlane + math::wrap_angle(plane_of_elevation - kScapularPlane);
   if (model_ == RhythmModel::de_groot_brand_2001)
     return de_groot_brand_2001(plane_weight(elevation) * plane_of_elevation, elevation, rest_);
+  if (model_ == RhythmModel::ludewig_planes) {
+    // The scapular plane's values plus the plane's part, faded in with elevation.
+    const double w = plane_weight_planes(elevation);
+    const GirdleAngles in_plane = ludewig_2009_planes(plane_of_elevation, elevation);
+    const GirdleAngles scapular = ludewig_2009_planes(kScapularPlane, elevation);
+    auto blend = [w](double at, double sc) { return sc + w * (at - sc); };
+    GirdleAngles g;
+    g.clavicle.retraction = blend(in_plane.clavicle.retraction, scapular.clavicle.retraction);
+    g.clavicle.elevation = blend(in_plane.clavicle.elevation, scapular.clavicle.elevation);
+    g.clavicle.posterior_rotation = blend(in_plane.clavicle.posterior_rotation, scapular.clavicle.posterior_rotation);
+    g.scapula.internal_rotation = blend(in_plane.scapula.internal_rotation, scapular.scapula.internal_rotation);
+    g.scapula.upward_rotation = blend(in_plane.scapula.upward_rotation, scapular.scapula.upward_rotation);
+    g.scapula.posterior_tilt = blend(in_plane.scapula.posterior_tilt, scapular.scapula.posterior_tilt);
+    return g;
+  }
   GirdleAngles g = ludewig_2009(elevation);
   if (model_ == RhythmModel::combined) {
     const double d = plane_weight(elevation) * (plane_of_elevation - kScapularPlane);  // radians

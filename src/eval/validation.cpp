@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "rameno/anatomy/isb_frames.hpp"
 #include "rameno/ik/motion.hpp"
+#include "rameno/mocap/placement.hpp"
 #include "rameno/model/pose.hpp"
 
 namespace rameno::eval {
@@ -46,6 +48,50 @@ std::optional<std::size_t> held_out_at(const ik::SolveProblem& p, const std::vec
   return std::nullopt;
 }
 
+// The rigid floor of each group of three or more held-out markers whose Sites one joint carries:
+// the Sites at the zero pose (a segment's Sites keep their geometry in any pose) registered to the
+// group's measured markers in every solved frame; each marker's distance from its registered Site.
+// Returns, per held-out marker, its floor in every solved frame (NaN where there is none).
+std::vector<std::vector<double>> rigid_floors(const ik::SolveProblem& p, const ik::TrialSolution& sol,
+                                              const std::vector<std::size_t>& excluded,
+                                              const std::unordered_map<std::int64_t, std::size_t>& row, ValidationReport& r) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<double>> per_frame(excluded.size(), std::vector<double>(sol.frames.size(), kNaN));
+  const model::Skeleton& skel = p.skeleton;
+  model::Pose rest(skel);
+  model::KinematicsWorkspace ws(skel);
+  model::forward_kinematics(skel, rest, ws);
+  std::vector<std::int32_t> joint(excluded.size());
+  for (std::size_t k = 0; k < excluded.size(); ++k) joint[k] = skel.site(p.plan.markers[excluded[k]].site).joint.value;
+  std::vector<bool> done(excluded.size(), false);
+  for (std::size_t k = 0; k < excluded.size(); ++k) {
+    if (done[k]) continue;
+    std::vector<std::size_t> group;  // indices into excluded (and r.held_out)
+    for (std::size_t l = k; l < excluded.size(); ++l)
+      if (joint[l] == joint[k]) group.push_back(l);
+    for (const std::size_t g : group) done[g] = true;
+    if (group.size() < 3) continue;
+    std::vector<Eigen::Vector3d> model_points, measured(group.size());
+    for (const std::size_t g : group)
+      model_points.push_back(ws.site_position[static_cast<std::size_t>(p.plan.markers[excluded[g]].site.value)]);
+    for (std::size_t f = 0; f < sol.frames.size(); ++f) {
+      const auto& fr = sol.frames[f];
+      const auto it = row.find(fr.frame);
+      if (!fr.placed || it == row.end()) continue;  // the frames the held-out errors count
+      for (std::size_t g = 0; g < group.size(); ++g) {
+        const std::size_t m = p.plan.markers[excluded[group[g]]].marker;
+        measured[g] = p.trial.is_gap(it->second, m) ? Eigen::Vector3d::Constant(kNaN) : p.trial.at(it->second, m);
+      }
+      const auto fit = mocap::register_rigid(model_points, measured);
+      if (!fit) continue;  // fewer than three measured, or on a line
+      for (std::size_t g = 0; g < group.size(); ++g)
+        if (measured[g].allFinite()) per_frame[group[g]][f] = (fit->transform.apply(model_points[g]) - measured[g]).norm();
+    }
+    for (const std::size_t g : group) r.held_out[g].rigid_floor_m = validation_stats(per_frame[g]);
+  }
+  return per_frame;
+}
+
 }  // namespace
 
 ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSolution& sol) {
@@ -66,10 +112,15 @@ ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSol
     r.held_out.push_back(std::move(h));
   }
 
+  std::unordered_map<std::int64_t, std::size_t> row;
+  for (std::size_t i = 0; i < p.trial.frame_numbers.size(); ++i) row.emplace(p.trial.frame_numbers[i], i);
+  const std::vector<std::vector<double>> floor = rigid_floors(p, sol, excluded, row, r);
+
   // The solved thorax, humerus and scapula per frame; the measured scapula from its markers.
   std::string why;
   const auto isb = anatomy::isb_shoulder_frames(p.skeleton, &why);
   std::vector<double> elevation(nf, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> plane(nf, std::numeric_limits<double>::quiet_NaN());
   const auto aa = held_out_at(p, excluded, "r_angulus_acromialis"), ts = held_out_at(p, excluded, "r_trigonum_spinae"),
              ai = held_out_at(p, excluded, "r_angulus_inferior");
   if (!isb) {
@@ -77,8 +128,6 @@ ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSol
   } else {
     const model::Skeleton& skel = p.skeleton;
     const model::Motion motion = ik::motion_from_solution(skel, p.dofs(), sol);
-    std::unordered_map<std::int64_t, std::size_t> row;
-    for (std::size_t i = 0; i < p.trial.frame_numbers.size(); ++i) row.emplace(p.trial.frame_numbers[i], i);
     const model::SiteId s_aa = skel.site_id("r_angulus_acromialis"), s_ts = skel.site_id("r_trigonum_spinae"),
                         s_ai = skel.site_id("r_angulus_inferior");
     if (aa && ts && ai) {
@@ -95,7 +144,9 @@ ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSol
       model::forward_kinematics(skel, pose, ws);
       const Eigen::Matrix3d thorax = ws.joint_rotation[isb->thorax.value] * isb->thorax_rest;
       const Eigen::Matrix3d humerus = ws.joint_rotation[isb->humerus.value] * isb->humerus_rest;
-      elevation[f] = anatomy::humerothoracic_angles(thorax.transpose() * humerus).elevation;
+      const anatomy::HumerothoracicAngles ht = anatomy::humerothoracic_angles(thorax.transpose() * humerus);
+      elevation[f] = ht.elevation;
+      plane[f] = ht.plane_of_elevation;
       if (!r.scapula) continue;
       const auto it = row.find(sol.frames[f].frame);
       if (it == row.end()) continue;
@@ -107,7 +158,7 @@ ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSol
         const Eigen::Matrix3d measured = anatomy::isb_scapula_frame(p.trial.at(i, m_aa), p.trial.at(i, m_ts), p.trial.at(i, m_ai));
         const Eigen::Matrix3d solved =
             anatomy::isb_scapula_frame(ws.site_position[s_aa.value], ws.site_position[s_ts.value], ws.site_position[s_ai.value]);
-        r.scapula->frames.push_back({sol.frames[f].frame, elevation[f], anatomy::scapula_angles(thorax.transpose() * measured),
+        r.scapula->frames.push_back({sol.frames[f].frame, elevation[f], plane[f], anatomy::scapula_angles(thorax.transpose() * measured),
                                      anatomy::scapula_angles(thorax.transpose() * solved)});
       } catch (const std::invalid_argument&) {
         // Three measured points on a line (a marker swapped onto another): no scapula this frame.
@@ -139,11 +190,15 @@ ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSol
       auto in_bin = [&](double e) { return std::isfinite(e) && e >= bin.from && e < bin.to; };
       for (std::size_t f = 0; f < nf; ++f) bin.frames += in_bin(elevation[f]) ? 1 : 0;
       if (bin.frames == 0) continue;
-      for (const std::size_t b : excluded) {
-        std::vector<double> e;
+      for (std::size_t k = 0; k < excluded.size(); ++k) {
+        std::vector<double> e, fl;
         for (std::size_t f = 0; f < nf; ++f)
-          if (in_bin(elevation[f])) e.push_back(error_at(f, b));
+          if (in_bin(elevation[f])) {
+            e.push_back(error_at(f, excluded[k]));
+            fl.push_back(floor[k][f]);
+          }
         bin.held_out.push_back(validation_stats(std::move(e)));
+        bin.rigid_floor.push_back(r.held_out[k].rigid_floor_m ? std::optional(validation_stats(std::move(fl))) : std::nullopt);
       }
       if (r.scapula) {
         std::vector<double> ir, ur, pt;

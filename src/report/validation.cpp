@@ -46,6 +46,7 @@ std::string format_validation_json(const eval::ValidationReport& r, const Valida
   for (const auto& h : r.held_out) {
     ordered_json e = mm(h.error_m);
     e["site"] = h.site;
+    if (h.rigid_floor_m) e["rigid_floor"] = mm(*h.rigid_floor_m);
     held[h.name] = e;
   }
   j["held_out"] = held;
@@ -59,7 +60,10 @@ std::string format_validation_json(const eval::ValidationReport& r, const Valida
   for (const auto& b : r.bins) {
     ordered_json o = {{"elevation_from_deg", b.from * kDeg}, {"elevation_to_deg", b.to * kDeg}, {"frames", b.frames}};
     ordered_json h = ordered_json::object();
-    for (std::size_t k = 0; k < r.held_out.size() && k < b.held_out.size(); ++k) h[r.held_out[k].name] = mm(b.held_out[k]);
+    for (std::size_t k = 0; k < r.held_out.size() && k < b.held_out.size(); ++k) {
+      h[r.held_out[k].name] = mm(b.held_out[k]);
+      if (k < b.rigid_floor.size() && b.rigid_floor[k]) h[r.held_out[k].name]["rigid_floor"] = mm(*b.rigid_floor[k]);
+    }
     o["held_out"] = h;
     if (b.internal_rotation)
       o["scapula_deg"] = {{"internal_rotation", deg(*b.internal_rotation)}, {"upward_rotation", deg(*b.upward_rotation)},
@@ -79,10 +83,18 @@ std::string format_validation_text(const eval::ValidationReport& r, const Valida
   t += fmt::format("solve: {} of {} frames converged, tracked markers {:.1f} mm RMS\n", s.converged, s.frames,
                    s.tracked_rms_m * 1000);
   t += "held-out markers, distance from their model Sites (mm):\n";
-  t += fmt::format("  {:<22} {:<26} {:>8} {:>8} {:>8} {:>7}\n", "marker", "site", "RMS", "median", "max", "frames");
-  for (const auto& h : r.held_out)
-    t += fmt::format("  {:<22} {:<26} {:>8.1f} {:>8.1f} {:>8.1f} {:>7}\n", h.name, h.site, h.error_m.rms * 1000,
-                     h.error_m.median * 1000, h.error_m.max * 1000, h.error_m.frames);
+  t += fmt::format("  {:<22} {:<26} {:>8} {:>8} {:>8} {:>7} {:>12}\n", "marker", "site", "RMS", "median", "max", "frames",
+                   "rigid floor");
+  bool any_floor = false;
+  for (const auto& h : r.held_out) {
+    t += fmt::format("  {:<22} {:<26} {:>8.1f} {:>8.1f} {:>8.1f} {:>7} {:>12}\n", h.name, h.site, h.error_m.rms * 1000,
+                     h.error_m.median * 1000, h.error_m.max * 1000, h.error_m.frames,
+                     h.rigid_floor_m ? fmt::format("{:.1f}", h.rigid_floor_m->rms * 1000) : std::string("-"));
+    any_floor = any_floor || h.rigid_floor_m.has_value();
+  }
+  if (any_floor)
+    t += "  (rigid floor: RMS distance of each marker from its Site when the Sites of its segment are fitted rigidly\n"
+         "   to the segment's held-out markers frame by frame: the part of the error no pose of a rigid bone avoids)\n";
   if (r.scapula) {
     t += fmt::format("scapulothoracic angles, solved - measured (ISB Y-X-Z; AA {}, TS {}, AI {}; {} frames), deg:\n",
                      r.scapula->aa, r.scapula->ts, r.scapula->ai, r.scapula->frames.size());
@@ -174,6 +186,22 @@ std::string format_validation_svg(const eval::ValidationReport& r, const Validat
   return o;
 }
 
+std::string format_validation_csv(const eval::ValidationReport& r) {
+  if (!r.scapula || r.scapula->frames.empty()) return {};
+  std::string o =
+      "# rameno validation: the scapula per frame; angles in degrees, ISB scapulothoracic Y-X-Z (Wu et al. 2005) "
+      "relative to the solved thorax; humerothoracic plane of elevation and elevation of the solved humerus\n"
+      "frame,ht_plane_of_elevation,ht_elevation,measured.internal_rotation,measured.upward_rotation,"
+      "measured.posterior_tilt,solved.internal_rotation,solved.upward_rotation,solved.posterior_tilt\n";
+  for (const auto& f : r.scapula->frames) {
+    o += fmt::format("{},{:.4f},{:.4f}", f.frame, f.plane * kDeg, f.elevation * kDeg);
+    for (const auto* a : {&f.measured, &f.solved})
+      for (int k = 0; k < 3; ++k) o += fmt::format(",{:.4f}", angle_of(*a, k) * kDeg);
+    o += '\n';
+  }
+  return o;
+}
+
 Result<void> write_validation_outputs(const std::string& outdir, const eval::ValidationReport& r,
                                       const ValidationSettings& s, const std::vector<std::string>& inputs,
                                       std::vector<std::string>* written) {
@@ -191,6 +219,8 @@ Result<void> write_validation_outputs(const std::string& outdir, const eval::Val
   if (auto e = write("validation.txt", format_validation_text(r, s)); !e) return e;
   if (const std::string svg = format_validation_svg(r, s); !svg.empty())
     if (auto e = write("validation.svg", svg); !e) return e;
+  if (const std::string csv = format_validation_csv(r); !csv.empty())
+    if (auto e = write("validation.csv", csv); !e) return e;
   return {};
 }
 

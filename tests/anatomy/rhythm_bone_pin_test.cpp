@@ -79,7 +79,8 @@ TEST(RhythmBonePins, TheScapulasInternalRotationChangesAsLittleAsInTheMeasuredSt
     smallest = std::min(smallest, d);
   }
   EXPECT_LT(largest, 10.0) << "the studies' internal rotation changes little with elevation";
-  for (const RhythmModel model : {RhythmModel::combined, RhythmModel::ludewig_2009, RhythmModel::de_groot_brand_2001}) {
+  for (const RhythmModel model : {RhythmModel::combined, RhythmModel::ludewig_2009, RhythmModel::de_groot_brand_2001,
+                                  RhythmModel::ludewig_planes}) {
     const ShoulderRhythm rhythm(model, de_groot_brand_mean_rest(), kScapularPlane, math::deg_to_rad(30.0));
     const double d = std::abs(math::rad_to_deg(rhythm(kScapularPlane, math::deg_to_rad(120.0)).scapula.internal_rotation -
                                                rhythm(kScapularPlane, math::deg_to_rad(30.0)).scapula.internal_rotation));
@@ -104,7 +105,8 @@ TEST(RhythmBonePins, TheScapulasRiseAndTiltFrom30To120DegreesLieWithinTheMeasure
   const auto [umin, umax] = std::minmax_element(upward.begin(), upward.end());
   const auto [tmin, tmax] = std::minmax_element(tilt.begin(), tilt.end());
   EXPECT_GT(*umax - *umin, 2.0) << "the studies are not one curve";
-  for (const RhythmModel model : {RhythmModel::combined, RhythmModel::ludewig_2009, RhythmModel::de_groot_brand_2001}) {
+  for (const RhythmModel model : {RhythmModel::combined, RhythmModel::ludewig_2009, RhythmModel::de_groot_brand_2001,
+                                  RhythmModel::ludewig_planes}) {
     const ShoulderRhythm rhythm(model, de_groot_brand_mean_rest(), kScapularPlane, math::deg_to_rad(30.0));
     const ScapulaAngles a = rhythm(kScapularPlane, math::deg_to_rad(30.0)).scapula;
     const ScapulaAngles b = rhythm(kScapularPlane, math::deg_to_rad(120.0)).scapula;
@@ -119,6 +121,46 @@ TEST(RhythmBonePins, TheScapulasRiseAndTiltFrom30To120DegreesLieWithinTheMeasure
     EXPECT_LE(dt, *tmax + 3.0) << rhythm_model_name(model) << ": posterior tilt " << dt << " deg";
     std::printf("%-16s upward rotation +%.1f deg (studies %.1f-%.1f), posterior tilt +%.1f deg (studies %.1f-%.1f)\n",
                 std::string(rhythm_model_name(model)).c_str(), du, *umin, *umax, dt, *tmin, *tmax);
+  }
+}
+
+// The studies that measured the scapula in frontal-plane abduction and in forward flexion, ISB
+// Y-X'-Z'' (index/dataset_clean_of_joint_data.csv), each with its own sign for internal rotation.
+constexpr const char* kPlaneStudies[] = {"#11_Ludewig_et_al", "#13_Matsumura_et_al", "#16_Oki_et_al"};
+
+// In flexion the scapula is turned inwards (internal rotation, ISB Y) more than in abduction, in
+// every one of these studies and already at 30° of elevation: 5.8 to 13.1° more at 30°, 16.7 to
+// 19.6° at 90°. The internal rotation of the three-plane model lies within their range (widened by
+// 3°) at 30, 60, 90 and 120° of elevation.
+TEST(RhythmBonePins, FlexionTurnsTheScapulaInwardsMoreThanAbductionAsTheStudiesMeasured) {
+  const fs::path root = fs::path(RAMENO_SHARED_DATA_DIR) / "spartacus-shoulder-kinematics" / "studies";
+  if (!fs::exists(root)) GTEST_SKIP() << root << " is absent";
+  const ShoulderRhythm planes(RhythmModel::ludewig_planes, de_groot_brand_mean_rest());
+  const ShoulderRhythm combined(RhythmModel::combined, de_groot_brand_mean_rest());
+  for (const double e : {30.0, 60.0, 90.0, 120.0}) {
+    double lo = 1e9, hi = -1e9;
+    for (const char* folder : kPlaneStudies) {
+      const auto front = read_curve(root / folder / "ST_protraction_elevationFrontal.csv");
+      const auto flex = read_curve(root / folder / "ST_protraction_elevationSagittal.csv");
+      const double f = at(front, e), s = at(flex, e);
+      ASSERT_TRUE(std::isfinite(f) && std::isfinite(s)) << folder << " at " << e;
+      // The study's sign: the scapula is turned inwards by 20-50° in either plane.
+      const double sign = s < 0.0 ? -1.0 : 1.0;
+      ASSERT_GT(sign * f, 15.0) << folder;
+      const double d = sign * (s - f);
+      EXPECT_GT(d, 0.0) << folder << " at " << e << " deg: flexion turns the scapula inwards more";
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    auto difference = [&](const ShoulderRhythm& r) {
+      return math::rad_to_deg(r(math::deg_to_rad(90.0), math::deg_to_rad(e)).scapula.internal_rotation -
+                              r(0.0, math::deg_to_rad(e)).scapula.internal_rotation);
+    };
+    const double dp = difference(planes), dc = difference(combined);
+    EXPECT_GE(dp, lo - 3.0) << "ludewig-planes at " << e << " deg";
+    EXPECT_LE(dp, hi + 3.0) << "ludewig-planes at " << e << " deg";
+    std::printf("%5.0f deg: flexion - abduction internal rotation %.1f (ludewig-planes), %.1f (combined); studies %.1f-%.1f\n", e,
+                dp, dc, lo, hi);
   }
 }
 

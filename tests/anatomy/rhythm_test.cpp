@@ -188,7 +188,8 @@ TEST(ShoulderRhythm, RestIsTheSubjectsOwnPostureWhateverThePlane) {
   GirdleAngles rest;
   rest.clavicle = {deg_to_rad(20), deg_to_rad(8), 0.0};
   rest.scapula = {deg_to_rad(32), deg_to_rad(5), deg_to_rad(-10)};
-  for (RhythmModel m : {RhythmModel::combined, RhythmModel::de_groot_brand_2001, RhythmModel::ludewig_2009}) {
+  for (RhythmModel m : {RhythmModel::combined, RhythmModel::de_groot_brand_2001, RhythmModel::ludewig_2009,
+                        RhythmModel::ludewig_planes}) {
     const ShoulderRhythm rhythm(m, rest);
     for (double plane : {-1.5, 0.0, 0.7, 2.2}) {
       const GirdleAngles g = rhythm(plane, 0.0);
@@ -254,6 +255,53 @@ TEST(ShoulderRhythm, CombinedIsLudewigInTheScapularPlaneAndDeGrootBrandAcrossPla
   }
   EXPECT_EQ(parse_rhythm_model("combined"), RhythmModel::combined);
   EXPECT_EQ(parse_rhythm_model(rhythm_model_name(RhythmModel::ludewig_2009)), RhythmModel::ludewig_2009);
+}
+
+TEST(LudewigPlanes, TheScapularPlaneIsTheOneTableOfLudewig2009) {
+  // Two encodings of the same published scapular-plane upward rotation agree, at the knots and between.
+  for (double e : {0.0, 30.0, 45.0, 90.0, 105.0, 150.0}) {
+    EXPECT_NEAR(ludewig_2009_planes(kScapularPlane, deg_to_rad(e)).scapula.upward_rotation,
+                ludewig_2009(deg_to_rad(e)).scapula.upward_rotation, 1e-12)
+        << e;
+  }
+  // The frontal plane and flexion at 90° of elevation, as published (the table in rhythm.hpp).
+  const GirdleAngles f = ludewig_2009_planes(0.0, deg_to_rad(90)), s = ludewig_2009_planes(deg_to_rad(90), deg_to_rad(90));
+  EXPECT_NEAR(rad_to_deg(f.scapula.internal_rotation), 30.8, 1e-9);
+  EXPECT_NEAR(rad_to_deg(s.scapula.internal_rotation), 47.8, 1e-9);
+  EXPECT_NEAR(rad_to_deg(f.scapula.upward_rotation), 36.5, 1e-9);
+  EXPECT_NEAR(rad_to_deg(s.clavicle.retraction), 24.8, 1e-9);
+  // Between planes, linear: 65° is halfway from the scapular plane (39.0) to flexion (47.8).
+  EXPECT_NEAR(rad_to_deg(ludewig_2009_planes(deg_to_rad(65), deg_to_rad(90)).scapula.internal_rotation), 43.4, 1e-9);
+  // Beyond the outer planes the end segment goes on for 30° and is then held.
+  const double ir120 = ludewig_2009_planes(deg_to_rad(120), deg_to_rad(90)).scapula.internal_rotation;
+  EXPECT_NEAR(rad_to_deg(ir120), 47.8 + (47.8 - 39.0) * 30.0 / 50.0, 1e-9);
+  EXPECT_NEAR(ludewig_2009_planes(deg_to_rad(150), deg_to_rad(90)).scapula.internal_rotation, ir120, 1e-12);
+  const double irm30 = ludewig_2009_planes(deg_to_rad(-30), deg_to_rad(90)).scapula.internal_rotation;
+  EXPECT_NEAR(rad_to_deg(irm30), 30.8 - (39.0 - 30.8) * 30.0 / 40.0, 1e-9);
+  EXPECT_NEAR(ludewig_2009_planes(deg_to_rad(-70), deg_to_rad(90)).scapula.internal_rotation, irm30, 1e-12);
+}
+
+TEST(LudewigPlanes, ThePlanesPartIsWholeFrom30DegreesAndFadesInBelow) {
+  GirdleAngles rest;
+  rest.scapula = {deg_to_rad(32), deg_to_rad(5), deg_to_rad(-10)};
+  const ShoulderRhythm r(RhythmModel::ludewig_planes, rest);
+  // Frontal against scapular plane: from 30° on, the tables' difference itself (31.2 − 38.5 at 30°).
+  auto ir_difference = [&](double e) {
+    return rad_to_deg(r(0.0, deg_to_rad(e)).scapula.internal_rotation - r(kScapularPlane, deg_to_rad(e)).scapula.internal_rotation);
+  };
+  EXPECT_NEAR(ir_difference(30), 31.2 - 38.5, 1e-9);
+  EXPECT_NEAR(ir_difference(120), 30.6 - 37.2, 1e-9);
+  // At 15°, half of it (sin² 45°), of the tables extended below 30° by their first segments.
+  const double front15 = 31.2 - (30.5 - 31.2) / 2.0, scap15 = 38.5 - (38.8 - 38.5) / 2.0;
+  EXPECT_NEAR(ir_difference(15), 0.5 * (front15 - scap15), 1e-9);
+  EXPECT_NEAR(ShoulderRhythm::plane_weight_planes(0.0), 0.0, 1e-15);
+  EXPECT_NEAR(ShoulderRhythm::plane_weight_planes(deg_to_rad(30)), 1.0, 1e-15);
+  EXPECT_NEAR(ShoulderRhythm::plane_weight_planes(deg_to_rad(100)), 1.0, 1e-15);
+  // The plane is an angle: crossing ±180° (the arm pointing medially) changes nothing abruptly.
+  const GirdleAngles a = r(deg_to_rad(179.9), deg_to_rad(60)), b = r(deg_to_rad(-179.9), deg_to_rad(60));
+  EXPECT_NEAR(a.scapula.internal_rotation, b.scapula.internal_rotation, deg_to_rad(0.05));
+  EXPECT_EQ(parse_rhythm_model("ludewig-planes"), RhythmModel::ludewig_planes);
+  EXPECT_EQ(rhythm_model_name(RhythmModel::ludewig_planes), "ludewig-planes");
 }
 
 TEST(ShoulderRhythm, IncrementsAreThePublishedSlopes) {

@@ -115,6 +115,23 @@ struct GirdleAngles {
 /// elevation, extended linearly beyond 30° and 120° by the end segments. Radians.
 [[nodiscard]] GirdleAngles ludewig_2009(double elevation);
 
+/// Ludewig et al. 2009's tables for all three planes it measured: frontal-plane abduction (plane
+/// 0°), scapular-plane abduction (40°) and forward flexion (90°), each at 30/60/90/120° of
+/// humerothoracic elevation (degrees, the clinical terms of this file):
+///
+///   |                      | frontal                  | scapular                 | flexion                  |
+///   | upward rotation      | 15.6 26.5 36.5 46.4      | 15.5 26.0 34.4 43.5      | 15.1 24.4 32.9 43.3      |
+///   | internal rotation    | 31.2 30.5 30.8 30.6      | 38.5 38.8 39.0 37.2      | 44.3 46.7 47.8 43.5      |
+///   | posterior tilt       | −10.2 −6.1 −2.1 3.8      | −11.2 −6.8 −2.8 2.7      | −10.4 −5.7 −1.4 5.4      |
+///   | clavicle elevation   | 14.3 16.8 18.1 19.5      | 11.5 14.4 15.5 16.9      | 10.1 12.0 13.5 14.5      |
+///   | clavicle retraction  | 31.3 37.3 40.6 44.0      | 24.6 29.0 32.0 36.3      | 20.4 22.7 24.8 31.7      |
+///   | clavicle post. rot.  | 3.1 8.6 15.8 24.8        | 1.9 8.2 15.2 24.3        | 0.0 6.6 14.1 25.0        |
+///
+/// Piecewise linear in elevation (extended beyond 30° and 120° by the end segments) and in the
+/// plane of elevation between the three planes; beyond them (extension, horizontal adduction) the
+/// end segment goes on for at most 30° and is then held. Radians.
+[[nodiscard]] GirdleAngles ludewig_2009_planes(double plane_of_elevation, double elevation);
+
 /// The slopes of de Groot & Brand's regression on the plane of elevation (degrees per degree), in
 /// the clinical terms of this file: retraction, clavicle elevation, internal rotation, upward
 /// rotation, posterior tilt.
@@ -130,9 +147,12 @@ enum class RhythmModel {
   combined,
   de_groot_brand_2001,  ///< de Groot & Brand's regression alone (plane-dependent, Delft convention converted)
   ludewig_2009,         ///< Ludewig's scapular-plane table alone; the plane of elevation is ignored
+  /// Ludewig 2009's tables of the three planes (ludewig_2009_planes), the plane's part weighted by
+  /// plane_weight_planes(elevation): the measured plane dependence, which is already whole at 30°.
+  ludewig_planes,
 };
 
-/// "combined", "de-groot-brand" (also "dgb", "degroot"), "ludewig"; nullopt otherwise.
+/// "combined", "de-groot-brand" (also "dgb", "degroot"), "ludewig", "ludewig-planes"; nullopt otherwise.
 [[nodiscard]] std::optional<RhythmModel> parse_rhythm_model(std::string_view name);
 [[nodiscard]] std::string_view rhythm_model_name(RhythmModel model);
 
@@ -165,6 +185,9 @@ class ShoulderRhythm {
   [[nodiscard]] GirdleAngles operator()(double plane_of_elevation, double elevation) const;
 
   [[nodiscard]] static double plane_weight(double elevation);
+  /// The weight of ludewig_planes' plane part: sin²(3·min(elevation, 30°)), 0 with the arm at the
+  /// side, whole from 30° on, where Ludewig's three planes already differ (internal rotation by 13°).
+  [[nodiscard]] static double plane_weight_planes(double elevation);
   [[nodiscard]] RhythmModel model() const { return model_; }
   [[nodiscard]] const GirdleAngles& rest() const { return rest_; }
 

@@ -35,12 +35,19 @@ struct HeldOutMarker {
   std::string name;          ///< the trial's marker
   std::string site;          ///< its model Site
   ValidationStats error_m;        ///< distance from the Site over the frames where it was measured
+  /// The error no rigid bone can avoid, when three or more held-out markers have their Sites on
+  /// this marker's segment: per frame, the Sites' geometry fitted rigidly (least squares) to the
+  /// group's measured markers, and this marker's distance from its fitted Site. What is left is
+  /// the markers moving against each other (skin over a bone sliding), which no pose of the
+  /// segment follows. nullopt for a marker without such a group.
+  std::optional<ValidationStats> rigid_floor_m;
 };
 
 /// The measured and the solved scapula of one frame, relative to the solved thorax.
 struct ScapulaFrame {
   std::int64_t frame = 0;
   double elevation = 0.0;    ///< humerothoracic elevation (solved), radians
+  double plane = 0.0;        ///< humerothoracic plane of elevation (solved), radians
   anatomy::ScapulaAngles measured, solved;
 };
 
@@ -56,6 +63,7 @@ struct ElevationBin {
   double from = 0.0, to = 0.0;       ///< radians
   std::size_t frames = 0;            ///< solved frames whose elevation falls in the bin
   std::vector<ValidationStats> held_out;  ///< per held-out marker, as ValidationReport::held_out
+  std::vector<std::optional<ValidationStats>> rigid_floor;  ///< per held-out marker, as HeldOutMarker::rigid_floor_m
   std::optional<ValidationStats> internal_rotation, upward_rotation, posterior_tilt;  ///< with a scapula
 };
 

@@ -26,8 +26,11 @@ struct ValidationSettings {
 [[nodiscard]] std::string format_validation_text(const eval::ValidationReport& r, const ValidationSettings& s);
 /// Empty without a scapula comparison.
 [[nodiscard]] std::string format_validation_svg(const eval::ValidationReport& r, const ValidationSettings& s);
+/// The scapula frame by frame (the plot's points): frame, humerothoracic plane and elevation, the
+/// measured and the solved ISB scapulothoracic angles, in degrees. Empty without a scapula comparison.
+[[nodiscard]] std::string format_validation_csv(const eval::ValidationReport& r);
 
-/// Writes validation.json, validation.txt and (with a scapula) validation.svg into `outdir`,
+/// Writes validation.json, validation.txt and, with a scapula, validation.svg and validation.csv into `outdir`,
 /// atomically, never over a path in `inputs`; appends the paths written to `written`.
 Result<void> write_validation_outputs(const std::string& outdir, const eval::ValidationReport& r,
                                       const ValidationSettings& s, const std::vector<std::string>& inputs,
