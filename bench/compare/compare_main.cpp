@@ -16,7 +16,8 @@
 // are counted by replacing the global operator new.
 //
 // The upper body: ik::solve_trial with the joint least-squares solve (SolverKind::lm) of every
-// chain of the thesis marker set on the same trial, warm, one thread.
+// chain of the thesis marker set on the same trial, warm, one thread; markers only, and again with
+// the shoulder rhythm term of `rameno solve`'s defaults (--rhythm 1).
 // The full body: the same solve of every chain of Plug-in Gait's full-body set (39 markers) on the
 // humanoid driven by the CMU BVH 16_15 (sim/full_body.hpp, read from ../shared/data: it may not be
 // copied into the project), 1 mm noise, warm, one thread; skipped (null) when the file is absent.
@@ -326,12 +327,13 @@ struct TrialBench {
   bool all_converged = true;
 };
 
-TrialBench bench_trial(const ik::SolveProblem& problem, int repeat) {
+TrialBench bench_trial(const ik::SolveProblem& problem, int repeat, double rhythm = 0.0) {
   ik::TrialSolveOptions opt;
   opt.solver = ik::SolverKind::lm;
   opt.start = ik::StartPose::previous;
   opt.threads = 1;
   opt.lm = g_lm;
+  opt.lm.rhythm_weight = rhythm * ik::kRhythmMetresPerRadian;
   std::vector<double> secs;
   ik::TrialSolution sol;
   TrialBench b;
@@ -445,8 +447,12 @@ int main(int argc, char** argv) {
 
   // The whole upper body: every chain of the thesis set (the automatic plan), joint least squares;
   // the full body: every chain of Plug-in Gait's full-body set on the CMU motion.
-  TrialBench ub, fb;
-  if (upper_body && part != "full") ub = bench_trial(take(ik::make_solve_problem(d.skeleton, d.set, d.trial, d.joint_set)), repeat);
+  TrialBench ub, ubr, fb;
+  if (upper_body && part != "full") {
+    const ik::SolveProblem problem = take(ik::make_solve_problem(d.skeleton, d.set, d.trial, d.joint_set));
+    ub = bench_trial(problem, repeat);
+    ubr = bench_trial(problem, repeat, 1.0);
+  }
   const std::optional<ik::SolveProblem> full = upper_body ? full_body_problem(data_dir, bvh_path) : std::nullopt;
   if (full) fb = bench_trial(*full, repeat);
   auto trial_line = [](const char* what, const TrialBench& b) {
@@ -456,7 +462,10 @@ int main(int argc, char** argv) {
                 b.all_converged ? "" : " (some frames did not converge)");
   };
   if (part == "trials" || part == "full") {
-    if (upper_body && part != "full") trial_line("upper body (thesis set, ABD)", ub);
+    if (upper_body && part != "full") {
+      trial_line("upper body (thesis set, ABD)", ub);
+      trial_line("upper body with the rhythm term (--rhythm 1, the default solve's)", ubr);
+    }
     if (full) trial_line("full body (Plug-in Gait full body, CMU 16_15)", fb);
     else std::printf("full body: %s not found, skipped\n", bvh_path.c_str());
     return 0;
@@ -486,7 +495,10 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   if (!warm_r.last.all_converged || !cold_r.last.all_converged) std::printf("note: some rameno frames did not converge\n");
-  if (upper_body) trial_line("upper body (thesis set, ABD)", ub);
+  if (upper_body) {
+    trial_line("upper body (thesis set, ABD)", ub);
+    trial_line("upper body with the rhythm term (--rhythm 1, the default solve's)", ubr);
+  }
   if (full) trial_line("full body (Plug-in Gait full body, CMU 16_15)", fb);
   else if (upper_body) std::printf("full body: %s not found, skipped\n", bvh_path.c_str());
 
@@ -515,6 +527,7 @@ int main(int argc, char** argv) {
                    name, b.fps, b.rms_m * 1e3, b.dofs, b.markers, b.frames, b.iterations, b.allocations, b.allocations_per_frame);
     };
     trial_part("upper_body", ub, upper_body);
+    trial_part("upper_body_rhythm", ubr, upper_body);
     trial_part("full_body", fb, full.has_value());
     std::fprintf(out, "  \"repeat\": %d, \"simbody_accuracy\": %g\n}\n", repeat, accuracy);
     std::fclose(out);

@@ -34,14 +34,39 @@ def test_simulate_errors_are_usage_errors():
         rameno.simulate("ABD", height=4.0)
 
 
+def gh_rotation(x, y, z):
+    """The glenohumeral rotation of its DOFs x, y, z (degrees) in the joint's anatomical frame: the
+    sequence y, z, x (anatomy/shoulder.cpp), the first innermost (SPEC §8.1.1): R = R_x R_z R_y. The
+    angle between two such rotations does not depend on the frame they are written in."""
+    def about(axis, a):
+        c, s = np.cos(np.radians(a)), np.sin(np.radians(a))
+        r = np.zeros((len(a), 3, 3))
+        i, j = [(1, 2), (2, 0), (0, 1)][axis]
+        r[:, axis, axis] = 1
+        r[:, i, i], r[:, j, j], r[:, i, j], r[:, j, i] = c, c, -s, s
+        return r
+    return about(0, x) @ about(2, z) @ about(1, y)
+
+
 def test_the_simulated_truth_is_what_a_solve_is_measured_against():
     sim = rameno.simulate("ABD", frames=300, seed=7, sta=0)
     s = rameno.solve(sim.trial, frames="1:300")
-    col = "r_shoulder.y" if "r_shoulder.y" in s.columns else s.columns[-1]
-    assert col in sim.truth
-    # The solve follows the truth it was simulated from (a few degrees at most for a GH DOF).
-    err = np.abs(s.angle(col) - sim.truth[col])
+    cols = ["r_shoulder.x", "r_shoulder.y", "r_shoulder.z"]
+    assert all(c in s.columns and c in sim.truth for c in cols)
+    # The solve follows the truth it was simulated from: the glenohumeral orientation within a few
+    # degrees. (Its Euler angles themselves need not match: the abduction takes the GH's middle
+    # angle, z, through 90 degrees, where y and x stand for one rotation together.)
+    solved = gh_rotation(*(s.angle(c) for c in cols))
+    truth = gh_rotation(*(np.asarray(sim.truth[c]) for c in cols))
+    cos = (np.einsum("fij,fij->f", solved, truth) - 1) / 2
+    err = np.degrees(np.arccos(np.clip(cos, -1, 1)))
     assert np.nanmedian(err) < 5.0
+    # Where the Euler angles do agree (the arm below the GH's gimbal), so does the rotation.
+    below = np.abs(np.asarray(sim.truth["r_shoulder.z"])) < 60
+    assert below.sum() > 50
+    # The rotation angle is at most the sum of the three DOFs' differences (triangle inequality).
+    dof = np.sum(np.abs(np.stack([s.angle(c) - np.asarray(sim.truth[c]) for c in cols])), axis=0)
+    assert np.all(err[below] <= dof[below] + 1e-6)
 
 
 def test_calibrate_writes_the_subject_the_cli_writes(tmp_path):

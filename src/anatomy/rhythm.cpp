@@ -179,7 +179,8 @@ std::string_view rhythm_model_name(RhythmModel model) {
 }
 
 ShoulderRhythm::ShoulderRhythm(RhythmModel model, const GirdleAngles& rest, double rest_plane, double rest_elevation)
-    : model_(model), rest_(rest), rest_plane_(rest_plane), rest_elevation_(std::clamp(rest_elevation, 0.0, math::kPi)) {}
+    : model_(model), rest_(rest), rest_plane_(rest_plane), rest_elevation_(std::clamp(rest_elevation, 0.0, math::kPi)),
+      zero_(published(rest_plane_, rest_elevation_)) {}
 
 double ShoulderRhythm::plane_weight(double elevation) {
   const double s = std::sin(std::clamp(elevation, 0.0, math::kHalfPi));
@@ -228,7 +229,7 @@ GirdleAngles ShoulderRhythm::published(double plane_of_elevation, double elevati
 GirdleAngles ShoulderRhythm::operator()(double plane_of_elevation, double elevation) const {
   const double e = std::clamp(elevation, 0.0, math::kPi);
   const GirdleAngles now = published(plane_of_elevation, e);
-  const GirdleAngles zero = published(rest_plane_, rest_elevation_);
+  const GirdleAngles& zero = zero_;
   GirdleAngles g = rest_;
   g.clavicle.retraction += now.clavicle.retraction - zero.clavicle.retraction;
   g.clavicle.elevation += now.clavicle.elevation - zero.clavicle.elevation;

@@ -95,6 +95,50 @@ void RhythmTask::desired(const Eigen::Matrix3d& thorax_world, const Eigen::Matri
   scapula_isb_world = thorax_isb * anatomy::scapula_rotation(g.scapula);
 }
 
+void RhythmTask::rates(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& humerus_world, Rates& out) const {
+  const Eigen::Matrix3d thorax_isb = thorax_world * frames_.thorax_rest;
+  out.humerus_axis = humerus_world * frames_.humerus_rest.col(1);
+  // The direction towards the elbow in the thorax, d = −Tᵀu: plane = atan2(dx, dz), elevation =
+  // atan2(h, −dy) with h = |(dx, dz)| (anatomy::humerus_direction_angles).
+  const Eigen::Vector3d d = -(thorax_isb.transpose() * out.humerus_axis);
+  const double h2 = d.x() * d.x() + d.z() * d.z(), h = std::sqrt(h2), n2 = h2 + d.y() * d.y();
+  Eigen::Vector3d dplane = Eigen::Vector3d::Zero(), delev(0.0, h / n2, 0.0);
+  if (h > 1e-12) {
+    dplane = Eigen::Vector3d(d.z(), 0.0, -d.x()) / h2;
+    delev.x() = -d.y() * d.x() / (h * n2);
+    delev.z() = -d.y() * d.z() / (h * n2);
+  }
+  out.plane_gradient = -(thorax_isb * dplane);  // ∂/∂u = −T ∂/∂d
+  out.elevation_gradient = -(thorax_isb * delev);
+  const double plane = std::atan2(d.x(), d.z()), elevation = std::atan2(h, -d.y());
+  // The girdle angles' rates by central differences of the rhythm; the frames' angular velocities
+  // from them by the Euler kinematics of R = R_Y(α) R_X(β) R_Z(γ): ω = α' y + β' R_Y x + γ' R_Y R_X z
+  // (clavicle: α = −retraction, β = −elevation, γ = posterior rotation; scapula: α = internal
+  // rotation, β = −upward rotation, γ = posterior tilt; anatomy/rhythm.hpp).
+  constexpr double kStep = 1e-6;
+  const anatomy::GirdleAngles g = rhythm_(plane, elevation);
+  auto axes = [&](double alpha, double beta, Eigen::Vector3d (&out)[3]) {
+    const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
+    out[0] = thorax_isb.col(1);
+    out[1] = thorax_isb * Eigen::Vector3d(ca, 0.0, -sa);                 // R_Y(α) x
+    out[2] = thorax_isb * Eigen::Vector3d(sa * cb, -sb, ca * cb);         // R_Y(α) R_X(β) z
+  };
+  Eigen::Vector3d clavicle_axes[3], scapula_axes[3];
+  axes(-g.clavicle.retraction, -g.clavicle.elevation, clavicle_axes);
+  axes(g.scapula.internal_rotation, -g.scapula.upward_rotation, scapula_axes);
+  for (int k = 0; k < 2; ++k) {
+    const double dp = k == 0 ? kStep : 0.0, de = k == 1 ? kStep : 0.0;
+    const anatomy::GirdleAngles up = rhythm_(plane + dp, elevation + de), down = rhythm_(plane - dp, elevation - de);
+    const double inv = 1.0 / (2.0 * kStep);
+    out.clavicle[k] = clavicle_axes[0] * (-(up.clavicle.retraction - down.clavicle.retraction) * inv) +
+                      clavicle_axes[1] * (-(up.clavicle.elevation - down.clavicle.elevation) * inv) +
+                      clavicle_axes[2] * ((up.clavicle.posterior_rotation - down.clavicle.posterior_rotation) * inv);
+    out.scapula[k] = scapula_axes[0] * ((up.scapula.internal_rotation - down.scapula.internal_rotation) * inv) +
+                     scapula_axes[1] * (-(up.scapula.upward_rotation - down.scapula.upward_rotation) * inv) +
+                     scapula_axes[2] * ((up.scapula.posterior_tilt - down.scapula.posterior_tilt) * inv);
+  }
+}
+
 void RhythmTask::errors(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& sc_world, const Eigen::Matrix3d& ac_world,
                         const Eigen::Matrix3d& gh_world, Eigen::Vector3d& clavicle_error, Eigen::Vector3d& scapula_error) const {
   Eigen::Matrix3d c, sc;

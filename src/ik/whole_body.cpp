@@ -10,6 +10,7 @@
 
 #include "rameno/core/names.hpp"
 #include "rameno/anatomy/isb_frames.hpp"
+#include "rameno/math/rotation.hpp"
 
 namespace rameno::ik {
 
@@ -105,6 +106,12 @@ WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, cons
       for (std::size_t k = 0; k < dofs_.size(); ++k)
         if (s.is_ancestor(dof_joint_[k], bones[b]) && !s.is_ancestor(dof_joint_[k], f->thorax))
           rhythm_columns_[b].push_back(static_cast<std::int32_t>(k));
+    for (std::size_t k = 0; k < dofs_.size(); ++k)
+      if (s.is_ancestor(dof_joint_[k], f->humerus) && !s.is_ancestor(dof_joint_[k], f->thorax)) {
+        rhythm_humerus_columns_.push_back(static_cast<std::int32_t>(k));
+        rhythm_column_bones_.push_back(static_cast<std::uint8_t>((s.is_ancestor(dof_joint_[k], bones[0]) ? 1 : 0) |
+                                                                 (s.is_ancestor(dof_joint_[k], bones[1]) ? 2 : 0)));
+      }
     rhythm_bones_ = std::array<model::JointId, 4>{f->thorax, f->clavicle, f->scapula, f->humerus};
     for (const model::JointId j : *rhythm_bones_) reads(j);
   }
@@ -259,16 +266,46 @@ struct WbSolve {
         ws.g[static_cast<Eigen::Index>(k)] += l2 * (q_of(k) - ws.q_start[k]);
       }
     }
-    if (use_rhythm()) {
-      // ∂e/∂q_k ≈ −a_k for the DOFs between the thorax and the bone (the desired frame held).
-      const double s2 = o.rhythm_weight * o.rhythm_weight;
-      for (int bone = 0; bone < 2; ++bone) {
-        const auto& cols = wb.rhythm_columns(bone);
-        for (std::size_t a = 0; a < cols.size(); ++a) {
-          const Eigen::Vector3d& aa = ws.axis[static_cast<std::size_t>(cols[a])];
-          ws.g[cols[a]] -= s2 * aa.dot(rhythm_error[bone]);
-          for (std::size_t b = 0; b <= a; ++b) ws.A(cols[b], cols[a]) += s2 * aa.dot(ws.axis[static_cast<std::size_t>(cols[b])]);
-        }
+    if (use_rhythm()) add_rhythm();
+  }
+
+  // The rhythm term's rows, e_b = log(D_b C_bᵀ) for the clavicle and the scapula (b), exactly:
+  // a column turns the current bone C_b (angular velocity its axis a_k, when it lies between the
+  // thorax and the bone) and, through the humerus's direction, the desired D_b (ω_D = Σ over plane
+  // and elevation of the desired frame's rate times the angle's change, (∇angle)ᵀ (a_k × u));
+  // de = J_l⁻¹(e) (ω_D − R ω_C), R = D Cᵀ = exp(e), J_l the left Jacobian of SO(3).
+  void add_rhythm() {
+    const auto& fr = rhythm->frames();
+    auto rot = [&](model::JointId j) -> const Eigen::Matrix3d& { return ws.fk.joint_rotation[static_cast<std::size_t>(j.value)]; };
+    RhythmTask::Rates rate;
+    rhythm->rates(rot(fr.thorax), rot(fr.humerus), rate);
+    const double s2 = o.rhythm_weight * o.rhythm_weight;
+    const auto& cols = wb.rhythm_humerus_columns();
+    const auto& bones = wb.rhythm_column_bones();
+    Eigen::Vector3d* jac = ws.jacobian.data();
+    for (int bone = 0; bone < 2; ++bone) {
+      const Eigen::Vector3d& e = rhythm_error[bone];
+      const double theta = e.norm();
+      const Eigen::Matrix3d ex = math::skew(e);
+      // J_l⁻¹(e) = I − ½[e]× + (1/θ² − (1 + cos θ)/(2θ sin θ)) [e]×², → 1/12 as θ → 0.
+      const double c = theta < 1e-4 ? 1.0 / 12.0 + theta * theta / 720.0
+                                     : 1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+      const Eigen::Matrix3d jl_inv = Eigen::Matrix3d::Identity() - 0.5 * ex + c * ex * ex;
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(theta, theta > 0.0 ? Eigen::Vector3d(e / theta) : Eigen::Vector3d::UnitX())
+                                    .toRotationMatrix();
+      const Eigen::Vector3d* desired_rate = bone == 0 ? rate.clavicle : rate.scapula;
+      for (std::size_t a = 0; a < cols.size(); ++a) {
+        const Eigen::Vector3d& axis = ws.axis[static_cast<std::size_t>(cols[a])];
+        const Eigen::Vector3d du = axis.cross(rate.humerus_axis);
+        Eigen::Vector3d omega = desired_rate[0] * rate.plane_gradient.dot(du) + desired_rate[1] * rate.elevation_gradient.dot(du);
+        if (bones[a] & (1u << bone)) omega -= r * axis;
+        jac[a] = jl_inv * omega;
+        ws.g[cols[a]] += s2 * jac[a].dot(e);
+      }
+      for (std::size_t a = 0; a < cols.size(); ++a) {
+        double* column = &ws.A(0, cols[a]);
+        const Eigen::Vector3d ja = s2 * jac[a];
+        for (std::size_t b = 0; b <= a; ++b) column[cols[b]] += ja.dot(jac[b]);
       }
     }
   }

@@ -14,6 +14,7 @@
 #include "rameno/ik/whole_body.hpp"
 #include "rameno/io/bvh.hpp"
 #include "rameno/io/hanim.hpp"
+#include "rameno/io/marker_file.hpp"
 #include "rameno/io/marker_set.hpp"
 #include "rameno/model/pose.hpp"
 #include "rameno/sim/full_body.hpp"
@@ -250,3 +251,80 @@ TEST(FullBody, TheJointSolveReadsTheRhythmsBonesWithoutMarkersOnThem) {
 }
 
 }  // namespace
+
+namespace rameno {
+namespace {
+
+// With the rhythm term, the joint solve ends at the optimum of the whole cost, markers and rhythm:
+// F = ½ Σ w_m |p_m − x_m|² + ½ σ² (|e_clavicle|² + |e_scapula|²), computed here from forward
+// kinematics and RhythmTask::errors. Its central finite-difference gradient vanishes at the
+// solution, and no DOF nudged either way lowers it. (The rhythm's desired frames turn with the
+// humerus: a Jacobian that held them fixed would stop where that gradient is not zero.)
+TEST(FullBody, WithTheRhythmTheJointSolveEndsAtTheOptimumOfTheWholeCost) {
+  auto h = io::read_hanim(std::string(RAMENO_DATA_DIR) + "/models/rameno-humanoid.x3d");
+  ASSERT_TRUE(h.ok());
+  auto set = io::load_marker_set(std::string(RAMENO_DATA_DIR) + "/markersets/thesis.json");
+  ASSERT_TRUE(set.ok());
+  auto trial = io::read_marker_file(std::string(RAMENO_DATA_DIR) + "/trials/synthetic/ABD.tsv");
+  ASSERT_TRUE(trial.ok());
+  auto problem = ik::make_solve_problem(h.value(), set.value(), trial.value(), anatomy::default_joint_model_set(h.value()));
+  ASSERT_TRUE(problem.ok()) << problem.error().to_string();
+  const ik::SolveProblem& p = problem.value();
+  ik::TrialSolveOptions opt;
+  opt.solver = ik::SolverKind::lm;
+  opt.start = ik::StartPose::previous;
+  opt.threads = 1;
+  opt.lm.rhythm_weight = ik::kRhythmMetresPerRadian;
+  opt.frames = ik::FrameSelection::parse("560:600");  // the arm rising through 60-100 degrees
+  const ik::TrialSolution sol = ik::solve_trial(p, opt);
+  ASSERT_FALSE(sol.frames.empty());
+  const ik::WholeBody wb(p.skeleton, p.dofs(), p.plan);
+  const ik::RhythmTask rhythm = ik::RhythmTask::for_skeleton(p.skeleton, opt.rhythm_model);
+  const auto& bones = *wb.rhythm_bones();
+  const double sigma = opt.lm.rhythm_weight;
+  const std::size_t f = sol.frames.size() - 1, row = p.trial.frame_count() > 0 ? [&] {
+    for (std::size_t i = 0; i < p.trial.frame_numbers.size(); ++i)
+      if (p.trial.frame_numbers[i] == sol.frames[f].frame) return i;
+    return std::size_t{0};
+  }() : 0;
+  ASSERT_TRUE(sol.frames[f].converged);
+  auto cost = [&](const std::vector<double>& q) {
+    model::Pose pose(p.skeleton);
+    model::KinematicsWorkspace fk(p.skeleton);
+    p.dofs().to_pose(q, pose);
+    pose.root_rotation = sol.placement[f].rotation;
+    pose.root_translation = sol.placement[f].translation;
+    model::forward_kinematics(p.skeleton, pose, fk);
+    double c = 0.0;
+    for (std::size_t m = 0; m < wb.markers().size(); ++m) {
+      const Eigen::Vector3d& x = p.trial.at(row, p.plan.markers[wb.markers()[m]].marker);
+      if (x.allFinite()) c += 0.5 * wb.weight(m) * (fk.site_position[static_cast<std::size_t>(wb.site(m).value)] - x).squaredNorm();
+    }
+    auto rot = [&](model::JointId j) { return fk.joint_rotation[static_cast<std::size_t>(j.value)]; };
+    Eigen::Vector3d ec, es;
+    rhythm.errors(rot(bones[0]), rot(bones[1]), rot(bones[2]), rot(bones[3]), ec, es);
+    return c + 0.5 * sigma * sigma * (ec.squaredNorm() + es.squaredNorm());
+  };
+  const auto qs = sol.q_of(f);
+  const std::vector<double> q(qs.begin(), qs.end());
+  const double f0 = cost(q);
+  double largest = 0.0;
+  for (std::size_t k = 0; k < wb.dofs().size(); ++k) {
+    const auto d = static_cast<std::size_t>(wb.dofs()[k].value);
+    std::vector<double> up = q, down = q;
+    up[d] += 1e-6;
+    down[d] -= 1e-6;
+    const double g = (cost(up) - cost(down)) / 2e-6;
+    largest = std::max(largest, std::abs(g));
+    EXPECT_NEAR(g, 0.0, 1e-10) << p.dofs().label(p.skeleton, wb.dofs()[k]);
+    for (const double step : {1e-4, -1e-4}) {
+      std::vector<double> n = q;
+      n[d] += step;
+      EXPECT_GE(cost(n), f0 - 1e-15) << p.dofs().label(p.skeleton, wb.dofs()[k]) << " by " << step;
+    }
+  }
+  std::printf("largest |dF/dq| at the solution: %.2e (F = %.3e)\n", largest, f0);
+}
+
+}  // namespace
+}  // namespace rameno

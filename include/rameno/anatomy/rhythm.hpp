@@ -196,6 +196,7 @@ class ShoulderRhythm {
   RhythmModel model_;
   GirdleAngles rest_;
   double rest_plane_, rest_elevation_;
+  GirdleAngles zero_;  // published(rest_plane_, rest_elevation_), which every call subtracts
 };
 
 }  // namespace rameno::anatomy

@@ -119,6 +119,17 @@ class RhythmTask {
   /// of the thorax's and the humerus's joints.
   void desired(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& humerus_world, Eigen::Matrix3d& clavicle_isb_world,
                Eigen::Matrix3d& scapula_isb_world) const;
+  /// How the desired frames turn with the humerus (for an exact Jacobian of the errors): the
+  /// desired frames' angular velocities (world, per radian) with respect to the humerothoracic
+  /// plane of elevation and elevation, the gradients of those two angles with respect to the
+  /// humerus's world Y axis (per unit of its change), and that axis. `thorax_world` and
+  /// `humerus_world` as for desired(). The rates are central differences of the rhythm (10⁻⁶ rad).
+  struct Rates {
+    Eigen::Vector3d clavicle[2], scapula[2];  ///< per plane of elevation, per elevation
+    Eigen::Vector3d plane_gradient, elevation_gradient;
+    Eigen::Vector3d humerus_axis;
+  };
+  void rates(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& humerus_world, Rates& out) const;
   /// Rotation vectors (world, radians) from the current clavicle and scapula ISB frames to the
   /// desired ones, given the world rotations of the thorax, SC, AC and GH joints.
   void errors(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& sc_world, const Eigen::Matrix3d& ac_world,

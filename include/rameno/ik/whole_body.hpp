@@ -126,6 +126,11 @@ class WholeBody {
   /// Columns that turn the clavicle's (0) or the scapula's (1) frame relative to the thorax, when
   /// the skeleton has the ISB shoulder landmarks (empty otherwise).
   [[nodiscard]] const std::vector<std::int32_t>& rhythm_columns(int bone) const { return rhythm_columns_[bone]; }
+  /// The columns between the thorax and the humerus (ascending), which turn the rhythm's desired
+  /// frames (through the humerus's direction), and per column which bones it turns: bit 0 the
+  /// clavicle, bit 1 the scapula.
+  [[nodiscard]] const std::vector<std::int32_t>& rhythm_humerus_columns() const { return rhythm_humerus_columns_; }
+  [[nodiscard]] const std::vector<std::uint8_t>& rhythm_column_bones() const { return rhythm_column_bones_; }
 
  private:
   std::vector<bool> held_;
@@ -142,6 +147,8 @@ class WholeBody {
   std::vector<std::int32_t> columns_;            // concatenated per marker
   std::vector<std::size_t> column_start_;        // markers + 1
   std::vector<std::int32_t> rhythm_columns_[2];  // clavicle, scapula: columns below the thorax
+  std::vector<std::int32_t> rhythm_humerus_columns_;
+  std::vector<std::uint8_t> rhythm_column_bones_;
 };
 
 /// Per-thread scratch; sized once for a problem, a solve then allocates nothing.
