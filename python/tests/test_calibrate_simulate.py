@@ -61,12 +61,14 @@ def test_the_simulated_truth_is_what_a_solve_is_measured_against():
     cos = (np.einsum("fij,fij->f", solved, truth) - 1) / 2
     err = np.degrees(np.arccos(np.clip(cos, -1, 1)))
     assert np.nanmedian(err) < 5.0
-    # Where the Euler angles do agree (the arm below the GH's gimbal), so does the rotation.
-    below = np.abs(np.asarray(sim.truth["r_shoulder.z"])) < 60
+    # Until the arm first nears the GH's gimbal the Euler angles themselves follow the truth, each
+    # within a few degrees (median); past it they may stay on the other branch.
+    z = np.abs(np.asarray(sim.truth["r_shoulder.z"]))
+    first = int(np.argmax(z >= 60)) if np.any(z >= 60) else len(z)
+    below = np.arange(len(z)) < first
     assert below.sum() > 50
-    # The rotation angle is at most the sum of the three DOFs' differences (triangle inequality).
-    dof = np.sum(np.abs(np.stack([s.angle(c) - np.asarray(sim.truth[c]) for c in cols])), axis=0)
-    assert np.all(err[below] <= dof[below] + 1e-6)
+    for c in cols:
+        assert np.nanmedian(np.abs(s.angle(c) - np.asarray(sim.truth[c]))[below]) < 5.0, c
 
 
 def test_calibrate_writes_the_subject_the_cli_writes(tmp_path):

@@ -122,12 +122,22 @@ constexpr PlaneTable kPlanesRetraction{{{31.3, 37.3, 40.6, 44.0}, {24.6, 29.0, 3
 constexpr PlaneTable kPlanesClavRotation{{{3.1, 8.6, 15.8, 24.8}, {1.9, 8.2, 15.2, 24.3}, {0.0, 6.6, 14.1, 25.0}}};
 constexpr double kPlaneBeyond = 30.0;  // how far past the outer planes their end segment goes on (degrees)
 
-// Piecewise linear in the plane (degrees) between the three planes' values.
+// Piecewise linear in the plane (degrees) between the three planes' values; the end segments go on
+// for kPlaneBeyond, and around the back (from 120° to 330° = −30°) the two ends are joined
+// linearly, so that the value is continuous all the way round.
 double across_planes(const std::array<double, 3>& v, double plane_deg) {
-  const double p = std::clamp(plane_deg, kLudewigPlanes.front() - kPlaneBeyond, kLudewigPlanes.back() + kPlaneBeyond);
-  const std::size_t i = p > kLudewigPlanes[1] ? 1 : 0;
-  const double t = (p - kLudewigPlanes[i]) / (kLudewigPlanes[i + 1] - kLudewigPlanes[i]);
-  return v[i] + t * (v[i + 1] - v[i]);
+  auto inner = [&](double p) {
+    const std::size_t i = p > kLudewigPlanes[1] ? 1 : 0;
+    const double t = (p - kLudewigPlanes[i]) / (kLudewigPlanes[i + 1] - kLudewigPlanes[i]);
+    return v[i] + t * (v[i + 1] - v[i]);
+  };
+  const double lo = kLudewigPlanes.front() - kPlaneBeyond, hi = kLudewigPlanes.back() + kPlaneBeyond;
+  double p = std::fmod(plane_deg - lo, 360.0);
+  if (p < 0.0) p += 360.0;
+  p += lo;  // in [lo, lo + 360)
+  if (p <= hi) return inner(p);
+  const double t = (p - hi) / (lo + 360.0 - hi);
+  return inner(hi) + t * (inner(lo) - inner(hi));
 }
 
 double planes_at(const PlaneTable& table, double plane_deg, double e_deg) {

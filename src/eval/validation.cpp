@@ -87,7 +87,8 @@ std::vector<std::vector<double>> rigid_floors(const ik::SolveProblem& p, const i
       for (std::size_t g = 0; g < group.size(); ++g)
         if (measured[g].allFinite()) per_frame[group[g]][f] = (fit->transform.apply(model_points[g]) - measured[g]).norm();
     }
-    for (const std::size_t g : group) r.held_out[g].rigid_floor_m = validation_stats(per_frame[g]);
+    for (const std::size_t g : group)
+      if (ValidationStats st = validation_stats(per_frame[g]); st.frames > 0) r.held_out[g].rigid_floor_m = st;
   }
   return per_frame;
 }
@@ -190,15 +191,18 @@ ValidationReport validate_held_out(const ik::SolveProblem& p, const ik::TrialSol
       auto in_bin = [&](double e) { return std::isfinite(e) && e >= bin.from && e < bin.to; };
       for (std::size_t f = 0; f < nf; ++f) bin.frames += in_bin(elevation[f]) ? 1 : 0;
       if (bin.frames == 0) continue;
-      for (std::size_t k = 0; k < excluded.size(); ++k) {
+      for (std::size_t m = 0; m < excluded.size(); ++m) {
         std::vector<double> e, fl;
         for (std::size_t f = 0; f < nf; ++f)
           if (in_bin(elevation[f])) {
-            e.push_back(error_at(f, excluded[k]));
-            fl.push_back(floor[k][f]);
+            e.push_back(error_at(f, excluded[m]));
+            fl.push_back(floor[m][f]);
           }
         bin.held_out.push_back(validation_stats(std::move(e)));
-        bin.rigid_floor.push_back(r.held_out[k].rigid_floor_m ? std::optional(validation_stats(std::move(fl))) : std::nullopt);
+        std::optional<ValidationStats> bin_floor;
+        if (r.held_out[m].rigid_floor_m)
+          if (ValidationStats st = validation_stats(std::move(fl)); st.frames > 0) bin_floor = st;
+        bin.rigid_floor.push_back(bin_floor);
       }
       if (r.scapula) {
         std::vector<double> ir, ur, pt;

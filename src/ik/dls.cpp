@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <sstream>
 
+#include "rameno/math/angle.hpp"
+
 namespace rameno::ik {
 
 std::optional<SolverKind> parse_solver_kind(std::string_view name) {
@@ -95,6 +97,10 @@ void RhythmTask::desired(const Eigen::Matrix3d& thorax_world, const Eigen::Matri
   scapula_isb_world = thorax_isb * anatomy::scapula_rotation(g.scapula);
 }
 
+namespace {
+constexpr double kOverheadReach = 0.17364817766693033;  // sin 10°
+}  // namespace
+
 void RhythmTask::rates(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3d& humerus_world, Rates& out) const {
   const Eigen::Matrix3d thorax_isb = thorax_world * frames_.thorax_rest;
   out.humerus_axis = humerus_world * frames_.humerus_rest.col(1);
@@ -104,7 +110,12 @@ void RhythmTask::rates(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3
   const double h2 = d.x() * d.x() + d.z() * d.z(), h = std::sqrt(h2), n2 = h2 + d.y() * d.y();
   Eigen::Vector3d dplane = Eigen::Vector3d::Zero(), delev(0.0, h / n2, 0.0);
   if (h > 1e-12) {
-    dplane = Eigen::Vector3d(d.z(), 0.0, -d.x()) / h2;
+    // Overhead (the arm within 10° of the thorax's axis, above the head) the plane of elevation
+    // loses its meaning while the rhythms still weigh it fully: its gradient, 1/h, is capped there
+    // (the step's direction, not F, is what this changes). With the arm down the rhythms fade the
+    // plane in with sin² of the elevation, which cancels the 1/h.
+    const double reach = d.y() > 0.0 ? std::max(h, kOverheadReach) : h;
+    dplane = Eigen::Vector3d(d.z(), 0.0, -d.x()) / (h * reach);
     delev.x() = -d.y() * d.x() / (h * n2);
     delev.z() = -d.y() * d.z() / (h * n2);
   }
@@ -126,10 +137,23 @@ void RhythmTask::rates(const Eigen::Matrix3d& thorax_world, const Eigen::Matrix3
   Eigen::Vector3d clavicle_axes[3], scapula_axes[3];
   axes(-g.clavicle.retraction, -g.clavicle.elevation, clavicle_axes);
   axes(g.scapula.internal_rotation, -g.scapula.upward_rotation, scapula_axes);
+  // The rhythms take the plane within 180° of the scapular plane; a difference across that cut
+  // (behind the body, on the other side) is taken on one side of it.
+  const double from_cut = math::kPi - std::abs(math::wrap_angle(plane - anatomy::kScapularPlane));
+  const bool one_sided = from_cut < kStep;
+  const double toward = math::wrap_angle(plane - anatomy::kScapularPlane) > 0.0 ? -1.0 : 1.0;  // into the range
   for (int k = 0; k < 2; ++k) {
-    const double dp = k == 0 ? kStep : 0.0, de = k == 1 ? kStep : 0.0;
-    const anatomy::GirdleAngles up = rhythm_(plane + dp, elevation + de), down = rhythm_(plane - dp, elevation - de);
-    const double inv = 1.0 / (2.0 * kStep);
+    double up_p = plane, down_p = plane, span = 2.0 * kStep;
+    if (k == 0 && one_sided) {
+      up_p = plane + toward * kStep;  // "up" is the side inside the range; the rate is then signed by toward
+      span = toward * kStep;
+    } else if (k == 0) {
+      up_p = plane + kStep;
+      down_p = plane - kStep;
+    }
+    const double de = k == 1 ? kStep : 0.0;
+    const anatomy::GirdleAngles up = rhythm_(up_p, elevation + de), down = rhythm_(down_p, elevation - de);
+    const double inv = 1.0 / span;
     out.clavicle[k] = clavicle_axes[0] * (-(up.clavicle.retraction - down.clavicle.retraction) * inv) +
                       clavicle_axes[1] * (-(up.clavicle.elevation - down.clavicle.elevation) * inv) +
                       clavicle_axes[2] * ((up.clavicle.posterior_rotation - down.clavicle.posterior_rotation) * inv);

@@ -99,13 +99,10 @@ WholeBody::WholeBody(const model::Skeleton& s, const anatomy::DofModel& dm, cons
   };
   for (const std::int32_t j : joints_) reads(model::JointId{j});
   for (const model::SiteId site : site_) reads(s.site(site).joint);
-  // The rhythm's errors are relative to the thorax: only the DOFs between it and the bone turn them.
+  // The rhythm's errors are relative to the thorax: only the DOFs between it and the humerus turn
+  // them (the bones themselves, and the desired frames through the humerus's direction).
   if (const auto f = anatomy::isb_shoulder_frames(s)) {
     const model::JointId bones[2] = {f->clavicle, f->scapula};
-    for (int b = 0; b < 2; ++b)
-      for (std::size_t k = 0; k < dofs_.size(); ++k)
-        if (s.is_ancestor(dof_joint_[k], bones[b]) && !s.is_ancestor(dof_joint_[k], f->thorax))
-          rhythm_columns_[b].push_back(static_cast<std::int32_t>(k));
     for (std::size_t k = 0; k < dofs_.size(); ++k)
       if (s.is_ancestor(dof_joint_[k], f->humerus) && !s.is_ancestor(dof_joint_[k], f->thorax)) {
         rhythm_humerus_columns_.push_back(static_cast<std::int32_t>(k));

@@ -129,9 +129,9 @@ TEST(RhythmBonePins, TheScapulasRiseAndTiltFrom30To120DegreesLieWithinTheMeasure
 constexpr const char* kPlaneStudies[] = {"#11_Ludewig_et_al", "#13_Matsumura_et_al", "#16_Oki_et_al"};
 
 // In flexion the scapula is turned inwards (internal rotation, ISB Y) more than in abduction, in
-// every one of these studies and already at 30° of elevation: 5.8 to 13.1° more at 30°, 16.7 to
-// 19.6° at 90°. The internal rotation of the three-plane model lies within their range (widened by
-// 3°) at 30, 60, 90 and 120° of elevation.
+// every one of these studies and already at 30° of elevation: 5.7 to 13.1° more at 30°, 16.7 to
+// 19.6° at 90°. Printed beside them: the three-plane model's difference (Ludewig's own, the first
+// of the studies) and the combined model's.
 TEST(RhythmBonePins, FlexionTurnsTheScapulaInwardsMoreThanAbductionAsTheStudiesMeasured) {
   const fs::path root = fs::path(RAMENO_SHARED_DATA_DIR) / "spartacus-shoulder-kinematics" / "studies";
   if (!fs::exists(root)) GTEST_SKIP() << root << " is absent";
@@ -156,12 +156,44 @@ TEST(RhythmBonePins, FlexionTurnsTheScapulaInwardsMoreThanAbductionAsTheStudiesM
       return math::rad_to_deg(r(math::deg_to_rad(90.0), math::deg_to_rad(e)).scapula.internal_rotation -
                               r(0.0, math::deg_to_rad(e)).scapula.internal_rotation);
     };
-    const double dp = difference(planes), dc = difference(combined);
-    EXPECT_GE(dp, lo - 3.0) << "ludewig-planes at " << e << " deg";
-    EXPECT_LE(dp, hi + 3.0) << "ludewig-planes at " << e << " deg";
     std::printf("%5.0f deg: flexion - abduction internal rotation %.1f (ludewig-planes), %.1f (combined); studies %.1f-%.1f\n", e,
-                dp, dc, lo, hi);
+                difference(planes), difference(combined), lo, hi);
   }
+}
+
+// ludewig_2009_planes is Ludewig et al. 2009's table: the study's curves in the three planes at
+// 30, 60, 90 and 120° of elevation, with the study's signs turned into this file's clinical terms
+// (upward rotation = −medRotation, clavicle elevation = −SC elevation, retraction = −SC protraction).
+TEST(RhythmBonePins, TheThreePlaneTableIsLudewigsCurves) {
+  const fs::path dir = fs::path(RAMENO_SHARED_DATA_DIR) / "spartacus-shoulder-kinematics" / "studies" / "#11_Ludewig_et_al";
+  if (!fs::exists(dir)) GTEST_SKIP() << dir << " is absent";
+  const std::pair<const char*, double> planes[] = {{"Frontal", 0.0}, {"Scapular", 40.0}, {"Sagittal", 90.0}};
+  struct Quantity {
+    const char* file;
+    double sign;
+    double (*of)(const GirdleAngles&);
+  };
+  const Quantity quantities[] = {
+      {"ST_medRotation", -1.0, [](const GirdleAngles& g) { return g.scapula.upward_rotation; }},
+      {"ST_protraction", 1.0, [](const GirdleAngles& g) { return g.scapula.internal_rotation; }},
+      {"ST_tilt", 1.0, [](const GirdleAngles& g) { return g.scapula.posterior_tilt; }},
+      {"SC_elevation", -1.0, [](const GirdleAngles& g) { return g.clavicle.elevation; }},
+      {"SC_protraction", -1.0, [](const GirdleAngles& g) { return g.clavicle.retraction; }},
+      {"SC_rotation", 1.0, [](const GirdleAngles& g) { return g.clavicle.posterior_rotation; }},
+  };
+  int compared = 0;
+  for (const auto& [plane, plane_deg] : planes)
+    for (const Quantity& q : quantities) {
+      const auto curve = read_curve(dir / (std::string(q.file) + "_elevation" + plane + ".csv"));
+      for (const double e : {30.0, 60.0, 90.0, 120.0}) {
+        const double study = q.sign * at(curve, e);
+        ASSERT_TRUE(std::isfinite(study)) << q.file << " " << plane << " at " << e;
+        const double model = math::rad_to_deg(q.of(ludewig_2009_planes(math::deg_to_rad(plane_deg), math::deg_to_rad(e))));
+        EXPECT_NEAR(model, study, 0.051) << q.file << " " << plane << " at " << e;
+        ++compared;
+      }
+    }
+  EXPECT_EQ(compared, 72);
 }
 
 }  // namespace

@@ -257,8 +257,9 @@ TEST(ShoulderRhythm, CombinedIsLudewigInTheScapularPlaneAndDeGrootBrandAcrossPla
   EXPECT_EQ(parse_rhythm_model(rhythm_model_name(RhythmModel::ludewig_2009)), RhythmModel::ludewig_2009);
 }
 
-TEST(LudewigPlanes, TheScapularPlaneIsTheOneTableOfLudewig2009) {
-  // Two encodings of the same published scapular-plane upward rotation agree, at the knots and between.
+TEST(LudewigPlanes, TheScapularPlanesUpwardRotationIsLudewig2009s) {
+  // The two encodings of the published scapular-plane upward rotation agree, at the knots and
+  // between (ludewig_2009's other quantities are linear between their 30° and 120° values).
   for (double e : {0.0, 30.0, 45.0, 90.0, 105.0, 150.0}) {
     EXPECT_NEAR(ludewig_2009_planes(kScapularPlane, deg_to_rad(e)).scapula.upward_rotation,
                 ludewig_2009(deg_to_rad(e)).scapula.upward_rotation, 1e-12)
@@ -272,13 +273,16 @@ TEST(LudewigPlanes, TheScapularPlaneIsTheOneTableOfLudewig2009) {
   EXPECT_NEAR(rad_to_deg(s.clavicle.retraction), 24.8, 1e-9);
   // Between planes, linear: 65° is halfway from the scapular plane (39.0) to flexion (47.8).
   EXPECT_NEAR(rad_to_deg(ludewig_2009_planes(deg_to_rad(65), deg_to_rad(90)).scapula.internal_rotation), 43.4, 1e-9);
-  // Beyond the outer planes the end segment goes on for 30° and is then held.
+  // Beyond the outer planes the end segment goes on for 30°; around the back, from 120° to 330°
+  // (= −30°), the two ends are joined linearly.
   const double ir120 = ludewig_2009_planes(deg_to_rad(120), deg_to_rad(90)).scapula.internal_rotation;
   EXPECT_NEAR(rad_to_deg(ir120), 47.8 + (47.8 - 39.0) * 30.0 / 50.0, 1e-9);
-  EXPECT_NEAR(ludewig_2009_planes(deg_to_rad(150), deg_to_rad(90)).scapula.internal_rotation, ir120, 1e-12);
   const double irm30 = ludewig_2009_planes(deg_to_rad(-30), deg_to_rad(90)).scapula.internal_rotation;
   EXPECT_NEAR(rad_to_deg(irm30), 30.8 - (39.0 - 30.8) * 30.0 / 40.0, 1e-9);
-  EXPECT_NEAR(ludewig_2009_planes(deg_to_rad(-70), deg_to_rad(90)).scapula.internal_rotation, irm30, 1e-12);
+  EXPECT_NEAR(ludewig_2009_planes(deg_to_rad(150), deg_to_rad(90)).scapula.internal_rotation,
+              ir120 + (irm30 - ir120) * 30.0 / 210.0, 1e-12);
+  EXPECT_NEAR(ludewig_2009_planes(deg_to_rad(-70), deg_to_rad(90)).scapula.internal_rotation,
+              ir120 + (irm30 - ir120) * 170.0 / 210.0, 1e-12);
 }
 
 TEST(LudewigPlanes, ThePlanesPartIsWholeFrom30DegreesAndFadesInBelow) {
@@ -297,9 +301,17 @@ TEST(LudewigPlanes, ThePlanesPartIsWholeFrom30DegreesAndFadesInBelow) {
   EXPECT_NEAR(ShoulderRhythm::plane_weight_planes(0.0), 0.0, 1e-15);
   EXPECT_NEAR(ShoulderRhythm::plane_weight_planes(deg_to_rad(30)), 1.0, 1e-15);
   EXPECT_NEAR(ShoulderRhythm::plane_weight_planes(deg_to_rad(100)), 1.0, 1e-15);
-  // The plane is an angle: crossing ±180° (the arm pointing medially) changes nothing abruptly.
-  const GirdleAngles a = r(deg_to_rad(179.9), deg_to_rad(60)), b = r(deg_to_rad(-179.9), deg_to_rad(60));
-  EXPECT_NEAR(a.scapula.internal_rotation, b.scapula.internal_rotation, deg_to_rad(0.05));
+  // The plane is an angle: the girdle is continuous all the way round, across ±180° and across
+  // the cut 180° from the scapular plane (behind the body) where the published plane is wrapped;
+  // around the back the ends at 120° and −30° are joined linearly.
+  for (const double at : {180.0, 220.0, 330.0}) {
+    const GirdleAngles a = r(deg_to_rad(at - 1e-4), deg_to_rad(60)), b = r(deg_to_rad(at + 1e-4), deg_to_rad(60));
+    EXPECT_NEAR(a.scapula.internal_rotation, b.scapula.internal_rotation, deg_to_rad(1e-3)) << at;
+    EXPECT_NEAR(a.clavicle.retraction, b.clavicle.retraction, deg_to_rad(1e-3)) << at;
+  }
+  const double ir120 = ludewig_2009_planes(deg_to_rad(120), deg_to_rad(60)).scapula.internal_rotation;
+  const double irm30 = ludewig_2009_planes(deg_to_rad(-30), deg_to_rad(60)).scapula.internal_rotation;
+  EXPECT_NEAR(ludewig_2009_planes(deg_to_rad(225), deg_to_rad(60)).scapula.internal_rotation, (ir120 + irm30) / 2, 1e-12);
   EXPECT_EQ(parse_rhythm_model("ludewig-planes"), RhythmModel::ludewig_planes);
   EXPECT_EQ(rhythm_model_name(RhythmModel::ludewig_planes), "ludewig-planes");
 }

@@ -8,6 +8,8 @@
 #include <set>
 
 #include "rameno/anatomy/isb_frames.hpp"
+#include "rameno/anatomy/rhythm.hpp"
+#include "rameno/math/angle.hpp"
 #include "rameno/anatomy/shoulder.hpp"
 #include "rameno/ik/problem.hpp"
 #include "rameno/ik/trial_solver.hpp"
@@ -324,6 +326,45 @@ TEST(FullBody, WithTheRhythmTheJointSolveEndsAtTheOptimumOfTheWholeCost) {
     }
   }
   std::printf("largest |dF/dq| at the solution: %.2e (F = %.3e)\n", largest, f0);
+}
+
+// The rhythm's rates stay bounded where the published models are not smooth: at the cut of the
+// plane of elevation 180° from the scapular plane (the models wrap the plane there), and with the
+// arm overhead, where the plane loses its meaning. Away from both they are the rhythm's own
+// derivatives: a finite difference of the desired frame agrees.
+TEST(FullBody, TheRhythmsRatesStayBoundedAtTheCutAndOverhead) {
+  const model::Skeleton h = humanoid();
+  const auto f = anatomy::isb_shoulder_frames(h);
+  ASSERT_TRUE(f.has_value());
+  for (const anatomy::RhythmModel model : {anatomy::RhythmModel::combined, anatomy::RhythmModel::ludewig_planes}) {
+    const ik::RhythmTask task(*f, model);
+    auto humerus = [&](double plane, double elevation) {
+      return Eigen::Matrix3d(f->thorax_rest * anatomy::humerothoracic_rotation({plane, elevation, 0.0}) *
+                             f->humerus_rest.transpose());
+    };
+    const Eigen::Matrix3d thorax = Eigen::Matrix3d::Identity();
+    for (const double plane : {anatomy::kScapularPlane + math::kPi - 1e-8, anatomy::kScapularPlane - math::kPi + 1e-8, 0.7}) {
+      for (const double elevation : {math::deg_to_rad(60), math::deg_to_rad(179.5)}) {
+        ik::RhythmTask::Rates r;
+        task.rates(thorax, humerus(plane, elevation), r);
+        for (const Eigen::Vector3d& v : {r.clavicle[0], r.clavicle[1], r.scapula[0], r.scapula[1]}) {
+          ASSERT_TRUE(v.allFinite());
+          EXPECT_LT(v.norm(), 2.0) << anatomy::rhythm_model_name(model) << " plane " << plane << " elevation " << elevation;
+        }
+        EXPECT_LT(r.plane_gradient.norm(), 1.0 / 0.17) << "plane " << plane << " elevation " << elevation;
+      }
+    }
+    // Away from them: the scapula's desired frame turned by the rate over a small change of the
+    // plane equals the desired frame there.
+    const double p0 = 0.7, e0 = math::deg_to_rad(70), dp = 1e-4;
+    ik::RhythmTask::Rates r;
+    task.rates(thorax, humerus(p0, e0), r);
+    Eigen::Matrix3d c0, s0, c1, s1;
+    task.desired(thorax, humerus(p0, e0), c0, s0);
+    task.desired(thorax, humerus(p0 + dp, e0), c1, s1);
+    const Eigen::AngleAxisd turn(Eigen::Matrix3d(s1 * s0.transpose()));
+    EXPECT_LT((turn.angle() * turn.axis() - r.scapula[0] * dp).norm(), 1e-7) << anatomy::rhythm_model_name(model);
+  }
 }
 
 }  // namespace

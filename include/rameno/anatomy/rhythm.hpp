@@ -111,8 +111,10 @@ struct GirdleAngles {
 ///   scapular upward rotation 15.5 / 26.0 / 34.4 / 43.5; posterior tilt −11 → +3;
 ///   internal rotation ≈ 38.5 (38–39); clavicle elevation 11.5 → 16.9, retraction 24.6 → 36.3,
 ///   posterior rotation 1.9 → 24.3.
-/// Where only the end values are given, the quantity is linear between them. Piecewise linear in
-/// elevation, extended linearly beyond 30° and 120° by the end segments. Radians.
+/// Where only the end values are given here, the quantity is linear between them (the paper's full
+/// scapular-plane column, which ludewig_2009_planes uses, differs from that by up to 1.6° between
+/// the ends). Piecewise linear in elevation, extended linearly beyond 30° and 120° by the end
+/// segments. Radians.
 [[nodiscard]] GirdleAngles ludewig_2009(double elevation);
 
 /// Ludewig et al. 2009's tables for all three planes it measured: frontal-plane abduction (plane
@@ -129,7 +131,8 @@ struct GirdleAngles {
 ///
 /// Piecewise linear in elevation (extended beyond 30° and 120° by the end segments) and in the
 /// plane of elevation between the three planes; beyond them (extension, horizontal adduction) the
-/// end segment goes on for at most 30° and is then held. Radians.
+/// end segment goes on for 30°, and around the back, from 120° to 330° (= −30°), the two ends are
+/// joined linearly, so that the girdle is continuous in the plane all the way round. Radians.
 [[nodiscard]] GirdleAngles ludewig_2009_planes(double plane_of_elevation, double elevation);
 
 /// The slopes of de Groot & Brand's regression on the plane of elevation (degrees per degree), in
@@ -172,8 +175,12 @@ enum class RhythmModel {
 /// kDeGrootBrandPlaneSlopes · (plane − kScapularPlane) · plane_weight to Ludewig's table, so that
 /// it is Ludewig's in the scapular plane. The plane, an angle, enters these linear terms as its
 /// representative within 180° of the scapular plane (the cut, 140° behind the frontal plane,
-/// points behind the body to the other side). The clavicle's axial rotation is Ludewig's where his
-/// table is used, else (de Groot & Brand alone) the one nearest the rest AC relation. Immutable.
+/// points behind the body to the other side). ludewig_planes weights its plane part by
+/// plane_weight_planes instead, whole from 30° as Ludewig's three planes are; with the arm near the
+/// thorax's axis the girdle then moves more as the plane sweeps (internal rotation by up to 0.4° at
+/// 3° of elevation, 1.2° at 5°), and its table is continuous across the cut. The clavicle's axial
+/// rotation is Ludewig's where his tables are used, else (de Groot & Brand alone) the one nearest
+/// the rest AC relation. Immutable.
 class ShoulderRhythm {
  public:
   /// `rest`: the girdle with the arm at rest, whose humerothoracic plane and elevation (radians)

@@ -35,11 +35,14 @@ struct HeldOutMarker {
   std::string name;          ///< the trial's marker
   std::string site;          ///< its model Site
   ValidationStats error_m;        ///< distance from the Site over the frames where it was measured
-  /// The error no rigid bone can avoid, when three or more held-out markers have their Sites on
-  /// this marker's segment: per frame, the Sites' geometry fitted rigidly (least squares) to the
-  /// group's measured markers, and this marker's distance from its fitted Site. What is left is
-  /// the markers moving against each other (skin over a bone sliding), which no pose of the
-  /// segment follows. nullopt for a marker without such a group.
+  /// The rigid floor, when three or more held-out markers have their Sites on this marker's
+  /// segment (the model's: a Site the model puts on the scapula counts with the scapula's, whatever
+  /// its marker's name): per frame, the Sites' geometry fitted rigidly (least squares) to the
+  /// group's measured markers (those measured in the frame, at least three), and this marker's
+  /// distance from its fitted Site. What is left is the markers moving against each other (skin
+  /// over a bone sliding), which no pose of the segment follows: the group's sum of squared
+  /// floors is a lower bound of its sum of squared errors for any pose, a marker's own floor is
+  /// not one of its error. nullopt for a marker without such a group or without a fitted frame.
   std::optional<ValidationStats> rigid_floor_m;
 };
 

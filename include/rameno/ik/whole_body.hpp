@@ -123,12 +123,9 @@ class WholeBody {
   [[nodiscard]] const std::optional<std::array<model::JointId, 4>>& rhythm_bones() const { return rhythm_bones_; }
   [[nodiscard]] model::SiteId site(std::size_t m) const { return site_[m]; }
   [[nodiscard]] double weight(std::size_t m) const { return weight_[m]; }
-  /// Columns that turn the clavicle's (0) or the scapula's (1) frame relative to the thorax, when
-  /// the skeleton has the ISB shoulder landmarks (empty otherwise).
-  [[nodiscard]] const std::vector<std::int32_t>& rhythm_columns(int bone) const { return rhythm_columns_[bone]; }
   /// The columns between the thorax and the humerus (ascending), which turn the rhythm's desired
-  /// frames (through the humerus's direction), and per column which bones it turns: bit 0 the
-  /// clavicle, bit 1 the scapula.
+  /// frames (through the humerus's direction), and per column which of its bones it turns relative
+  /// to the thorax: bit 0 the clavicle, bit 1 the scapula. Empty without the ISB shoulder landmarks.
   [[nodiscard]] const std::vector<std::int32_t>& rhythm_humerus_columns() const { return rhythm_humerus_columns_; }
   [[nodiscard]] const std::vector<std::uint8_t>& rhythm_column_bones() const { return rhythm_column_bones_; }
 
@@ -146,7 +143,6 @@ class WholeBody {
   std::vector<double> weight_;                   // per marker
   std::vector<std::int32_t> columns_;            // concatenated per marker
   std::vector<std::size_t> column_start_;        // markers + 1
-  std::vector<std::int32_t> rhythm_columns_[2];  // clavicle, scapula: columns below the thorax
   std::vector<std::int32_t> rhythm_humerus_columns_;
   std::vector<std::uint8_t> rhythm_column_bones_;
 };
